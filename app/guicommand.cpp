@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `handprobe gui`: the desktop application, and offscreen screenshots of its views.
+#include "app/cli/command.h"
+#include "app/mainwindow.h"
+#include "app/settings.h"
+#include "app/version.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QImage>
+#include <QTimer>
+
+#include <cstdlib>
+#include <ostream>
+
+namespace hp::app {
+namespace {
+
+bool hasDisplay() {
+    return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") ||
+           std::getenv("QT_QPA_PLATFORM");
+}
+
+QSize parseSize(const std::string& text) {
+    const QStringList parts = QString::fromStdString(text).split(QLatin1Char('x'));
+    bool okW = false, okH = false;
+    const int w = parts.value(0).toInt(&okW);
+    const int h = parts.value(1).toInt(&okH);
+    if (parts.size() != 2 || !okW || !okH || w < 320 || h < 240 || w > 8192 || h > 8192)
+        throw UsageError("--size: expected WIDTHxHEIGHT between 320x240 and 8192x8192, got '" +
+                         text + "'");
+    return {w, h};
+}
+
+int runGui(const Args& args, CommandContext& ctx) {
+    const bool screenshot = args.has("screenshot");
+    if (screenshot && !hasDisplay())
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    const QSize size = parseSize(args.value("size"));
+
+    static int argc = 1;
+    static char name[] = "handprobe";
+    static char* argv[] = {name, nullptr};
+    QApplication app(argc, argv);
+    QApplication::setApplicationName(QStringLiteral("HandProbe"));
+    QApplication::setApplicationVersion(QLatin1String(kVersion));
+    QApplication::setDesktopFileName(QLatin1String(kAppId));
+    if (QFile style(QStringLiteral(":/styles/handprobe.qss")); style.open(QIODevice::ReadOnly))
+        app.setStyleSheet(QString::fromUtf8(style.readAll()));
+
+    Settings settings;
+    MainWindow window(settings);
+    if (args.has("project")) {
+        QString error;
+        if (!window.openProject(QString::fromStdString(args.value("project")), &error,
+                                /*quiet=*/screenshot)) {
+            ctx.err << "handprobe gui: error: " << error.toStdString() << "\n";
+            return 1;
+        }
+    }
+    if (args.has("view") && !window.showView(QString::fromStdString(args.value("view"))))
+        throw UsageError("--view: no view '" + args.value("view") + "'; views are: " +
+                         window.viewNames().join(QStringLiteral(", ")).toStdString());
+
+    if (!screenshot) {
+        window.show();
+        return app.exec();
+    }
+    window.resize(size);
+    window.show();
+    // Let layouts, deferred loads and first paints settle before grabbing.
+    for (int i = 0; i < 5; ++i) {
+        QApplication::processEvents();
+        QTimer::singleShot(50, &app, &QCoreApplication::quit);
+        app.exec();
+    }
+    const QString out = QString::fromStdString(args.value("screenshot"));
+    const QImage image = window.grab().toImage();
+    if (image.isNull() || !image.save(out)) {
+        ctx.err << "handprobe gui: error: " << out.toStdString() << ": cannot write screenshot\n";
+        return 1;
+    }
+    if (!ctx.quiet)
+        ctx.err << "wrote " << out.toStdString() << " (" << image.width() << "x" << image.height()
+                << ", view " << window.currentViewName().toStdString() << ")\n";
+    return 0;
+}
+
+const CommandRegistration gui{{
+    "gui",
+    "Open the desktop application (the default without a command).",
+    [] {
+        return CommandLine("gui", "Open the HandProbe desktop application, optionally on a "
+                                  "project and view; with --screenshot, render the window "
+                                  "offscreen to a PNG and exit (for docs and tests).")
+            .option("project", "FILE", "Project to open.")
+            .option("view", "NAME",
+                    "View to show (overview, browser, tracks, states, roi, "
+                    "training, heatmap, neighbours, embedding, eval).")
+            .option("screenshot", "OUT.png", "Render the main window to OUT.png and exit.")
+            .option("size", "WxH", "Window size for --screenshot.", "1400x900");
+    },
+    runGui,
+}};
+
+} // namespace
+} // namespace hp::app

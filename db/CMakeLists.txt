@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# handprobe::db: the project store on the SQLite C API. Depends on core only; no Qt.
+
+# Migrations are the SQL files in migrations/, numbered NNNN_name.sql; they are compiled in.
+file(GLOB hp_migration_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/migrations/*.sql)
+list(SORT hp_migration_files)
+string(REPLACE ";" "|" hp_migration_files_escaped "${hp_migration_files}")
+set(hp_migrations_cpp ${CMAKE_CURRENT_BINARY_DIR}/migrationlist.cpp)
+add_custom_command(OUTPUT ${hp_migrations_cpp}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${hp_migrations_cpp} "-DFILES=${hp_migration_files_escaped}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embedmigrations.cmake
+    DEPENDS ${hp_migration_files} ${CMAKE_CURRENT_SOURCE_DIR}/embedmigrations.cmake
+    COMMENT "Embedding project schema migrations"
+    VERBATIM)
+
+hp_add_library(hp_db ALIAS db
+    SOURCES connection.cpp migrations.cpp project.cpp videorepository.cpp jobrepository.cpp
+            ${hp_migrations_cpp}
+    INCLUDE_DIR ${PROJECT_SOURCE_DIR}
+    PUBLIC_LIBS handprobe::core
+    PRIVATE_LIBS SQLite::SQLite3 nlohmann_json::nlohmann_json)

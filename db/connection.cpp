@@ -1,0 +1,282 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "db/connection.h"
+
+#include "core/base/text.h"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <thread>
+#include <utility>
+
+namespace hp::db {
+namespace {
+
+constexpr int kBusyTimeoutMs = 10000;
+
+[[noreturn]] void fail(sqlite3* db, int code, std::string_view sql) {
+    const char* msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
+    throw Error(code, msg ? msg : sqlite3_errstr(code), std::string(sql));
+}
+
+} // namespace
+
+Error::Error(int code, std::string message, std::string sql)
+    : core::Error(sql.empty() ? message : message + " (in: " + core::printable(sql, 120) + ")")
+    , m_code(code) {}
+
+bool Error::isBusy() const noexcept {
+    const int primary = m_code & 0xff;
+    return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
+}
+
+// ---- Statement ------------------------------------------------------------------------------
+
+Statement::Statement(sqlite3* db, std::string_view sql)
+    : m_sql(sql) {
+    const int rc = sqlite3_prepare_v2(db, sql.data(), int(sql.size()), &m_stmt, nullptr);
+    if (rc != SQLITE_OK)
+        fail(db, rc, sql);
+}
+
+Statement::Statement(Statement&& other) noexcept
+    : m_stmt(std::exchange(other.m_stmt, nullptr))
+    , m_sql(std::move(other.m_sql)) {}
+
+Statement& Statement::operator=(Statement&& other) noexcept {
+    if (this != &other) {
+        sqlite3_finalize(m_stmt);
+        m_stmt = std::exchange(other.m_stmt, nullptr);
+        m_sql = std::move(other.m_sql);
+    }
+    return *this;
+}
+
+Statement::~Statement() {
+    sqlite3_finalize(m_stmt);
+}
+
+#define HP_CHECK_BIND(expr)                                                                        \
+    do {                                                                                           \
+        const int rc_ = (expr);                                                                    \
+        if (rc_ != SQLITE_OK)                                                                      \
+            fail(sqlite3_db_handle(m_stmt), rc_, m_sql);                                           \
+    } while (0)
+
+Statement& Statement::bind(int index, std::int64_t value) {
+    HP_CHECK_BIND(sqlite3_bind_int64(m_stmt, index, value));
+    return *this;
+}
+
+Statement& Statement::bind(int index, double value) {
+    HP_CHECK_BIND(sqlite3_bind_double(m_stmt, index, value));
+    return *this;
+}
+
+Statement& Statement::bind(int index, std::string_view text) {
+    HP_CHECK_BIND(sqlite3_bind_text64(m_stmt, index, text.data(), text.size(), SQLITE_TRANSIENT,
+                                      SQLITE_UTF8));
+    return *this;
+}
+
+Statement& Statement::bind(int index, Blob blob) {
+    HP_CHECK_BIND(
+        sqlite3_bind_blob64(m_stmt, index, blob.bytes.data(), blob.bytes.size(), SQLITE_TRANSIENT));
+    return *this;
+}
+
+Statement& Statement::bind(int index, std::nullptr_t) {
+    HP_CHECK_BIND(sqlite3_bind_null(m_stmt, index));
+    return *this;
+}
+
+#undef HP_CHECK_BIND
+
+bool Statement::step() {
+    const int rc = sqlite3_step(m_stmt);
+    if (rc == SQLITE_ROW)
+        return true;
+    if (rc == SQLITE_DONE)
+        return false;
+    sqlite3* db = sqlite3_db_handle(m_stmt);
+    sqlite3_reset(m_stmt);
+    fail(db, rc, m_sql);
+}
+
+void Statement::run() {
+    while (step()) {
+    }
+    reset();
+}
+
+void Statement::reset() {
+    sqlite3_reset(m_stmt);
+    sqlite3_clear_bindings(m_stmt);
+}
+
+bool Statement::isNull(int column) const {
+    return sqlite3_column_type(m_stmt, column) == SQLITE_NULL;
+}
+
+std::int64_t Statement::columnInt(int column) const {
+    return sqlite3_column_int64(m_stmt, column);
+}
+
+double Statement::columnDouble(int column) const {
+    return sqlite3_column_double(m_stmt, column);
+}
+
+std::string Statement::columnText(int column) const {
+    const auto* text = sqlite3_column_text(m_stmt, column);
+    const int size = sqlite3_column_bytes(m_stmt, column);
+    return text ? std::string(reinterpret_cast<const char*>(text), std::size_t(size))
+                : std::string();
+}
+
+std::span<const std::byte> Statement::columnBlob(int column) const {
+    const void* data = sqlite3_column_blob(m_stmt, column);
+    const int size = sqlite3_column_bytes(m_stmt, column);
+    return {static_cast<const std::byte*>(data), data ? std::size_t(size) : 0};
+}
+
+std::optional<std::int64_t> Statement::columnOptionalInt(int column) const {
+    if (isNull(column))
+        return std::nullopt;
+    return columnInt(column);
+}
+
+std::optional<double> Statement::columnOptionalDouble(int column) const {
+    if (isNull(column))
+        return std::nullopt;
+    return columnDouble(column);
+}
+
+// ---- Connection -----------------------------------------------------------------------------
+
+Connection Connection::open(const std::filesystem::path& path, Mode mode) {
+    int flags = SQLITE_OPEN_NOMUTEX;
+    switch (mode) {
+    case Mode::ReadOnly:
+        flags |= SQLITE_OPEN_READONLY;
+        break;
+    case Mode::ReadWrite:
+        flags |= SQLITE_OPEN_READWRITE;
+        break;
+    case Mode::CreateNew:
+        if (std::filesystem::exists(path))
+            throw Error(SQLITE_CANTOPEN, path.string() + ": file already exists");
+        flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+        break;
+    }
+    sqlite3* db = nullptr;
+    const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+    if (rc != SQLITE_OK) {
+        const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+        sqlite3_close(db);
+        throw Error(rc, path.string() + ": " + msg);
+    }
+    sqlite3_extended_result_codes(db, 1);
+    sqlite3_busy_timeout(db, kBusyTimeoutMs);
+    Connection connection(db, path, mode == Mode::ReadOnly);
+    connection.exec("PRAGMA foreign_keys = ON");
+    return connection;
+}
+
+Connection::Connection(sqlite3* db, std::filesystem::path path, bool readOnly)
+    : m_db(db)
+    , m_path(std::move(path))
+    , m_readOnly(readOnly) {}
+
+Connection::Connection(Connection&& other) noexcept
+    : m_db(std::exchange(other.m_db, nullptr))
+    , m_path(std::move(other.m_path))
+    , m_readOnly(other.m_readOnly) {}
+
+Connection& Connection::operator=(Connection&& other) noexcept {
+    if (this != &other) {
+        sqlite3_close_v2(m_db);
+        m_db = std::exchange(other.m_db, nullptr);
+        m_path = std::move(other.m_path);
+        m_readOnly = other.m_readOnly;
+    }
+    return *this;
+}
+
+Connection::~Connection() {
+    sqlite3_close_v2(m_db);
+}
+
+void Connection::exec(std::string_view sql) {
+    const std::string copy(sql);
+    char* errmsg = nullptr;
+    const int rc = sqlite3_exec(m_db, copy.c_str(), nullptr, nullptr, &errmsg);
+    if (rc != SQLITE_OK) {
+        const std::string msg = errmsg ? errmsg : sqlite3_errstr(rc);
+        sqlite3_free(errmsg);
+        throw Error(rc, msg, copy);
+    }
+}
+
+Statement Connection::prepare(std::string_view sql) {
+    return Statement(m_db, sql);
+}
+
+std::int64_t Connection::queryInt(std::string_view sql) {
+    Statement st = prepare(sql);
+    return st.step() ? st.columnInt(0) : 0;
+}
+
+std::string Connection::queryText(std::string_view sql) {
+    Statement st = prepare(sql);
+    return st.step() ? st.columnText(0) : std::string();
+}
+
+std::int64_t Connection::lastInsertId() const {
+    return sqlite3_last_insert_rowid(m_db);
+}
+
+int Connection::changes() const {
+    return sqlite3_changes(m_db);
+}
+
+// ---- Transactions ---------------------------------------------------------------------------
+
+Transaction::Transaction(Connection& connection)
+    : m_connection(connection) {
+    m_connection.exec("BEGIN IMMEDIATE");
+}
+
+Transaction::~Transaction() {
+    if (!m_done) {
+        try {
+            m_connection.exec("ROLLBACK");
+        } catch (...) {
+            // The transaction may already be rolled back by SQLite (e.g. after SQLITE_FULL).
+        }
+    }
+}
+
+void Transaction::commit() {
+    m_connection.exec("COMMIT");
+    m_done = true;
+}
+
+void writeTransaction(Connection& connection, const std::function<void()>& work) {
+    auto delay = std::chrono::milliseconds(20);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (true) {
+        try {
+            Transaction tx(connection);
+            work();
+            tx.commit();
+            return;
+        } catch (const Error& e) {
+            if (!e.isBusy() || std::chrono::steady_clock::now() + delay > deadline)
+                throw;
+        }
+        std::this_thread::sleep_for(delay);
+        delay = std::min(delay * 2, std::chrono::milliseconds(1000));
+    }
+}
+
+} // namespace hp::db

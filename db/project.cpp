@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "db/project.h"
+
+#include "core/base/files.h"
+#include "core/base/text.h"
+#include "db/migrations.h"
+
+#include <cstring>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace hp::db {
+namespace {
+
+constexpr std::string_view kAppId = "handprobe";
+
+void applyPragmas(Connection& connection) {
+    if (!connection.readOnly())
+        connection.exec("PRAGMA journal_mode = WAL");
+    // NORMAL in WAL mode never corrupts and loses nothing on a process crash; only an OS
+    // crash or power cut can drop the last commits.
+    connection.exec("PRAGMA synchronous = NORMAL");
+}
+
+void checkSqliteHeader(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    char header[16] = {};
+    in.read(header, sizeof header);
+    if (in.gcount() < std::streamsize(sizeof header) ||
+        std::memcmp(header, "SQLite format 3\0", 16) != 0)
+        throw core::FileError(file, "not a HandProbe project (not an SQLite database)");
+}
+
+std::string integrityProblem(Connection& connection) {
+    Statement st = connection.prepare("PRAGMA integrity_check(5)");
+    std::string first;
+    while (st.step()) {
+        const std::string line = st.columnText(0);
+        if (line != "ok" && first.empty())
+            first = line;
+    }
+    return first;
+}
+
+std::int64_t count(Connection& c, const char* sql) {
+    return c.queryInt(sql);
+}
+
+} // namespace
+
+Project::Project(Connection connection, fs::path file)
+    : m_connection(std::move(connection))
+    , m_file(std::move(file)) {}
+
+Project Project::create(const fs::path& file, std::string_view name) {
+    if (fs::exists(file))
+        throw core::FileError(file, "already exists; open it or choose another name");
+    const fs::path absolute = fs::absolute(file);
+    if (!fs::exists(absolute.parent_path()))
+        throw core::FileError(file,
+                              "folder " + absolute.parent_path().string() + " does not exist");
+    try {
+        Connection connection = Connection::open(absolute, Connection::Mode::CreateNew);
+        applyPragmas(connection);
+        migrate(connection);
+        Project project(std::move(connection), absolute);
+        project.setMetaValue("app", kAppId);
+        project.setMetaValue("name", name.empty() ? absolute.stem().string() : std::string(name));
+        return project;
+    } catch (const Error& e) {
+        std::error_code ec;
+        fs::remove(absolute, ec);
+        throw core::FileError(file, std::string("cannot create project: ") + e.what());
+    }
+}
+
+Project Project::open(const fs::path& file, bool readOnly) {
+    std::error_code ec;
+    if (!fs::exists(file, ec))
+        throw core::FileError(file, "no such project file");
+    if (fs::is_directory(file, ec))
+        throw core::FileError(file, "is a folder, expected a .handprobe project file");
+    checkSqliteHeader(file);
+    const fs::path absolute = fs::absolute(file);
+    try {
+        Connection connection = Connection::open(absolute, readOnly ? Connection::Mode::ReadOnly
+                                                                    : Connection::Mode::ReadWrite);
+        if (const std::string problem = integrityProblem(connection); !problem.empty())
+            throw core::FileError(file, "project file is damaged (integrity check: " +
+                                            core::printable(problem, 160) + ")");
+        const bool hasMeta =
+            connection.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'meta'") > 0;
+        if (!hasMeta || connection.queryText("SELECT value FROM meta WHERE key = 'app'") != kAppId)
+            throw core::FileError(file, "not a HandProbe project (an SQLite database without "
+                                        "HandProbe metadata)");
+        applyPragmas(connection);
+        if (readOnly) {
+            if (schemaVersion(connection) != latestSchemaVersion())
+                throw core::FileError(file, core::str("schema version ", schemaVersion(connection),
+                                                      " needs migrating to ", latestSchemaVersion(),
+                                                      "; open it once for writing"));
+        } else {
+            migrate(connection);
+        }
+        return Project(std::move(connection), absolute);
+    } catch (const Error& e) {
+        // SQLite reports truncated or overwritten files as SQLITE_CORRUPT / SQLITE_NOTADB.
+        throw core::FileError(file,
+                              std::string("project file is damaged or unreadable: ") + e.what());
+    }
+}
+
+Connection Project::connect() const {
+    Connection connection = Connection::open(
+        m_file, m_connection.readOnly() ? Connection::Mode::ReadOnly : Connection::Mode::ReadWrite);
+    applyPragmas(connection);
+    return connection;
+}
+
+fs::path Project::dataDir() const {
+    const fs::path dir = folder() / (m_file.stem().string() + ".data");
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string Project::storePath(const fs::path& path) const {
+    return core::relativeIfInside(path, folder()).generic_string();
+}
+
+fs::path Project::resolvePath(std::string_view stored) const {
+    const fs::path p{std::string(stored)};
+    return p.is_absolute() ? p : (folder() / p).lexically_normal();
+}
+
+std::string Project::metaValue(std::string_view key) const {
+    Statement st =
+        const_cast<Connection&>(m_connection).prepare("SELECT value FROM meta WHERE key = ?");
+    st.bind(1, key);
+    return st.step() ? st.columnText(0) : std::string();
+}
+
+void Project::setMetaValue(std::string_view key, std::string_view value) {
+    m_connection
+        .prepare("INSERT INTO meta(key, value) VALUES (?, ?) "
+                 "ON CONFLICT(key) DO UPDATE SET value = excluded.value")
+        .bindAll(key, value)
+        .run();
+}
+
+ProjectInfo Project::info() {
+    Connection& c = m_connection;
+    ProjectInfo i;
+    i.schemaVersion = schemaVersion(c);
+    i.name = metaValue("name");
+    i.participants = count(c, "SELECT count(*) FROM participants");
+    i.videos = count(c, "SELECT count(*) FROM videos");
+    i.frames = count(c, "SELECT coalesce(sum(frame_count), 0) FROM videos");
+    i.detectionFrames = count(c, "SELECT coalesce(sum(frame_count), 0) FROM detection_sources");
+    i.detections =
+        count(c, "SELECT coalesce(sum(hand_count + object_count), 0) FROM detection_sources");
+    i.objectTracks = count(c, "SELECT count(*) FROM tracks WHERE kind = 'object'");
+    i.handTracks = count(c, "SELECT count(*) FROM tracks WHERE kind = 'hand'");
+    i.trackSegments = count(c, "SELECT count(*) FROM track_segments");
+    i.stateLabels = count(c, "SELECT count(*) FROM state_labels");
+    i.roiFrames = count(c, "SELECT count(*) FROM roi_frames");
+    i.roiAnnotations = count(c, "SELECT (SELECT count(*) FROM roi_regions) + "
+                                "(SELECT count(*) FROM roi_rasters)");
+    i.models = count(c, "SELECT count(*) FROM models");
+    i.jobs = count(c, "SELECT count(*) FROM jobs");
+    i.evalRuns = count(c, "SELECT count(*) FROM eval_runs");
+    return i;
+}
+
+} // namespace hp::db

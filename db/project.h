@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "db/connection.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace hp::db {
+
+/// Counts shown by `handprobe project info` and the GUI status bar.
+struct ProjectInfo {
+    int schemaVersion = 0;
+    std::string name;
+    std::int64_t participants = 0;
+    std::int64_t videos = 0;
+    std::int64_t frames = 0;          ///< sum of the videos' frame counts
+    std::int64_t detectionFrames = 0; ///< frames with imported detections
+    std::int64_t detections = 0;      ///< hand + object boxes
+    std::int64_t objectTracks = 0;
+    std::int64_t handTracks = 0;
+    std::int64_t trackSegments = 0;
+    std::int64_t stateLabels = 0;
+    std::int64_t roiFrames = 0;
+    std::int64_t roiAnnotations = 0; ///< drawn regions + imported raster layers
+    std::int64_t models = 0;
+    std::int64_t jobs = 0;
+    std::int64_t evalRuns = 0;
+};
+
+/// A HandProbe project: one SQLite file (`name.handprobe`) plus a data folder beside it
+/// (`name.data/`) for strips, checkpoints and caches. Media stay where they are; their paths
+/// are stored relative to the project file when they lie below its folder.
+///
+/// A Project owns one Connection and belongs to one thread; other threads or processes call
+/// connect() or open the file themselves.
+class Project {
+public:
+    /// Creates a new, empty project at the latest schema. Refuses an existing file.
+    static Project create(const std::filesystem::path& file, std::string_view name = {});
+
+    /// Opens an existing project: checks that it is an SQLite file written by HandProbe,
+    /// runs `PRAGMA integrity_check`, and migrates an older schema forward (not when
+    /// `readOnly`). Throws core::FileError with one clear line when any check fails.
+    static Project open(const std::filesystem::path& file, bool readOnly = false);
+
+    Project(Project&&) noexcept = default;
+    Project& operator=(Project&&) noexcept = default;
+
+    Connection& connection() noexcept { return m_connection; }
+    /// A new connection to the same file for another thread (no checks, same pragmas).
+    Connection connect() const;
+
+    const std::filesystem::path& file() const noexcept { return m_file; }
+    std::filesystem::path folder() const { return m_file.parent_path(); }
+    /// `<folder>/<stem>.data`, created on first use.
+    std::filesystem::path dataDir() const;
+
+    /// The form in which a media path is stored (relative to the project folder if inside).
+    std::string storePath(const std::filesystem::path& path) const;
+    /// The absolute path of a stored media path.
+    std::filesystem::path resolvePath(std::string_view stored) const;
+
+    std::string metaValue(std::string_view key) const;
+    void setMetaValue(std::string_view key, std::string_view value);
+
+    ProjectInfo info();
+
+private:
+    Project(Connection connection, std::filesystem::path file);
+
+    Connection m_connection;
+    std::filesystem::path m_file;
+};
+
+} // namespace hp::db

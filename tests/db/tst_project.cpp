@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/base/files.h"
+#include "db/migrations.h"
+#include "db/project.h"
+#include "db/videorepository.h"
+
+#include "testsupport.h"
+
+#include <sqlite3.h>
+
+#include <fstream>
+#include <random>
+#include <thread>
+
+using namespace hp;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The schema as SQLite stores it, for comparing a migrated file with a fresh one.
+std::vector<std::string> schemaOf(db::Connection& c) {
+    db::Statement st = c.prepare("SELECT type || ' ' || name || ': ' || coalesce(sql, '') "
+                                 "FROM sqlite_schema WHERE name NOT LIKE 'sqlite_%' ORDER BY name");
+    std::vector<std::string> out;
+    while (st.step())
+        out.push_back(st.columnText(0));
+    return out;
+}
+
+std::string openError(const fs::path& file) {
+    try {
+        db::Project::open(file);
+    } catch (const core::FileError& e) {
+        return e.what();
+    }
+    return {};
+}
+
+} // namespace
+
+class TestProject : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void createThenOpen() {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "p.handprobe");
+        {
+            db::Project p = db::Project::create(file, "My project");
+            QCOMPARE(p.info().schemaVersion, db::latestSchemaVersion());
+            QCOMPARE(QString::fromStdString(p.connection().queryText("PRAGMA journal_mode")),
+                     QStringLiteral("wal"));
+        }
+        db::Project p = db::Project::open(file);
+        const db::ProjectInfo info = p.info();
+        QCOMPARE(QString::fromStdString(info.name), QStringLiteral("My project"));
+        QCOMPARE(info.videos, 0);
+        QCOMPARE(p.connection().queryInt("PRAGMA foreign_keys"), 1);
+    }
+
+    void createRefusesExistingFile() {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "p.handprobe");
+        db::Project::create(file);
+        QVERIFY_THROWS_EXCEPTION(core::FileError, db::Project::create(file));
+    }
+
+    void refusesDamagedFiles_data() {
+        QTest::addColumn<QString>("kind");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("random bytes") << "random"
+                                      << "not an SQLite database";
+        QTest::newRow("empty file") << "empty"
+                                    << "not an SQLite database";
+        QTest::newRow("truncated project") << "truncated"
+                                           << "damaged";
+        QTest::newRow("foreign sqlite database") << "foreign"
+                                                 << "without HandProbe metadata";
+    }
+    void refusesDamagedFiles() {
+        QFETCH(QString, kind);
+        QFETCH(QString, expected);
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "bad.handprobe");
+        if (kind == "random") {
+            std::mt19937 rng(7);
+            std::string bytes(8192, '\0');
+            for (char& c : bytes)
+                c = char(rng());
+            core::writeFileAtomic(file, bytes);
+        } else if (kind == "empty") {
+            core::writeFileAtomic(file, "");
+        } else if (kind == "truncated") {
+            const fs::path good = test::path(dir, "good.handprobe");
+            {
+                db::Project p = db::Project::create(good);
+                db::VideoRepository videos(p.connection());
+                for (int i = 0; i < 200; ++i)
+                    videos.add(
+                        {0, "P01_" + std::to_string(i), "P01", "v.mp4", "file", 50, 100, 456, 256});
+                p.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)");
+            }
+            const std::string bytes = core::readFile(good);
+            core::writeFileAtomic(file, bytes.substr(0, bytes.size() / 2));
+        } else {
+            sqlite3* raw = nullptr;
+            sqlite3_open(file.c_str(), &raw);
+            sqlite3_exec(raw, "CREATE TABLE t(x); INSERT INTO t VALUES (1);", nullptr, nullptr,
+                         nullptr);
+            sqlite3_close(raw);
+        }
+        const std::string message = openError(file);
+        QVERIFY2(message.find(expected.toStdString()) != std::string::npos, message.c_str());
+        QVERIFY(message.starts_with(file.string() + ": "));
+        QVERIFY(message.find('\n') == std::string::npos);
+    }
+
+    void migratesFromEveryOlderVersion() {
+        QTemporaryDir dir;
+        const fs::path fresh = test::path(dir, "fresh.handprobe");
+        db::Project::create(fresh);
+        db::Connection freshConnection =
+            db::Connection::open(fresh, db::Connection::Mode::ReadOnly);
+        const auto expected = schemaOf(freshConnection);
+        for (const db::Migration& m : db::migrations()) {
+            const fs::path old =
+                test::path(dir, ("v" + std::to_string(m.version) + ".handprobe").c_str());
+            {
+                db::Connection c = db::Connection::open(old, db::Connection::Mode::CreateNew);
+                db::migrate(c, m.version);
+                QCOMPARE(db::schemaVersion(c), m.version);
+                c.exec("INSERT INTO meta(key, value) VALUES ('app', 'handprobe'), ('name', 'old')");
+                c.exec("INSERT INTO participants(code) VALUES ('P01')");
+            }
+            db::Project p = db::Project::open(old);
+            QCOMPARE(db::schemaVersion(p.connection()), db::latestSchemaVersion());
+            QCOMPARE(schemaOf(p.connection()), expected);
+            QCOMPARE(p.info().participants, 1); // data survives the migration
+        }
+    }
+
+    void refusesNewerSchema() {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "future.handprobe");
+        {
+            db::Project p = db::Project::create(file);
+            p.connection().exec("PRAGMA user_version = 9999");
+        }
+        const std::string message = openError(file);
+        QVERIFY2(message.find("newer than this HandProbe") != std::string::npos, message.c_str());
+    }
+
+    void storesMediaPathsRelativeToTheProject() {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "p.handprobe");
+        db::Project p = db::Project::create(file);
+        const fs::path inside = test::path(dir, "videos/P01/P01_01.mp4");
+        QCOMPARE(QString::fromStdString(p.storePath(inside)),
+                 QStringLiteral("videos/P01/P01_01.mp4"));
+        QCOMPARE(p.resolvePath("videos/P01/P01_01.mp4"), inside);
+        QCOMPARE(QString::fromStdString(p.storePath("/elsewhere/v.mp4")),
+                 QStringLiteral("/elsewhere/v.mp4"));
+    }
+
+    void secondConnectionWritesWhileFirstReads() {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "p.handprobe");
+        db::Project p = db::Project::create(file);
+        db::Statement reading = p.connection().prepare("SELECT count(*) FROM participants");
+        QVERIFY(reading.step()); // a read transaction stays open while another thread writes
+        std::thread writer([&] {
+            db::Connection c = p.connect();
+            db::writeTransaction(c,
+                                 [&] { c.exec("INSERT INTO participants(code) VALUES ('P02')"); });
+        });
+        writer.join();
+        reading.reset();
+        QVERIFY(reading.step());
+        QCOMPARE(reading.columnInt(0), 1);
+    }
+
+    void videoRepositoryRoundTrip() {
+        QTemporaryDir dir;
+        db::Project p = db::Project::create(test::path(dir, "p.handprobe"));
+        db::VideoRepository videos(p.connection());
+        const auto id =
+            videos.add({0, "P02_03", "P02", "videos/P02_03.mp4", "file", 59.94, 1200, 456, 256});
+        const auto v = videos.findByCode("P02_03");
+        QVERIFY(v);
+        QCOMPARE(v->id, id);
+        QCOMPARE(v->fps, 59.94);
+        QCOMPARE(v->frameCount, 1200);
+        QCOMPARE(QString::fromStdString(v->participant), QStringLiteral("P02"));
+        QVERIFY(!videos.findByCode("P99_01"));
+        QCOMPARE(p.info().frames, 1200);
+        // CHECK constraints reject nonsense rather than storing it.
+        QVERIFY_THROWS_EXCEPTION(db::Error,
+                                 videos.add({0, "P02_04", "P02", "x", "file", 0, 10, 456, 256}));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestProject)
+#include "tst_project.moc"
