@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/cli/command.h"
 #include "app/version.h"
-#include "ml/runtime.h"
+#include "ml/base/runtime.h"
 
 #include <iostream>
 #include <string>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "ml/runtime.h"
+#include "ml/base/runtime.h"
 
 #include "core/base/text.h"
 
