@@ -18,7 +18,7 @@ packages=(
     libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
     libopenblas0-pthread libgoogle-perftools-dev libbenchmark-dev
     xvfb xauth
-    python3 python3-numpy python3-pil python3-scipy python3-sklearn python3-torch python3-torchvision
+    python3 python3-numpy python3-protobuf python3-pil python3-scipy python3-sklearn python3-torch python3-torchvision
 )
 
 say() { printf 'dev.sh: %s\n' "$*" >&2; }
