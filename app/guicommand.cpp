@@ -18,12 +18,14 @@
 namespace hp::app {
 namespace {
 
-bool hasDisplay() {
+bool hasDisplay()
+{
     return std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") ||
            std::getenv("QT_QPA_PLATFORM");
 }
 
-QSize parseSize(const std::string& text) {
+QSize parseSize(const std::string& text)
+{
     const QStringList parts = QString::fromStdString(text).split(QLatin1Char('x'));
     bool okW = false, okH = false;
     const int w = parts.value(0).toInt(&okW);
@@ -34,7 +36,8 @@ QSize parseSize(const std::string& text) {
     return {w, h};
 }
 
-int runGui(const Args& args, CommandContext& ctx) {
+int runGui(const Args& args, CommandContext& ctx)
+{
     const bool screenshot = args.has("screenshot");
     if (screenshot && !hasDisplay())
         qputenv("QT_QPA_PLATFORM", "offscreen");

@@ -7,7 +7,8 @@
 #include <string>
 #include <vector>
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv)
+{
     std::vector<std::string> args(argv + 1, argv + argc);
     hp::ml::configureRuntime();
     if (!args.empty() && args[0] == "--version") {

@@ -41,7 +41,8 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
     , m_messageBar(new ui::MessageBar(this))
     , m_views(new QStackedWidget(this))
     , m_viewActions(new QActionGroup(this))
-    , m_statusProject(new QLabel(this)) {
+    , m_statusProject(new QLabel(this))
+{
     setWindowTitle(QStringLiteral("HandProbe"));
     setWindowIcon(QIcon(QStringLiteral(":/icons/handprobe.svg")));
     m_log->installEngineSink();
@@ -84,7 +85,8 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
 
 MainWindow::~MainWindow() = default;
 
-void MainWindow::buildMenus() {
+void MainWindow::buildMenus()
+{
     QMenu* file = menuBar()->addMenu(tr("&File"));
     file->addAction(QIcon(QStringLiteral(":/icons/new.svg")), tr("&New project…"),
                     QKeySequence::New, this, &MainWindow::newProject);
@@ -114,7 +116,8 @@ void MainWindow::buildMenus() {
     });
 }
 
-void MainWindow::buildDocks() {
+void MainWindow::buildDocks()
+{
     auto* browserDock = new QDockWidget(tr("Project"), this);
     browserDock->setObjectName(QStringLiteral("projectDock"));
     auto* browser = new QTreeView(browserDock);
@@ -149,7 +152,8 @@ void MainWindow::buildDocks() {
 }
 
 void MainWindow::addView(const QString& name, const QString& title, const QString& shortcut,
-                         QWidget* view) {
+                         QWidget* view)
+{
     view->setObjectName(name + QStringLiteral("View"));
     m_views->addWidget(view);
     m_viewByName.insert(name, view);
@@ -163,7 +167,8 @@ void MainWindow::addView(const QString& name, const QString& title, const QStrin
         showView(name);
 }
 
-bool MainWindow::showView(const QString& name) {
+bool MainWindow::showView(const QString& name)
+{
     QWidget* view = m_viewByName.value(name);
     if (!view)
         return false;
@@ -173,15 +178,18 @@ bool MainWindow::showView(const QString& name) {
     return true;
 }
 
-QStringList MainWindow::viewNames() const {
+QStringList MainWindow::viewNames() const
+{
     return m_viewByName.keys();
 }
 
-QString MainWindow::currentViewName() const {
+QString MainWindow::currentViewName() const
+{
     return m_viewByName.key(m_views->currentWidget());
 }
 
-bool MainWindow::openProject(const QString& file, QString* error, bool quiet) {
+bool MainWindow::openProject(const QString& file, QString* error, bool quiet)
+{
     try {
         auto project = std::make_unique<db::Project>(db::Project::open(file.toStdString()));
         m_session->setProject(std::move(project));
@@ -205,7 +213,8 @@ bool MainWindow::openProject(const QString& file, QString* error, bool quiet) {
     }
 }
 
-void MainWindow::onProjectOpened() {
+void MainWindow::onProjectOpened()
+{
     db::Project* project = m_session->project();
     m_browserModel->reload(project->connection());
     setWindowTitle(QStringLiteral("%1 — HandProbe")
@@ -213,7 +222,8 @@ void MainWindow::onProjectOpened() {
     refreshStatus();
 }
 
-void MainWindow::refreshStatus() {
+void MainWindow::refreshStatus()
+{
     db::Project* project = m_session->project();
     if (!project) {
         m_statusProject->setText(tr("No project"));
@@ -228,7 +238,8 @@ void MainWindow::refreshStatus() {
                                  .arg(info.schemaVersion));
 }
 
-void MainWindow::newProject() {
+void MainWindow::newProject()
+{
     QString file = QFileDialog::getSaveFileName(this, tr("New project"), m_settings.lastDirectory(),
                                                 tr("HandProbe projects (*.handprobe)"));
     if (file.isEmpty())
@@ -248,7 +259,8 @@ void MainWindow::newProject() {
     openProject(file);
 }
 
-void MainWindow::chooseProject() {
+void MainWindow::chooseProject()
+{
     const QString file =
         QFileDialog::getOpenFileName(this, tr("Open project"), m_settings.lastDirectory(),
                                      tr("HandProbe projects (*.handprobe)"));
@@ -258,7 +270,8 @@ void MainWindow::chooseProject() {
     openProject(file);
 }
 
-void MainWindow::rebuildRecentMenu() {
+void MainWindow::rebuildRecentMenu()
+{
     m_recentMenu->clear();
     const QStringList recent = m_settings.recentProjects();
     for (const QString& file : recent)
@@ -266,7 +279,8 @@ void MainWindow::rebuildRecentMenu() {
     m_recentMenu->setEnabled(!recent.isEmpty());
 }
 
-void MainWindow::closeEvent(QCloseEvent* event) {
+void MainWindow::closeEvent(QCloseEvent* event)
+{
     m_settings.setWindowGeometry(saveGeometry());
     m_settings.setWindowState(saveState());
     m_jobs->cancelAll();

@@ -13,16 +13,22 @@ const QString kAnnotator = QStringLiteral("annotation/annotator");
 } // namespace
 
 Settings::Settings()
-    : m_settings(QStringLiteral("HandProbe"), QStringLiteral("HandProbe")) {}
+    : m_settings(QStringLiteral("HandProbe"), QStringLiteral("HandProbe"))
+{
+}
 
 Settings::Settings(const QString& iniFile)
-    : m_settings(iniFile, QSettings::IniFormat) {}
+    : m_settings(iniFile, QSettings::IniFormat)
+{
+}
 
-QStringList Settings::recentProjects() const {
+QStringList Settings::recentProjects() const
+{
     return m_settings.value(kRecent).toStringList();
 }
 
-void Settings::addRecentProject(const QString& file) {
+void Settings::addRecentProject(const QString& file)
+{
     const QString path = QDir::cleanPath(QDir(file).absolutePath());
     QStringList list = recentProjects();
     list.removeAll(path);
@@ -32,36 +38,45 @@ void Settings::addRecentProject(const QString& file) {
     m_settings.setValue(kRecent, list);
 }
 
-void Settings::removeRecentProject(const QString& file) {
+void Settings::removeRecentProject(const QString& file)
+{
     QStringList list = recentProjects();
     list.removeAll(file);
     m_settings.setValue(kRecent, list);
 }
 
-QByteArray Settings::windowGeometry() const {
+QByteArray Settings::windowGeometry() const
+{
     return m_settings.value(kGeometry).toByteArray();
 }
-void Settings::setWindowGeometry(const QByteArray& geometry) {
+void Settings::setWindowGeometry(const QByteArray& geometry)
+{
     m_settings.setValue(kGeometry, geometry);
 }
-QByteArray Settings::windowState() const {
+QByteArray Settings::windowState() const
+{
     return m_settings.value(kState).toByteArray();
 }
-void Settings::setWindowState(const QByteArray& state) {
+void Settings::setWindowState(const QByteArray& state)
+{
     m_settings.setValue(kState, state);
 }
 
-QString Settings::lastDirectory() const {
+QString Settings::lastDirectory() const
+{
     return m_settings.value(kLastDir, QDir::homePath()).toString();
 }
-void Settings::setLastDirectory(const QString& dir) {
+void Settings::setLastDirectory(const QString& dir)
+{
     m_settings.setValue(kLastDir, dir);
 }
 
-QString Settings::annotatorName() const {
+QString Settings::annotatorName() const
+{
     return m_settings.value(kAnnotator, qEnvironmentVariable("USER")).toString();
 }
-void Settings::setAnnotatorName(const QString& name) {
+void Settings::setAnnotatorName(const QString& name)
+{
     m_settings.setValue(kAnnotator, name);
 }
 

@@ -14,7 +14,8 @@ namespace {
 
 constexpr int kBusyTimeoutMs = 10000;
 
-[[noreturn]] void fail(sqlite3* db, int code, std::string_view sql) {
+[[noreturn]] void fail(sqlite3* db, int code, std::string_view sql)
+{
     const char* msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
     throw Error(code, msg ? msg : sqlite3_errstr(code), std::string(sql));
 }
@@ -23,9 +24,12 @@ constexpr int kBusyTimeoutMs = 10000;
 
 Error::Error(int code, std::string message, std::string sql)
     : core::Error(sql.empty() ? message : message + " (in: " + core::printable(sql, 120) + ")")
-    , m_code(code) {}
+    , m_code(code)
+{
+}
 
-bool Error::isBusy() const noexcept {
+bool Error::isBusy() const noexcept
+{
     const int primary = m_code & 0xff;
     return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
 }
@@ -33,7 +37,8 @@ bool Error::isBusy() const noexcept {
 // ---- Statement ------------------------------------------------------------------------------
 
 Statement::Statement(sqlite3* db, std::string_view sql)
-    : m_sql(sql) {
+    : m_sql(sql)
+{
     const int rc = sqlite3_prepare_v2(db, sql.data(), int(sql.size()), &m_stmt, nullptr);
     if (rc != SQLITE_OK)
         fail(db, rc, sql);
@@ -41,9 +46,12 @@ Statement::Statement(sqlite3* db, std::string_view sql)
 
 Statement::Statement(Statement&& other) noexcept
     : m_stmt(std::exchange(other.m_stmt, nullptr))
-    , m_sql(std::move(other.m_sql)) {}
+    , m_sql(std::move(other.m_sql))
+{
+}
 
-Statement& Statement::operator=(Statement&& other) noexcept {
+Statement& Statement::operator=(Statement&& other) noexcept
+{
     if (this != &other) {
         sqlite3_finalize(m_stmt);
         m_stmt = std::exchange(other.m_stmt, nullptr);
@@ -52,7 +60,8 @@ Statement& Statement::operator=(Statement&& other) noexcept {
     return *this;
 }
 
-Statement::~Statement() {
+Statement::~Statement()
+{
     sqlite3_finalize(m_stmt);
 }
 
@@ -63,36 +72,42 @@ Statement::~Statement() {
             fail(sqlite3_db_handle(m_stmt), rc_, m_sql);                                           \
     } while (0)
 
-Statement& Statement::bind(int index, std::int64_t value) {
+Statement& Statement::bind(int index, std::int64_t value)
+{
     HP_CHECK_BIND(sqlite3_bind_int64(m_stmt, index, value));
     return *this;
 }
 
-Statement& Statement::bind(int index, double value) {
+Statement& Statement::bind(int index, double value)
+{
     HP_CHECK_BIND(sqlite3_bind_double(m_stmt, index, value));
     return *this;
 }
 
-Statement& Statement::bind(int index, std::string_view text) {
+Statement& Statement::bind(int index, std::string_view text)
+{
     HP_CHECK_BIND(sqlite3_bind_text64(m_stmt, index, text.data(), text.size(), SQLITE_TRANSIENT,
                                       SQLITE_UTF8));
     return *this;
 }
 
-Statement& Statement::bind(int index, Blob blob) {
+Statement& Statement::bind(int index, Blob blob)
+{
     HP_CHECK_BIND(
         sqlite3_bind_blob64(m_stmt, index, blob.bytes.data(), blob.bytes.size(), SQLITE_TRANSIENT));
     return *this;
 }
 
-Statement& Statement::bind(int index, std::nullptr_t) {
+Statement& Statement::bind(int index, std::nullptr_t)
+{
     HP_CHECK_BIND(sqlite3_bind_null(m_stmt, index));
     return *this;
 }
 
 #undef HP_CHECK_BIND
 
-bool Statement::step() {
+bool Statement::step()
+{
     const int rc = sqlite3_step(m_stmt);
     if (rc == SQLITE_ROW)
         return true;
@@ -103,49 +118,58 @@ bool Statement::step() {
     fail(db, rc, m_sql);
 }
 
-void Statement::run() {
+void Statement::run()
+{
     while (step()) {
     }
     reset();
 }
 
-void Statement::reset() {
+void Statement::reset()
+{
     sqlite3_reset(m_stmt);
     sqlite3_clear_bindings(m_stmt);
 }
 
-bool Statement::isNull(int column) const {
+bool Statement::isNull(int column) const
+{
     return sqlite3_column_type(m_stmt, column) == SQLITE_NULL;
 }
 
-std::int64_t Statement::columnInt(int column) const {
+std::int64_t Statement::columnInt(int column) const
+{
     return sqlite3_column_int64(m_stmt, column);
 }
 
-double Statement::columnDouble(int column) const {
+double Statement::columnDouble(int column) const
+{
     return sqlite3_column_double(m_stmt, column);
 }
 
-std::string Statement::columnText(int column) const {
+std::string Statement::columnText(int column) const
+{
     const auto* text = sqlite3_column_text(m_stmt, column);
     const int size = sqlite3_column_bytes(m_stmt, column);
     return text ? std::string(reinterpret_cast<const char*>(text), std::size_t(size))
                 : std::string();
 }
 
-std::span<const std::byte> Statement::columnBlob(int column) const {
+std::span<const std::byte> Statement::columnBlob(int column) const
+{
     const void* data = sqlite3_column_blob(m_stmt, column);
     const int size = sqlite3_column_bytes(m_stmt, column);
     return {static_cast<const std::byte*>(data), data ? std::size_t(size) : 0};
 }
 
-std::optional<std::int64_t> Statement::columnOptionalInt(int column) const {
+std::optional<std::int64_t> Statement::columnOptionalInt(int column) const
+{
     if (isNull(column))
         return std::nullopt;
     return columnInt(column);
 }
 
-std::optional<double> Statement::columnOptionalDouble(int column) const {
+std::optional<double> Statement::columnOptionalDouble(int column) const
+{
     if (isNull(column))
         return std::nullopt;
     return columnDouble(column);
@@ -153,7 +177,8 @@ std::optional<double> Statement::columnOptionalDouble(int column) const {
 
 // ---- Connection -----------------------------------------------------------------------------
 
-Connection Connection::open(const std::filesystem::path& path, Mode mode) {
+Connection Connection::open(const std::filesystem::path& path, Mode mode)
+{
     int flags = SQLITE_OPEN_NOMUTEX;
     switch (mode) {
     case Mode::ReadOnly:
@@ -185,14 +210,19 @@ Connection Connection::open(const std::filesystem::path& path, Mode mode) {
 Connection::Connection(sqlite3* db, std::filesystem::path path, bool readOnly)
     : m_db(db)
     , m_path(std::move(path))
-    , m_readOnly(readOnly) {}
+    , m_readOnly(readOnly)
+{
+}
 
 Connection::Connection(Connection&& other) noexcept
     : m_db(std::exchange(other.m_db, nullptr))
     , m_path(std::move(other.m_path))
-    , m_readOnly(other.m_readOnly) {}
+    , m_readOnly(other.m_readOnly)
+{
+}
 
-Connection& Connection::operator=(Connection&& other) noexcept {
+Connection& Connection::operator=(Connection&& other) noexcept
+{
     if (this != &other) {
         sqlite3_close_v2(m_db);
         m_db = std::exchange(other.m_db, nullptr);
@@ -202,11 +232,13 @@ Connection& Connection::operator=(Connection&& other) noexcept {
     return *this;
 }
 
-Connection::~Connection() {
+Connection::~Connection()
+{
     sqlite3_close_v2(m_db);
 }
 
-void Connection::exec(std::string_view sql) {
+void Connection::exec(std::string_view sql)
+{
     const std::string copy(sql);
     char* errmsg = nullptr;
     const int rc = sqlite3_exec(m_db, copy.c_str(), nullptr, nullptr, &errmsg);
@@ -217,36 +249,43 @@ void Connection::exec(std::string_view sql) {
     }
 }
 
-Statement Connection::prepare(std::string_view sql) {
+Statement Connection::prepare(std::string_view sql)
+{
     return Statement(m_db, sql);
 }
 
-std::int64_t Connection::queryInt(std::string_view sql) {
+std::int64_t Connection::queryInt(std::string_view sql)
+{
     Statement st = prepare(sql);
     return st.step() ? st.columnInt(0) : 0;
 }
 
-std::string Connection::queryText(std::string_view sql) {
+std::string Connection::queryText(std::string_view sql)
+{
     Statement st = prepare(sql);
     return st.step() ? st.columnText(0) : std::string();
 }
 
-std::int64_t Connection::lastInsertId() const {
+std::int64_t Connection::lastInsertId() const
+{
     return sqlite3_last_insert_rowid(m_db);
 }
 
-int Connection::changes() const {
+int Connection::changes() const
+{
     return sqlite3_changes(m_db);
 }
 
 // ---- Transactions ---------------------------------------------------------------------------
 
 Transaction::Transaction(Connection& connection)
-    : m_connection(connection) {
+    : m_connection(connection)
+{
     m_connection.exec("BEGIN IMMEDIATE");
 }
 
-Transaction::~Transaction() {
+Transaction::~Transaction()
+{
     if (!m_done) {
         try {
             m_connection.exec("ROLLBACK");
@@ -256,12 +295,14 @@ Transaction::~Transaction() {
     }
 }
 
-void Transaction::commit() {
+void Transaction::commit()
+{
     m_connection.exec("COMMIT");
     m_done = true;
 }
 
-void writeTransaction(Connection& connection, const std::function<void()>& work) {
+void writeTransaction(Connection& connection, const std::function<void()>& work)
+{
     auto delay = std::chrono::milliseconds(20);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (true) {

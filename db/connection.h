@@ -47,18 +47,21 @@ public:
     Statement& bind(int index, double value);
     Statement& bind(int index, std::string_view text);
     Statement& bind(int index, const char* text) { return bind(index, std::string_view(text)); }
-    Statement& bind(int index, const std::string& text) {
+    Statement& bind(int index, const std::string& text)
+    {
         return bind(index, std::string_view(text));
     }
     Statement& bind(int index, Blob blob);
     Statement& bind(int index, std::nullptr_t);
     template <typename T>
-    Statement& bind(int index, const std::optional<T>& value) {
+    Statement& bind(int index, const std::optional<T>& value)
+    {
         return value ? bind(index, *value) : bind(index, nullptr);
     }
     /// Binds every argument in order, starting at index 1.
     template <typename... Args>
-    Statement& bindAll(const Args&... args) {
+    Statement& bindAll(const Args&... args)
+    {
         int index = 1;
         (bind(index++, args), ...);
         return *this;

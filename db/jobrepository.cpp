@@ -17,7 +17,8 @@ constexpr const char* kSelect =
     "coalesce(error, ''), pid, coalesce(heartbeat_at, ''), parent_job_id, created_at, "
     "coalesce(started_at, ''), coalesce(finished_at, '') FROM jobs ";
 
-JobRecord readJob(const Statement& st) {
+JobRecord readJob(const Statement& st)
+{
     JobRecord j;
     j.id = st.columnInt(0);
     j.kind = st.columnText(1);
@@ -41,11 +42,13 @@ JobRecord readJob(const Statement& st) {
 
 } // namespace
 
-std::string_view jobStatusName(JobStatus status) noexcept {
+std::string_view jobStatusName(JobStatus status) noexcept
+{
     return kStatusNames[std::size_t(status)];
 }
 
-JobStatus parseJobStatus(std::string_view text) {
+JobStatus parseJobStatus(std::string_view text)
+{
     for (std::size_t i = 0; i < kStatusNames.size(); ++i) {
         if (kStatusNames[i] == text)
             return JobStatus(i);
@@ -54,7 +57,8 @@ JobStatus parseJobStatus(std::string_view text) {
 }
 
 std::int64_t JobRepository::create(std::string_view kind, std::string_view title,
-                                   std::string_view config, std::optional<std::int64_t> parent) {
+                                   std::string_view config, std::optional<std::int64_t> parent)
+{
     std::int64_t id = 0;
     writeTransaction(m_connection, [&] {
         m_connection
@@ -66,7 +70,8 @@ std::int64_t JobRepository::create(std::string_view kind, std::string_view title
     return id;
 }
 
-void JobRepository::markRunning(std::int64_t id, std::int64_t pid) {
+void JobRepository::markRunning(std::int64_t id, std::int64_t pid)
+{
     writeTransaction(m_connection, [&] {
         m_connection
             .prepare("UPDATE jobs SET status = 'running', pid = ?, error = NULL, "
@@ -80,7 +85,8 @@ void JobRepository::markRunning(std::int64_t id, std::int64_t pid) {
 
 void JobRepository::updateProgress(std::int64_t id, std::string_view stage, double progress,
                                    std::optional<double> rate, std::string_view unit,
-                                   std::optional<double> eta) {
+                                   std::optional<double> eta)
+{
     writeTransaction(m_connection, [&] {
         m_connection
             .prepare("UPDATE jobs SET stage = ?, progress = ?, rate = ?, unit = ?, "
@@ -91,7 +97,8 @@ void JobRepository::updateProgress(std::int64_t id, std::string_view stage, doub
     });
 }
 
-void JobRepository::finish(std::int64_t id, JobStatus status, std::string_view error) {
+void JobRepository::finish(std::int64_t id, JobStatus status, std::string_view error)
+{
     writeTransaction(m_connection, [&] {
         m_connection
             .prepare("UPDATE jobs SET status = ?, error = ?, eta_seconds = NULL, "
@@ -105,7 +112,8 @@ void JobRepository::finish(std::int64_t id, JobStatus status, std::string_view e
     });
 }
 
-void JobRepository::appendLog(std::int64_t id, std::string_view level, std::string_view message) {
+void JobRepository::appendLog(std::int64_t id, std::string_view level, std::string_view message)
+{
     writeTransaction(m_connection, [&] {
         m_connection.prepare("INSERT INTO job_log(job_id, level, message) VALUES (?, ?, ?)")
             .bindAll(id, level, message)
@@ -114,7 +122,8 @@ void JobRepository::appendLog(std::int64_t id, std::string_view level, std::stri
 }
 
 void JobRepository::addMetric(std::int64_t id, std::string_view series, std::int64_t step,
-                              std::optional<double> epoch, double value) {
+                              std::optional<double> epoch, double value)
+{
     writeTransaction(m_connection, [&] {
         m_connection
             .prepare("INSERT INTO job_metrics(job_id, series, step, epoch, value) "
@@ -125,7 +134,8 @@ void JobRepository::addMetric(std::int64_t id, std::string_view series, std::int
     });
 }
 
-std::optional<JobRecord> JobRepository::find(std::int64_t id) {
+std::optional<JobRecord> JobRepository::find(std::int64_t id)
+{
     Statement st = m_connection.prepare(std::string(kSelect) + "WHERE id = ?");
     st.bind(1, id);
     if (!st.step())
@@ -133,7 +143,8 @@ std::optional<JobRecord> JobRepository::find(std::int64_t id) {
     return readJob(st);
 }
 
-std::vector<JobRecord> JobRepository::list() {
+std::vector<JobRecord> JobRepository::list()
+{
     Statement st = m_connection.prepare(std::string(kSelect) + "ORDER BY id DESC");
     std::vector<JobRecord> out;
     while (st.step())
@@ -141,7 +152,8 @@ std::vector<JobRecord> JobRepository::list() {
     return out;
 }
 
-std::vector<MetricPoint> JobRepository::metrics(std::int64_t id, std::string_view series) {
+std::vector<MetricPoint> JobRepository::metrics(std::int64_t id, std::string_view series)
+{
     Statement st = m_connection.prepare(
         "SELECT step, epoch, value FROM job_metrics WHERE job_id = ? AND series = ? ORDER BY step");
     st.bindAll(id, series);
@@ -151,7 +163,8 @@ std::vector<MetricPoint> JobRepository::metrics(std::int64_t id, std::string_vie
     return out;
 }
 
-std::vector<std::string> JobRepository::metricSeries(std::int64_t id) {
+std::vector<std::string> JobRepository::metricSeries(std::int64_t id)
+{
     Statement st = m_connection.prepare(
         "SELECT DISTINCT series FROM job_metrics WHERE job_id = ? ORDER BY series");
     st.bind(1, id);
@@ -162,7 +175,8 @@ std::vector<std::string> JobRepository::metricSeries(std::int64_t id) {
 }
 
 std::vector<std::pair<std::string, std::string>> JobRepository::log(std::int64_t id,
-                                                                    std::int64_t afterId) {
+                                                                    std::int64_t afterId)
+{
     Statement st = m_connection.prepare(
         "SELECT level, message FROM job_log WHERE job_id = ? AND id > ? ORDER BY id");
     st.bindAll(id, afterId);

@@ -48,7 +48,9 @@ struct MetricPoint {
 class JobRepository {
 public:
     explicit JobRepository(Connection& connection)
-        : m_connection(connection) {}
+        : m_connection(connection)
+    {
+    }
 
     std::int64_t create(std::string_view kind, std::string_view title, std::string_view config,
                         std::optional<std::int64_t> parentJobId = std::nullopt);

@@ -8,16 +8,19 @@
 
 namespace hp::db {
 
-int latestSchemaVersion() {
+int latestSchemaVersion()
+{
     const auto& list = migrations();
     return list.empty() ? 0 : list.back().version;
 }
 
-int schemaVersion(Connection& connection) {
+int schemaVersion(Connection& connection)
+{
     return int(connection.queryInt("PRAGMA user_version"));
 }
 
-void migrate(Connection& connection, int targetVersion) {
+void migrate(Connection& connection, int targetVersion)
+{
     const int latest = latestSchemaVersion();
     if (targetVersion < 0)
         targetVersion = latest;

@@ -15,7 +15,8 @@ namespace {
 
 constexpr std::string_view kAppId = "handprobe";
 
-void applyPragmas(Connection& connection) {
+void applyPragmas(Connection& connection)
+{
     if (!connection.readOnly())
         connection.exec("PRAGMA journal_mode = WAL");
     // NORMAL in WAL mode never corrupts and loses nothing on a process crash; only an OS
@@ -23,7 +24,8 @@ void applyPragmas(Connection& connection) {
     connection.exec("PRAGMA synchronous = NORMAL");
 }
 
-void checkSqliteHeader(const fs::path& file) {
+void checkSqliteHeader(const fs::path& file)
+{
     std::ifstream in(file, std::ios::binary);
     char header[16] = {};
     in.read(header, sizeof header);
@@ -32,7 +34,8 @@ void checkSqliteHeader(const fs::path& file) {
         throw core::FileError(file, "not a HandProbe project (not an SQLite database)");
 }
 
-std::string integrityProblem(Connection& connection) {
+std::string integrityProblem(Connection& connection)
+{
     Statement st = connection.prepare("PRAGMA integrity_check(5)");
     std::string first;
     while (st.step()) {
@@ -43,7 +46,8 @@ std::string integrityProblem(Connection& connection) {
     return first;
 }
 
-std::int64_t count(Connection& c, const char* sql) {
+std::int64_t count(Connection& c, const char* sql)
+{
     return c.queryInt(sql);
 }
 
@@ -51,9 +55,12 @@ std::int64_t count(Connection& c, const char* sql) {
 
 Project::Project(Connection connection, fs::path file)
     : m_connection(std::move(connection))
-    , m_file(std::move(file)) {}
+    , m_file(std::move(file))
+{
+}
 
-Project Project::create(const fs::path& file, std::string_view name) {
+Project Project::create(const fs::path& file, std::string_view name)
+{
     if (fs::exists(file))
         throw core::FileError(file, "already exists; open it or choose another name");
     const fs::path absolute = fs::absolute(file);
@@ -75,7 +82,8 @@ Project Project::create(const fs::path& file, std::string_view name) {
     }
 }
 
-Project Project::open(const fs::path& file, bool readOnly) {
+Project Project::open(const fs::path& file, bool readOnly)
+{
     std::error_code ec;
     if (!fs::exists(file, ec))
         throw core::FileError(file, "no such project file");
@@ -111,36 +119,42 @@ Project Project::open(const fs::path& file, bool readOnly) {
     }
 }
 
-Connection Project::connect() const {
+Connection Project::connect() const
+{
     Connection connection = Connection::open(
         m_file, m_connection.readOnly() ? Connection::Mode::ReadOnly : Connection::Mode::ReadWrite);
     applyPragmas(connection);
     return connection;
 }
 
-fs::path Project::dataDir() const {
+fs::path Project::dataDir() const
+{
     const fs::path dir = folder() / (m_file.stem().string() + ".data");
     fs::create_directories(dir);
     return dir;
 }
 
-std::string Project::storePath(const fs::path& path) const {
+std::string Project::storePath(const fs::path& path) const
+{
     return core::relativeIfInside(path, folder()).generic_string();
 }
 
-fs::path Project::resolvePath(std::string_view stored) const {
+fs::path Project::resolvePath(std::string_view stored) const
+{
     const fs::path p{std::string(stored)};
     return p.is_absolute() ? p : (folder() / p).lexically_normal();
 }
 
-std::string Project::metaValue(std::string_view key) const {
+std::string Project::metaValue(std::string_view key) const
+{
     Statement st =
         const_cast<Connection&>(m_connection).prepare("SELECT value FROM meta WHERE key = ?");
     st.bind(1, key);
     return st.step() ? st.columnText(0) : std::string();
 }
 
-void Project::setMetaValue(std::string_view key, std::string_view value) {
+void Project::setMetaValue(std::string_view key, std::string_view value)
+{
     m_connection
         .prepare("INSERT INTO meta(key, value) VALUES (?, ?) "
                  "ON CONFLICT(key) DO UPDATE SET value = excluded.value")
@@ -148,7 +162,8 @@ void Project::setMetaValue(std::string_view key, std::string_view value) {
         .run();
 }
 
-ProjectInfo Project::info() {
+ProjectInfo Project::info()
+{
     Connection& c = m_connection;
     ProjectInfo i;
     i.schemaVersion = schemaVersion(c);

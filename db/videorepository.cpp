@@ -10,7 +10,8 @@ constexpr const char* kSelect =
     "SELECT v.id, v.code, p.code, v.path, v.source_kind, v.fps, v.frame_count, v.width, v.height "
     "FROM videos v JOIN participants p ON p.id = v.participant_id ";
 
-VideoRecord readVideo(const Statement& st) {
+VideoRecord readVideo(const Statement& st)
+{
     VideoRecord v;
     v.id = st.columnInt(0);
     v.code = st.columnText(1);
@@ -26,7 +27,8 @@ VideoRecord readVideo(const Statement& st) {
 
 } // namespace
 
-std::int64_t VideoRepository::ensureParticipant(std::string_view code) {
+std::int64_t VideoRepository::ensureParticipant(std::string_view code)
+{
     m_connection.prepare("INSERT INTO participants(code) VALUES (?) ON CONFLICT(code) DO NOTHING")
         .bind(1, code)
         .run();
@@ -36,7 +38,8 @@ std::int64_t VideoRepository::ensureParticipant(std::string_view code) {
     return st.columnInt(0);
 }
 
-std::int64_t VideoRepository::add(const VideoRecord& video) {
+std::int64_t VideoRepository::add(const VideoRecord& video)
+{
     const std::int64_t participant = ensureParticipant(video.participant);
     m_connection
         .prepare("INSERT INTO videos(participant_id, code, path, source_kind, fps, frame_count, "
@@ -47,7 +50,8 @@ std::int64_t VideoRepository::add(const VideoRecord& video) {
     return m_connection.lastInsertId();
 }
 
-std::optional<VideoRecord> VideoRepository::findByCode(std::string_view code) {
+std::optional<VideoRecord> VideoRepository::findByCode(std::string_view code)
+{
     Statement st = m_connection.prepare(std::string(kSelect) + "WHERE v.code = ?");
     st.bind(1, code);
     if (!st.step())
@@ -55,7 +59,8 @@ std::optional<VideoRecord> VideoRepository::findByCode(std::string_view code) {
     return readVideo(st);
 }
 
-std::optional<VideoRecord> VideoRepository::findById(std::int64_t id) {
+std::optional<VideoRecord> VideoRepository::findById(std::int64_t id)
+{
     Statement st = m_connection.prepare(std::string(kSelect) + "WHERE v.id = ?");
     st.bind(1, id);
     if (!st.step())
@@ -63,7 +68,8 @@ std::optional<VideoRecord> VideoRepository::findById(std::int64_t id) {
     return readVideo(st);
 }
 
-std::vector<VideoRecord> VideoRepository::list() {
+std::vector<VideoRecord> VideoRepository::list()
+{
     Statement st = m_connection.prepare(std::string(kSelect) + "ORDER BY p.code, v.code");
     std::vector<VideoRecord> out;
     while (st.step())
@@ -71,7 +77,8 @@ std::vector<VideoRecord> VideoRepository::list() {
     return out;
 }
 
-std::vector<std::string> VideoRepository::participants() {
+std::vector<std::string> VideoRepository::participants()
+{
     Statement st = m_connection.prepare("SELECT code FROM participants ORDER BY code");
     std::vector<std::string> out;
     while (st.step())

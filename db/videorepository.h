@@ -27,7 +27,9 @@ struct VideoRecord {
 class VideoRepository {
 public:
     explicit VideoRepository(Connection& connection)
-        : m_connection(connection) {}
+        : m_connection(connection)
+    {
+    }
 
     /// The id of participant `code`, inserting it when new.
     std::int64_t ensureParticipant(std::string_view code);

@@ -15,21 +15,25 @@
 
 namespace hp::app {
 
-void CommandContext::printJson(const nlohmann::json& value) const {
+void CommandContext::printJson(const nlohmann::json& value) const
+{
     out << value.dump(2) << "\n";
 }
 
-CommandRegistry& CommandRegistry::instance() {
+CommandRegistry& CommandRegistry::instance()
+{
     static CommandRegistry registry;
     return registry;
 }
 
-void CommandRegistry::add(Command command) {
+void CommandRegistry::add(Command command)
+{
     m_commands.push_back(std::move(command));
 }
 
 const Command* CommandRegistry::find(const std::vector<std::string>& words,
-                                     std::size_t& consumed) const {
+                                     std::size_t& consumed) const
+{
     const Command* best = nullptr;
     consumed = 0;
     for (const Command& c : m_commands) {
@@ -44,7 +48,8 @@ const Command* CommandRegistry::find(const std::vector<std::string>& words,
     return best;
 }
 
-std::vector<const Command*> CommandRegistry::under(const std::string& prefix) const {
+std::vector<const Command*> CommandRegistry::under(const std::string& prefix) const
+{
     std::vector<const Command*> out;
     for (const Command& c : m_commands) {
         if (prefix.empty() || c.path == prefix || core::startsWith(c.path, prefix + " "))
@@ -55,13 +60,15 @@ std::vector<const Command*> CommandRegistry::under(const std::string& prefix) co
     return out;
 }
 
-CommandRegistration::CommandRegistration(Command command) {
+CommandRegistration::CommandRegistration(Command command)
+{
     CommandRegistry::instance().add(std::move(command));
 }
 
 namespace {
 
-std::string commandList(const std::vector<const Command*>& commands) {
+std::string commandList(const std::vector<const Command*>& commands)
+{
     std::size_t width = 0;
     for (const Command* c : commands)
         width = std::max(width, c->path.size());
@@ -71,7 +78,10 @@ std::string commandList(const std::vector<const Command*>& commands) {
     return out;
 }
 
-CommandLine optionsOf(const Command& command) {
+} // namespace
+
+CommandLine commandOptions(const Command& command)
+{
     CommandLine line =
         command.options ? command.options() : CommandLine(command.path, command.summary);
     line.flag("quiet", "No progress line on stderr.");
@@ -80,9 +90,8 @@ CommandLine optionsOf(const Command& command) {
     return line;
 }
 
-} // namespace
-
-std::string topLevelHelp() {
+std::string topLevelHelp()
+{
     std::string out = "Usage: handprobe [command [options]]\n\n"
                       "HandProbe " +
                       std::string(kVersion) +
@@ -96,7 +105,8 @@ std::string topLevelHelp() {
     return out;
 }
 
-int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err) {
+int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err)
+{
     if (argv.empty() || argv[0] == "--help" || argv[0] == "-h" || argv[0] == "help") {
         out << topLevelHelp();
         return 0;
@@ -125,7 +135,7 @@ int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std:
         return 2;
     }
     const std::vector<std::string> rest(argv.begin() + std::ptrdiff_t(consumed), argv.end());
-    const CommandLine line = optionsOf(*command);
+    const CommandLine line = commandOptions(*command);
     if (CommandLine::wantsHelp(rest)) {
         out << line.help();
         return 0;

@@ -62,4 +62,8 @@ int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std:
 /// The top-level help text (`handprobe --help`).
 std::string topLevelHelp();
 
+/// The full option set of a command as the parser sees it (its own options plus --quiet and,
+/// when it prints results, --json).
+CommandLine commandOptions(const Command& command);
+
 } // namespace hp::app

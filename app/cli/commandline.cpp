@@ -10,11 +10,13 @@
 
 namespace hp::app {
 
-bool Args::has(const std::string& name) const {
+bool Args::has(const std::string& name) const
+{
     return m_values.count(name) > 0;
 }
 
-std::string Args::value(const std::string& name) const {
+std::string Args::value(const std::string& name) const
+{
     if (auto it = m_values.find(name); it != m_values.end() && !it->second.empty())
         return it->second.back();
     if (auto it = m_defaults.find(name); it != m_defaults.end())
@@ -22,19 +24,22 @@ std::string Args::value(const std::string& name) const {
     return {};
 }
 
-std::vector<std::string> Args::values(const std::string& name) const {
+std::vector<std::string> Args::values(const std::string& name) const
+{
     if (auto it = m_values.find(name); it != m_values.end())
         return it->second;
     return {};
 }
 
-std::optional<std::string> Args::optional(const std::string& name) const {
+std::optional<std::string> Args::optional(const std::string& name) const
+{
     if (!has(name))
         return std::nullopt;
     return value(name);
 }
 
-long long Args::intValue(const std::string& name) const {
+long long Args::intValue(const std::string& name) const
+{
     try {
         return core::parseInt(value(name), "--" + name);
     } catch (const core::InvalidArgument& e) {
@@ -42,7 +47,8 @@ long long Args::intValue(const std::string& name) const {
     }
 }
 
-double Args::doubleValue(const std::string& name) const {
+double Args::doubleValue(const std::string& name) const
+{
     try {
         return core::parseDouble(value(name), "--" + name);
     } catch (const core::InvalidArgument& e) {
@@ -52,33 +58,40 @@ double Args::doubleValue(const std::string& name) const {
 
 CommandLine::CommandLine(std::string command, std::string summary)
     : m_command(std::move(command))
-    , m_summary(std::move(summary)) {}
+    , m_summary(std::move(summary))
+{
+}
 
-CommandLine& CommandLine::flag(const std::string& name, const std::string& help) {
+CommandLine& CommandLine::flag(const std::string& name, const std::string& help)
+{
     m_options.push_back({name, {}, help, {}, false, false});
     return *this;
 }
 
 CommandLine& CommandLine::option(const std::string& name, const std::string& valueName,
-                                 const std::string& help, const std::string& defaultValue) {
+                                 const std::string& help, const std::string& defaultValue)
+{
     m_options.push_back({name, valueName, help, defaultValue, false, false});
     return *this;
 }
 
 CommandLine& CommandLine::required(const std::string& name, const std::string& valueName,
-                                   const std::string& help) {
+                                   const std::string& help)
+{
     m_options.push_back({name, valueName, help, {}, true, false});
     return *this;
 }
 
 CommandLine& CommandLine::repeated(const std::string& name, const std::string& valueName,
-                                   const std::string& help) {
+                                   const std::string& help)
+{
     m_options.push_back({name, valueName, help, {}, false, true});
     return *this;
 }
 
 CommandLine& CommandLine::positionals(const std::string& valueName, const std::string& help,
-                                      int min, int max) {
+                                      int min, int max)
+{
     m_positionalName = valueName;
     m_positionalHelp = help;
     m_minPositionals = min;
@@ -86,12 +99,14 @@ CommandLine& CommandLine::positionals(const std::string& valueName, const std::s
     return *this;
 }
 
-CommandLine& CommandLine::epilog(const std::string& text) {
+CommandLine& CommandLine::epilog(const std::string& text)
+{
     m_epilog = text;
     return *this;
 }
 
-const CommandLine::Option* CommandLine::find(const std::string& name) const {
+const CommandLine::Option* CommandLine::find(const std::string& name) const
+{
     for (const Option& o : m_options) {
         if (o.name == name)
             return &o;
@@ -99,7 +114,8 @@ const CommandLine::Option* CommandLine::find(const std::string& name) const {
     return nullptr;
 }
 
-bool CommandLine::wantsHelp(const std::vector<std::string>& argv) {
+bool CommandLine::wantsHelp(const std::vector<std::string>& argv)
+{
     for (const std::string& a : argv) {
         if (a == "--")
             return false;
@@ -109,7 +125,8 @@ bool CommandLine::wantsHelp(const std::vector<std::string>& argv) {
     return false;
 }
 
-Args CommandLine::parse(const std::vector<std::string>& argv) const {
+Args CommandLine::parse(const std::vector<std::string>& argv) const
+{
     Args args;
     for (const Option& o : m_options) {
         if (!o.defaultValue.empty())
@@ -169,7 +186,46 @@ Args CommandLine::parse(const std::vector<std::string>& argv) const {
     return args;
 }
 
-std::string CommandLine::help() const {
+namespace {
+
+/// Word-wraps `text` to `width` columns, indenting every line by `indent` spaces.
+std::string wrap(const std::string& text, std::size_t indent, std::size_t width = 80)
+{
+    std::string out;
+    std::size_t column = 0;
+    std::istringstream words(text);
+    std::string word;
+    while (words >> word) {
+        if (column > indent && column + 1 + word.size() > width) {
+            out += "\n";
+            column = 0;
+        }
+        if (column == 0) {
+            out += std::string(indent, ' ');
+            column = indent;
+        } else {
+            out += ' ';
+            ++column;
+        }
+        out += word;
+        column += word.size();
+    }
+    return out;
+}
+
+} // namespace
+
+std::vector<std::string> CommandLine::optionNames() const
+{
+    std::vector<std::string> names;
+    for (const Option& o : m_options)
+        names.push_back("--" + o.name);
+    names.push_back("--help");
+    return names;
+}
+
+std::string CommandLine::help() const
+{
     std::ostringstream out;
     out << "Usage: handprobe " << m_command;
     for (const Option& o : m_options) {
@@ -183,9 +239,9 @@ std::string CommandLine::help() const {
         out << (m_minPositionals > 0 ? " " : " [") << m_positionalName
             << (m_maxPositionals < 0 || m_maxPositionals > 1 ? "..." : "")
             << (m_minPositionals > 0 ? "" : "]");
-    out << "\n\n" << m_summary << "\n";
+    out << "\n\n" << wrap(m_summary, 0) << "\n";
     if (!m_positionalName.empty())
-        out << "\nArguments:\n  " << m_positionalName << "\n      " << m_positionalHelp << "\n";
+        out << "\nArguments:\n  " << m_positionalName << "\n" << wrap(m_positionalHelp, 6) << "\n";
     out << "\nOptions:\n";
     std::vector<Option> shown = m_options;
     shown.push_back({"help", {}, "Show this help and exit.", {}, false, false});
@@ -193,14 +249,14 @@ std::string CommandLine::help() const {
         out << "  --" << o.name;
         if (!o.valueName.empty())
             out << " " << o.valueName;
-        out << "\n      " << o.help;
+        std::string text = o.help;
         if (!o.defaultValue.empty())
-            out << " (default: " << o.defaultValue << ")";
+            text += " (default: " + o.defaultValue + ")";
         if (o.required)
-            out << " (required)";
+            text += " (required)";
         if (o.repeatable)
-            out << " (may be repeated)";
-        out << "\n";
+            text += " (may be repeated)";
+        out << "\n" << wrap(text, 6) << "\n";
     }
     if (!m_epilog.empty())
         out << "\n" << m_epilog << "\n";

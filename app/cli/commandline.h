@@ -59,6 +59,8 @@ public:
     Args parse(const std::vector<std::string>& argv) const;
     static bool wantsHelp(const std::vector<std::string>& argv);
     std::string help() const;
+    /// The option names ("--project", ...), for shell completion.
+    std::vector<std::string> optionNames() const;
     const std::string& command() const noexcept { return m_command; }
     const std::string& summary() const noexcept { return m_summary; }
 

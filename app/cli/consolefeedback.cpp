@@ -10,7 +10,8 @@ namespace {
 
 std::atomic<int> g_interrupts{0};
 
-extern "C" void onInterrupt(int) {
+extern "C" void onInterrupt(int)
+{
     if (g_interrupts.fetch_add(1) >= 1) {
         std::signal(SIGINT, SIG_DFL);
         std::raise(SIGINT);
@@ -22,13 +23,17 @@ extern "C" void onInterrupt(int) {
 ConsoleFeedback::ConsoleFeedback(bool quiet, std::FILE* stream)
     : m_stream(stream)
     , m_quiet(quiet)
-    , m_showProgress(!quiet && ::isatty(::fileno(stream)) == 1) {}
+    , m_showProgress(!quiet && ::isatty(::fileno(stream)) == 1)
+{
+}
 
-ConsoleFeedback::~ConsoleFeedback() {
+ConsoleFeedback::~ConsoleFeedback()
+{
     finishLine();
 }
 
-void ConsoleFeedback::installInterruptHandler() {
+void ConsoleFeedback::installInterruptHandler()
+{
     static const bool installed = [] {
         std::signal(SIGINT, onInterrupt);
         return true;
@@ -36,11 +41,13 @@ void ConsoleFeedback::installInterruptHandler() {
     (void)installed;
 }
 
-bool ConsoleFeedback::externalCancel() const {
+bool ConsoleFeedback::externalCancel() const
+{
     return g_interrupts.load() > 0;
 }
 
-void ConsoleFeedback::finishLine() {
+void ConsoleFeedback::finishLine()
+{
     if (m_lineOpen) {
         std::fputc('\n', m_stream);
         std::fflush(m_stream);
@@ -48,7 +55,8 @@ void ConsoleFeedback::finishLine() {
     }
 }
 
-void ConsoleFeedback::onProgress(const core::Progress& progress) {
+void ConsoleFeedback::onProgress(const core::Progress& progress)
+{
     if (!m_showProgress)
         return;
     if (progress.stage != m_stage) {
@@ -63,7 +71,8 @@ void ConsoleFeedback::onProgress(const core::Progress& progress) {
     m_lineOpen = true;
 }
 
-void ConsoleFeedback::onMessage(core::LogLevel level, std::string_view text) {
+void ConsoleFeedback::onMessage(core::LogLevel level, std::string_view text)
+{
     if (level == core::LogLevel::Debug)
         return;
     if (level == core::LogLevel::Info && m_quiet)

@@ -12,14 +12,16 @@ using hp::test::runHandprobe;
 class TestCli : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void versionNamesTheRuntime() {
+    void versionNamesTheRuntime()
+    {
         const auto r = runHandprobe({QStringLiteral("--version")});
         QCOMPARE(r.exitCode, 0);
         QVERIFY(r.out.startsWith(QStringLiteral("handprobe ")));
         QVERIFY2(r.out.contains(QStringLiteral("threads")), qPrintable(r.out));
     }
 
-    void helpOnEveryLevel_data() {
+    void helpOnEveryLevel_data()
+    {
         QTest::addColumn<QStringList>("args");
         QTest::addColumn<QString>("expected");
         QTest::newRow("top level") << QStringList{"--help"} << "Commands:";
@@ -27,7 +29,8 @@ private Q_SLOTS:
         QTest::newRow("command") << QStringList{"project", "create", "--help"} << "--name NAME";
         QTest::newRow("gui") << QStringList{"gui", "--help"} << "--screenshot";
     }
-    void helpOnEveryLevel() {
+    void helpOnEveryLevel()
+    {
         QFETCH(QStringList, args);
         QFETCH(QString, expected);
         const auto r = runHandprobe(args);
@@ -35,21 +38,24 @@ private Q_SLOTS:
         QVERIFY2(r.out.contains(expected), qPrintable(r.out));
     }
 
-    void usageErrorsExitWithTwo_data() {
+    void usageErrorsExitWithTwo_data()
+    {
         QTest::addColumn<QStringList>("args");
         QTest::newRow("unknown command") << QStringList{"frobnicate"};
         QTest::newRow("unknown option") << QStringList{"project", "info", "x", "--bogus"};
         QTest::newRow("missing argument") << QStringList{"project", "create"};
         QTest::newRow("group without command") << QStringList{"project"};
     }
-    void usageErrorsExitWithTwo() {
+    void usageErrorsExitWithTwo()
+    {
         QFETCH(QStringList, args);
         const auto r = runHandprobe(args);
         QCOMPARE(r.exitCode, 2);
         QVERIFY(!r.err.isEmpty());
     }
 
-    void createAndInfoAsJson() {
+    void createAndInfoAsJson()
+    {
         QTemporaryDir dir;
         const QString file = dir.filePath(QStringLiteral("p.handprobe"));
         auto r = runHandprobe({"project", "create", file, "--name", "Kitchen study"});
@@ -68,7 +74,8 @@ private Q_SLOTS:
         QCOMPARE(r.exitCode, 1);
     }
 
-    void corruptProjectsFailWithOneLine_data() {
+    void corruptProjectsFailWithOneLine_data()
+    {
         QTest::addColumn<QByteArray>("bytes");
         QByteArray random(4096, '\0');
         for (int i = 0; i < random.size(); ++i)
@@ -77,7 +84,8 @@ private Q_SLOTS:
         QTest::newRow("truncated sqlite")
             << QByteArray("SQLite format 3\0", 16) + QByteArray(500, '\x07');
     }
-    void corruptProjectsFailWithOneLine() {
+    void corruptProjectsFailWithOneLine()
+    {
         QFETCH(QByteArray, bytes);
         QTemporaryDir dir;
         const QString file = dir.filePath(QStringLiteral("bad.handprobe"));
@@ -90,7 +98,8 @@ private Q_SLOTS:
         QVERIFY2(lines[0].contains(file), qPrintable(lines[0]));
     }
 
-    void truncatedRealProjectFails() {
+    void truncatedRealProjectFails()
+    {
         QTemporaryDir dir;
         const std::string good = dir.filePath(QStringLiteral("good.handprobe")).toStdString();
         {

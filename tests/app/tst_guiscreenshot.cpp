@@ -9,7 +9,8 @@ using hp::test::runHandprobe;
 namespace {
 
 /// A screenshot is "non-blank" when it has many distinct colours, not a flat fill.
-int distinctColours(const QImage& image) {
+int distinctColours(const QImage& image)
+{
     QSet<QRgb> colours;
     for (int y = 0; y < image.height(); y += 3)
         for (int x = 0; x < image.width(); x += 3)
@@ -22,7 +23,8 @@ int distinctColours(const QImage& image) {
 class TestGuiScreenshot : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void overviewOfAProject() {
+    void overviewOfAProject()
+    {
         QTemporaryDir dir;
         const QString project = dir.filePath(QStringLiteral("p.handprobe"));
         QCOMPARE(runHandprobe({"project", "create", project}).exitCode, 0);
@@ -35,7 +37,8 @@ private Q_SLOTS:
         QVERIFY2(distinctColours(image) > 20, "screenshot looks blank");
     }
 
-    void unknownViewIsAUsageError() {
+    void unknownViewIsAUsageError()
+    {
         QTemporaryDir dir;
         const auto r = runHandprobe(
             {"gui", "--view", "nonsense", "--screenshot", dir.filePath(QStringLiteral("x.png"))});
@@ -43,7 +46,8 @@ private Q_SLOTS:
         QVERIFY(r.err.contains(QStringLiteral("overview")));
     }
 
-    void brokenProjectFailsCleanly() {
+    void brokenProjectFailsCleanly()
+    {
         QTemporaryDir dir;
         const auto r =
             runHandprobe({"gui", "--project", dir.filePath(QStringLiteral("none.handprobe")),

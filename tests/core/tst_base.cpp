@@ -22,7 +22,8 @@ protected:
 class TestBase : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void parseInt_data() {
+    void parseInt_data()
+    {
         QTest::addColumn<QString>("text");
         QTest::addColumn<bool>("ok");
         QTest::addColumn<qlonglong>("value");
@@ -33,7 +34,8 @@ private Q_SLOTS:
         QTest::newRow("empty") << "" << false << 0LL;
         QTest::newRow("float") << "1.5" << false << 0LL;
     }
-    void parseInt() {
+    void parseInt()
+    {
         QFETCH(QString, text);
         QFETCH(bool, ok);
         QFETCH(qlonglong, value);
@@ -49,19 +51,22 @@ private Q_SLOTS:
         }
     }
 
-    void splitKeepsEmptyFields() {
+    void splitKeepsEmptyFields()
+    {
         const auto parts = split("a,,b,", ',');
         QCOMPARE(int(parts.size()), 4);
         QCOMPARE(QString::fromStdString(parts[1]), QString());
         QCOMPARE(QString::fromStdString(parts[2]), QStringLiteral("b"));
     }
 
-    void printableEscapesControlCharacters() {
+    void printableEscapesControlCharacters()
+    {
         QCOMPARE(QString::fromStdString(printable("a\nb\x01", 80)), QStringLiteral("a\\x0ab\\x01"));
         QVERIFY(printable(std::string(200, 'x'), 10).ends_with("..."));
     }
 
-    void atomicWriteReplacesWhole() {
+    void atomicWriteReplacesWhole()
+    {
         QTemporaryDir dir;
         const fs::path file = hp::test::path(dir, "out.txt");
         writeFileAtomic(file, "first");
@@ -74,7 +79,8 @@ private Q_SLOTS:
         QCOMPARE(entries, 1);
     }
 
-    void uncommittedWriterLeavesTargetUntouched() {
+    void uncommittedWriterLeavesTargetUntouched()
+    {
         QTemporaryDir dir;
         const fs::path file = hp::test::path(dir, "out.txt");
         writeFileAtomic(file, "original");
@@ -85,7 +91,8 @@ private Q_SLOTS:
         QCOMPARE(QString::fromStdString(readFile(file)), QStringLiteral("original"));
     }
 
-    void readFileRefusesOversized() {
+    void readFileRefusesOversized()
+    {
         QTemporaryDir dir;
         const fs::path file = hp::test::path(dir, "big.bin");
         writeFileAtomic(file, std::string(1000, 'x'));
@@ -99,7 +106,8 @@ private Q_SLOTS:
         QVERIFY_THROWS_EXCEPTION(FileError, readFile(hp::test::path(dir, "missing")));
     }
 
-    void resolveInsideRefusesEscapes_data() {
+    void resolveInsideRefusesEscapes_data()
+    {
         QTest::addColumn<QString>("relative");
         QTest::addColumn<bool>("ok");
         QTest::newRow("simple") << "a/b.png" << true;
@@ -109,7 +117,8 @@ private Q_SLOTS:
         QTest::newRow("absolute") << "/etc/passwd" << false;
         QTest::newRow("empty") << "" << false;
     }
-    void resolveInsideRefusesEscapes() {
+    void resolveInsideRefusesEscapes()
+    {
         QFETCH(QString, relative);
         QFETCH(bool, ok);
         bool accepted = true;
@@ -121,7 +130,8 @@ private Q_SLOTS:
         QCOMPARE(accepted, ok);
     }
 
-    void feedbackThrottlesButDeliversCompletion() {
+    void feedbackThrottlesButDeliversCompletion()
+    {
         RecordingFeedback fb;
         fb.setStage("work");
         for (int i = 1; i <= 1000; ++i)
@@ -133,7 +143,8 @@ private Q_SLOTS:
         QCOMPARE(fb.reports.back().fraction(), 1.0);
     }
 
-    void cancelIsSeenAcrossThreads() {
+    void cancelIsSeenAcrossThreads()
+    {
         Feedback fb;
         QVERIFY(!fb.isCanceled());
         std::thread([&fb] { fb.cancel(); }).join();
@@ -141,7 +152,8 @@ private Q_SLOTS:
         QVERIFY_THROWS_EXCEPTION(CanceledError, fb.throwIfCanceled());
     }
 
-    void subFeedbackMapsIntoParentRange() {
+    void subFeedbackMapsIntoParentRange()
+    {
         RecordingFeedback parent;
         SubFeedback child(parent, 0.5, 1.0, "mine");
         child.setStage("P01_01");
@@ -154,7 +166,8 @@ private Q_SLOTS:
         QVERIFY(child.isCanceled());
     }
 
-    void rateMeterEstimatesEta() {
+    void rateMeterEstimatesEta()
+    {
         RateMeter meter;
         meter.update(0, 100);
         QCOMPARE(meter.etaSeconds(), -1.0);

@@ -9,7 +9,8 @@ using namespace hp;
 class TestJobRepository : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void lifecycle() {
+    void lifecycle()
+    {
         QTemporaryDir dir;
         db::Project p = db::Project::create(test::path(dir, "p.handprobe"));
         db::JobRepository jobs(p.connection());
@@ -39,7 +40,8 @@ private Q_SLOTS:
         QCOMPARE(p.info().jobs, 1);
     }
 
-    void unknownStatusIsRefused() {
+    void unknownStatusIsRefused()
+    {
         QVERIFY_THROWS_EXCEPTION(core::InvalidArgument, db::parseJobStatus("exploded"));
         QCOMPARE(db::parseJobStatus("canceled"), db::JobStatus::Canceled);
     }

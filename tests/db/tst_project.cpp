@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 namespace {
 
 /// The schema as SQLite stores it, for comparing a migrated file with a fresh one.
-std::vector<std::string> schemaOf(db::Connection& c) {
+std::vector<std::string> schemaOf(db::Connection& c)
+{
     db::Statement st = c.prepare("SELECT type || ' ' || name || ': ' || coalesce(sql, '') "
                                  "FROM sqlite_schema WHERE name NOT LIKE 'sqlite_%' ORDER BY name");
     std::vector<std::string> out;
@@ -27,7 +28,8 @@ std::vector<std::string> schemaOf(db::Connection& c) {
     return out;
 }
 
-std::string openError(const fs::path& file) {
+std::string openError(const fs::path& file)
+{
     try {
         db::Project::open(file);
     } catch (const core::FileError& e) {
@@ -41,7 +43,8 @@ std::string openError(const fs::path& file) {
 class TestProject : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void createThenOpen() {
+    void createThenOpen()
+    {
         QTemporaryDir dir;
         const fs::path file = test::path(dir, "p.handprobe");
         {
@@ -57,14 +60,16 @@ private Q_SLOTS:
         QCOMPARE(p.connection().queryInt("PRAGMA foreign_keys"), 1);
     }
 
-    void createRefusesExistingFile() {
+    void createRefusesExistingFile()
+    {
         QTemporaryDir dir;
         const fs::path file = test::path(dir, "p.handprobe");
         db::Project::create(file);
         QVERIFY_THROWS_EXCEPTION(core::FileError, db::Project::create(file));
     }
 
-    void refusesDamagedFiles_data() {
+    void refusesDamagedFiles_data()
+    {
         QTest::addColumn<QString>("kind");
         QTest::addColumn<QString>("expected");
         QTest::newRow("random bytes") << "random"
@@ -76,7 +81,8 @@ private Q_SLOTS:
         QTest::newRow("foreign sqlite database") << "foreign"
                                                  << "without HandProbe metadata";
     }
-    void refusesDamagedFiles() {
+    void refusesDamagedFiles()
+    {
         QFETCH(QString, kind);
         QFETCH(QString, expected);
         QTemporaryDir dir;
@@ -114,7 +120,8 @@ private Q_SLOTS:
         QVERIFY(message.find('\n') == std::string::npos);
     }
 
-    void migratesFromEveryOlderVersion() {
+    void migratesFromEveryOlderVersion()
+    {
         QTemporaryDir dir;
         const fs::path fresh = test::path(dir, "fresh.handprobe");
         db::Project::create(fresh);
@@ -138,7 +145,8 @@ private Q_SLOTS:
         }
     }
 
-    void refusesNewerSchema() {
+    void refusesNewerSchema()
+    {
         QTemporaryDir dir;
         const fs::path file = test::path(dir, "future.handprobe");
         {
@@ -149,7 +157,8 @@ private Q_SLOTS:
         QVERIFY2(message.find("newer than this HandProbe") != std::string::npos, message.c_str());
     }
 
-    void storesMediaPathsRelativeToTheProject() {
+    void storesMediaPathsRelativeToTheProject()
+    {
         QTemporaryDir dir;
         const fs::path file = test::path(dir, "p.handprobe");
         db::Project p = db::Project::create(file);
@@ -161,7 +170,8 @@ private Q_SLOTS:
                  QStringLiteral("/elsewhere/v.mp4"));
     }
 
-    void secondConnectionWritesWhileFirstReads() {
+    void secondConnectionWritesWhileFirstReads()
+    {
         QTemporaryDir dir;
         const fs::path file = test::path(dir, "p.handprobe");
         db::Project p = db::Project::create(file);
@@ -178,7 +188,8 @@ private Q_SLOTS:
         QCOMPARE(reading.columnInt(0), 1);
     }
 
-    void videoRepositoryRoundTrip() {
+    void videoRepositoryRoundTrip()
+    {
         QTemporaryDir dir;
         db::Project p = db::Project::create(test::path(dir, "p.handprobe"));
         db::VideoRepository videos(p.connection());

@@ -22,7 +22,8 @@ class TestJobRunner : public QObject {
 private Q_SLOTS:
     void initTestCase() { qRegisterMetaType<JobOutcome>(); }
 
-    void reportsProgressAndSuccess() {
+    void reportsProgressAndSuccess()
+    {
         ui::JobRunner runner;
         QAbstractItemModelTester tester(runner.model());
         QSignalSpy progress(&runner, &ui::JobRunner::jobProgress);
@@ -45,7 +46,8 @@ private Q_SLOTS:
         QCOMPARE(status.data().toString(), QStringLiteral("succeeded"));
     }
 
-    void failureBecomesAnOutcomeAndStaysListed() {
+    void failureBecomesAnOutcomeAndStaysListed()
+    {
         ui::JobRunner runner;
         QSignalSpy finished(&runner, &ui::JobRunner::jobFinished);
         runner.submit(QStringLiteral("broken"), [](core::Feedback&) {
@@ -62,7 +64,8 @@ private Q_SLOTS:
         QCOMPARE(runner.model()->rowCount(), 0);
     }
 
-    void cancelStopsCooperatively() {
+    void cancelStopsCooperatively()
+    {
         ui::JobRunner runner;
         QSignalSpy started(&runner, &ui::JobRunner::jobStarted);
         QSignalSpy finished(&runner, &ui::JobRunner::jobFinished);
@@ -81,7 +84,8 @@ private Q_SLOTS:
         QCOMPARE(finished.at(0).at(1).value<JobOutcome>().status, JobOutcome::Status::Canceled);
     }
 
-    void computeJobsRunOneAtATime() {
+    void computeJobsRunOneAtATime()
+    {
         ui::JobRunner runner;
         std::atomic<int> active{0};
         std::atomic<int> maxActive{0};
@@ -98,7 +102,8 @@ private Q_SLOTS:
         QCOMPARE(maxActive.load(), 1);
     }
 
-    void destructorCancelsAndWaits() {
+    void destructorCancelsAndWaits()
+    {
         std::atomic<bool> sawCancel{false};
         {
             ui::JobRunner runner;

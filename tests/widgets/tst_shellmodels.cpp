@@ -19,7 +19,8 @@ using namespace hp;
 class TestShellModels : public QObject {
     Q_OBJECT
 private Q_SLOTS:
-    void browserGroupsVideosByParticipant() {
+    void browserGroupsVideosByParticipant()
+    {
         QTemporaryDir dir;
         db::Project p = db::Project::create(test::path(dir, "p.handprobe"));
         db::VideoRepository videos(p.connection());
@@ -41,7 +42,8 @@ private Q_SLOTS:
         QCOMPARE(found.parent(), p01);
     }
 
-    void logModelCapsAndReceivesEngineMessages() {
+    void logModelCapsAndReceivesEngineMessages()
+    {
         ui::LogModel model(nullptr, 3);
         QAbstractItemModelTester tester(&model);
         for (int i = 0; i < 5; ++i)
@@ -58,7 +60,8 @@ private Q_SLOTS:
         core::setLogSink(nullptr);
     }
 
-    void overviewShowsProjectCounts() {
+    void overviewShowsProjectCounts()
+    {
         QTemporaryDir dir;
         auto project =
             std::make_unique<db::Project>(db::Project::create(test::path(dir, "p.handprobe")));
@@ -76,7 +79,8 @@ private Q_SLOTS:
         QCOMPARE(overview.cardValue("videos"), QStringLiteral("–"));
     }
 
-    void messageBarKeepsErrorsVisible() {
+    void messageBarKeepsErrorsVisible()
+    {
         ui::MessageBar bar;
         bar.push(ui::MessageBar::Level::Critical, QStringLiteral("Job failed:"),
                  QStringLiteral("disk full"));

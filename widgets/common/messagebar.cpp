@@ -11,7 +11,8 @@ namespace hp::ui {
 MessageBar::MessageBar(QWidget* parent)
     : QFrame(parent)
     , m_label(new QLabel(this))
-    , m_hideTimer(new QTimer(this)) {
+    , m_hideTimer(new QTimer(this))
+{
     setObjectName(QStringLiteral("messageBar"));
     setFrameShape(QFrame::StyledPanel);
     auto* layout = new QHBoxLayout(this);
@@ -30,7 +31,8 @@ MessageBar::MessageBar(QWidget* parent)
     hide();
 }
 
-void MessageBar::push(Level level, const QString& title, const QString& text) {
+void MessageBar::push(Level level, const QString& title, const QString& text)
+{
     static const char* const styles[] = {
         "background:#e8f0fb;border:1px solid #9bb8e0;",
         "background:#e6f4e6;border:1px solid #8cc08c;",
@@ -47,7 +49,8 @@ void MessageBar::push(Level level, const QString& title, const QString& text) {
         m_hideTimer->start(6000);
 }
 
-QString MessageBar::currentText() const {
+QString MessageBar::currentText() const
+{
     return m_label->text();
 }
 

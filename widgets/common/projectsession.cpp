@@ -8,11 +8,14 @@ namespace hp::ui {
 ProjectSession::ProjectSession(JobRunner* jobs, LogModel* log, QObject* parent)
     : QObject(parent)
     , m_jobs(jobs)
-    , m_log(log) {}
+    , m_log(log)
+{
+}
 
 ProjectSession::~ProjectSession() = default;
 
-void ProjectSession::setProject(std::unique_ptr<db::Project> project) {
+void ProjectSession::setProject(std::unique_ptr<db::Project> project)
+{
     if (m_project)
         closeProject();
     m_project = std::move(project);
@@ -20,7 +23,8 @@ void ProjectSession::setProject(std::unique_ptr<db::Project> project) {
         Q_EMIT projectOpened();
 }
 
-void ProjectSession::closeProject() {
+void ProjectSession::closeProject()
+{
     if (!m_project)
         return;
     Q_EMIT projectAboutToClose();
@@ -28,7 +32,8 @@ void ProjectSession::closeProject() {
     Q_EMIT projectClosed();
 }
 
-void ProjectSession::notifyChanged(const QString& what) {
+void ProjectSession::notifyChanged(const QString& what)
+{
     Q_EMIT dataChanged(what);
 }
 

@@ -7,17 +7,22 @@
 namespace hp::ui {
 
 JobListModel::JobListModel(QObject* parent)
-    : QAbstractTableModel(parent) {}
+    : QAbstractTableModel(parent)
+{
+}
 
-int JobListModel::rowCount(const QModelIndex& parent) const {
+int JobListModel::rowCount(const QModelIndex& parent) const
+{
     return parent.isValid() ? 0 : int(m_rows.size());
 }
 
-int JobListModel::columnCount(const QModelIndex& parent) const {
+int JobListModel::columnCount(const QModelIndex& parent) const
+{
     return parent.isValid() ? 0 : ColumnCount;
 }
 
-QVariant JobListModel::data(const QModelIndex& index, int role) const {
+QVariant JobListModel::data(const QModelIndex& index, int role) const
+{
     if (!index.isValid() || index.row() >= int(m_rows.size()))
         return {};
     const Row& r = m_rows[std::size_t(index.row())];
@@ -57,7 +62,8 @@ QVariant JobListModel::data(const QModelIndex& index, int role) const {
     }
 }
 
-QVariant JobListModel::headerData(int section, Qt::Orientation orientation, int role) const {
+QVariant JobListModel::headerData(int section, Qt::Orientation orientation, int role) const
+{
     if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
         return {};
     switch (section) {
@@ -73,7 +79,8 @@ QVariant JobListModel::headerData(int section, Qt::Orientation orientation, int 
     return {};
 }
 
-int JobListModel::rowOf(int jobId) const {
+int JobListModel::rowOf(int jobId) const
+{
     for (std::size_t i = 0; i < m_rows.size(); ++i) {
         if (m_rows[i].id == jobId)
             return int(i);
@@ -81,7 +88,8 @@ int JobListModel::rowOf(int jobId) const {
     return -1;
 }
 
-void JobListModel::addJob(int jobId, const QString& title) {
+void JobListModel::addJob(int jobId, const QString& title)
+{
     const int row = int(m_rows.size());
     beginInsertRows({}, row, row);
     Row added;
@@ -91,7 +99,8 @@ void JobListModel::addJob(int jobId, const QString& title) {
     endInsertRows();
 }
 
-void JobListModel::setRunning(int jobId) {
+void JobListModel::setRunning(int jobId)
+{
     if (const int row = rowOf(jobId); row >= 0) {
         m_rows[std::size_t(row)].status = QStringLiteral("running");
         changed(row);
@@ -99,7 +108,8 @@ void JobListModel::setRunning(int jobId) {
 }
 
 void JobListModel::setProgress(int jobId, double fraction, const QString& stage,
-                               const QString& rateText) {
+                               const QString& rateText)
+{
     if (const int row = rowOf(jobId); row >= 0) {
         Row& r = m_rows[std::size_t(row)];
         r.progress = fraction;
@@ -109,7 +119,8 @@ void JobListModel::setProgress(int jobId, double fraction, const QString& stage,
     }
 }
 
-void JobListModel::setFinished(int jobId, const QString& status, const QString& message) {
+void JobListModel::setFinished(int jobId, const QString& status, const QString& message)
+{
     if (const int row = rowOf(jobId); row >= 0) {
         Row& r = m_rows[std::size_t(row)];
         r.status = status;
@@ -122,7 +133,8 @@ void JobListModel::setFinished(int jobId, const QString& status, const QString& 
     }
 }
 
-void JobListModel::clearFinished() {
+void JobListModel::clearFinished()
+{
     for (int row = int(m_rows.size()) - 1; row >= 0; --row) {
         const QString& s = m_rows[std::size_t(row)].status;
         if (s == QLatin1String("running") || s == QLatin1String("queued"))
@@ -133,7 +145,8 @@ void JobListModel::clearFinished() {
     }
 }
 
-void JobListModel::changed(int row) {
+void JobListModel::changed(int row)
+{
     Q_EMIT dataChanged(index(row, 0), index(row, ColumnCount - 1));
 }
 

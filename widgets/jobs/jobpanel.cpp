@@ -23,7 +23,8 @@ public:
     using QStyledItemDelegate::QStyledItemDelegate;
 
     void paint(QPainter* painter, const QStyleOptionViewItem& option,
-               const QModelIndex& index) const override {
+               const QModelIndex& index) const override
+    {
         QStyleOptionProgressBar bar;
         bar.rect = option.rect.adjusted(2, 3, -2, -3);
         bar.minimum = 0;
@@ -43,7 +44,8 @@ JobPanel::JobPanel(JobRunner& runner, QWidget* parent)
     , m_runner(runner)
     , m_view(new QTableView(this))
     , m_cancel(new QPushButton(tr("Cancel"), this))
-    , m_clear(new QPushButton(tr("Clear finished"), this)) {
+    , m_clear(new QPushButton(tr("Clear finished"), this))
+{
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(4, 4, 4, 4);
     m_view->setModel(runner.model());
@@ -73,7 +75,8 @@ JobPanel::JobPanel(JobRunner& runner, QWidget* parent)
     updateButtons();
 }
 
-void JobPanel::updateButtons() {
+void JobPanel::updateButtons()
+{
     const QModelIndex current = m_view->currentIndex();
     const QString status =
         current.isValid() ? current.data(JobListModel::StatusRole).toString() : QString();

@@ -16,19 +16,22 @@ struct JobRunner::Running {
 
 JobRunner::JobRunner(QObject* parent)
     : QObject(parent)
-    , m_model(new JobListModel(this)) {
+    , m_model(new JobListModel(this))
+{
     m_computePool.setMaxThreadCount(1);
     m_ioPool.setMaxThreadCount(2);
     connect(this, &JobRunner::jobStarted, m_model, &JobListModel::setRunning);
     connect(this, &JobRunner::jobProgress, m_model, &JobListModel::setProgress);
 }
 
-JobRunner::~JobRunner() {
+JobRunner::~JobRunner()
+{
     cancelAll();
     waitForDone();
 }
 
-int JobRunner::submit(const QString& title, JobFunction work, Pool pool) {
+int JobRunner::submit(const QString& title, JobFunction work, Pool pool)
+{
     const int id = m_nextId++;
     m_model->addJob(id, title);
     // The destructor waits for the pools, so `this` outlives every job body; queued calls
@@ -77,24 +80,28 @@ int JobRunner::submit(const QString& title, JobFunction work, Pool pool) {
     return id;
 }
 
-void JobRunner::finishJob(int jobId, const JobOutcome& outcome) {
+void JobRunner::finishJob(int jobId, const JobOutcome& outcome)
+{
     m_running.erase(jobId);
     static const char* const names[] = {"succeeded", "failed", "canceled"};
     m_model->setFinished(jobId, QString::fromLatin1(names[int(outcome.status)]), outcome.message);
     Q_EMIT jobFinished(jobId, outcome);
 }
 
-void JobRunner::cancel(int jobId) {
+void JobRunner::cancel(int jobId)
+{
     if (auto it = m_running.find(jobId); it != m_running.end())
         it->second->future.cancel();
 }
 
-void JobRunner::cancelAll() {
+void JobRunner::cancelAll()
+{
     for (auto& [id, running] : m_running)
         running->future.cancel();
 }
 
-void JobRunner::waitForDone() {
+void JobRunner::waitForDone()
+{
     m_computePool.waitForDone();
     m_ioPool.waitForDone();
 }

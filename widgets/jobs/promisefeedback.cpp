@@ -3,7 +3,8 @@
 
 namespace hp::ui {
 
-void PromiseFeedback::onProgress(const core::Progress& progress) {
+void PromiseFeedback::onProgress(const core::Progress& progress)
+{
     m_meter.update(progress.done, progress.total);
     if (m_report)
         m_report(progress.fraction(), QString::fromStdString(progress.stage),

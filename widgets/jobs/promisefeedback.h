@@ -22,7 +22,9 @@ public:
     template <typename T>
     PromiseFeedback(QPromise<T>& promise, Reporter report)
         : m_isCanceled([&promise] { return promise.isCanceled(); })
-        , m_report(std::move(report)) {}
+        , m_report(std::move(report))
+    {
+    }
 
 protected:
     void onProgress(const core::Progress& progress) override;

@@ -14,9 +14,12 @@ namespace {
 class ModelSink final : public core::LogSink {
 public:
     explicit ModelSink(LogModel* model)
-        : m_model(model) {}
+        : m_model(model)
+    {
+    }
 
-    void write(core::LogLevel level, std::string_view category, std::string_view message) override {
+    void write(core::LogLevel level, std::string_view category, std::string_view message) override
+    {
         const QString cat = QString::fromUtf8(category.data(), qsizetype(category.size()));
         const QString msg = QString::fromUtf8(message.data(), qsizetype(message.size()));
         switch (level) {
@@ -40,7 +43,8 @@ private:
     QPointer<LogModel> m_model;
 };
 
-QString levelText(core::LogLevel level) {
+QString levelText(core::LogLevel level)
+{
     return QString::fromLatin1(core::logLevelName(level));
 }
 
@@ -48,17 +52,22 @@ QString levelText(core::LogLevel level) {
 
 LogModel::LogModel(QObject* parent, int capacity)
     : QAbstractTableModel(parent)
-    , m_capacity(capacity) {}
+    , m_capacity(capacity)
+{
+}
 
-int LogModel::rowCount(const QModelIndex& parent) const {
+int LogModel::rowCount(const QModelIndex& parent) const
+{
     return parent.isValid() ? 0 : int(m_entries.size());
 }
 
-int LogModel::columnCount(const QModelIndex& parent) const {
+int LogModel::columnCount(const QModelIndex& parent) const
+{
     return parent.isValid() ? 0 : ColumnCount;
 }
 
-QVariant LogModel::data(const QModelIndex& index, int role) const {
+QVariant LogModel::data(const QModelIndex& index, int role) const
+{
     if (!index.isValid() || index.row() >= int(m_entries.size()))
         return {};
     const Entry& e = m_entries[std::size_t(index.row())];
@@ -86,7 +95,8 @@ QVariant LogModel::data(const QModelIndex& index, int role) const {
     return {};
 }
 
-QVariant LogModel::headerData(int section, Qt::Orientation orientation, int role) const {
+QVariant LogModel::headerData(int section, Qt::Orientation orientation, int role) const
+{
     if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
         return {};
     switch (section) {
@@ -102,7 +112,8 @@ QVariant LogModel::headerData(int section, Qt::Orientation orientation, int role
     return {};
 }
 
-void LogModel::append(core::LogLevel level, const QString& category, const QString& message) {
+void LogModel::append(core::LogLevel level, const QString& category, const QString& message)
+{
     if (int(m_entries.size()) >= m_capacity) {
         beginRemoveRows({}, 0, 0);
         m_entries.pop_front();
@@ -114,7 +125,8 @@ void LogModel::append(core::LogLevel level, const QString& category, const QStri
     endInsertRows();
 }
 
-std::shared_ptr<core::LogSink> LogModel::installEngineSink() {
+std::shared_ptr<core::LogSink> LogModel::installEngineSink()
+{
     auto sink = std::make_shared<ModelSink>(this);
     core::setLogSink(sink);
     return sink;

@@ -6,9 +6,12 @@
 namespace hp::ui {
 
 ProjectBrowserModel::ProjectBrowserModel(QObject* parent)
-    : QAbstractItemModel(parent) {}
+    : QAbstractItemModel(parent)
+{
+}
 
-void ProjectBrowserModel::reload(db::Connection& connection) {
+void ProjectBrowserModel::reload(db::Connection& connection)
+{
     std::vector<Participant> participants;
     db::Statement st = connection.prepare(
         "SELECT p.code, v.id, v.code, v.frame_count, v.fps, v.width, v.height FROM participants p "
@@ -29,13 +32,15 @@ void ProjectBrowserModel::reload(db::Connection& connection) {
     endResetModel();
 }
 
-void ProjectBrowserModel::clear() {
+void ProjectBrowserModel::clear()
+{
     beginResetModel();
     m_participants.clear();
     endResetModel();
 }
 
-QModelIndex ProjectBrowserModel::index(int row, int column, const QModelIndex& parent) const {
+QModelIndex ProjectBrowserModel::index(int row, int column, const QModelIndex& parent) const
+{
     if (!hasIndex(row, column, parent))
         return {};
     if (!parent.isValid())
@@ -43,13 +48,15 @@ QModelIndex ProjectBrowserModel::index(int row, int column, const QModelIndex& p
     return createIndex(row, column, quintptr(parent.row() + 1));
 }
 
-QModelIndex ProjectBrowserModel::parent(const QModelIndex& child) const {
+QModelIndex ProjectBrowserModel::parent(const QModelIndex& child) const
+{
     if (!child.isValid() || child.internalId() == 0)
         return {};
     return createIndex(int(child.internalId() - 1), 0, quintptr(0));
 }
 
-int ProjectBrowserModel::rowCount(const QModelIndex& parent) const {
+int ProjectBrowserModel::rowCount(const QModelIndex& parent) const
+{
     if (!parent.isValid())
         return int(m_participants.size());
     if (parent.internalId() == 0 && parent.column() == 0)
@@ -57,11 +64,13 @@ int ProjectBrowserModel::rowCount(const QModelIndex& parent) const {
     return 0;
 }
 
-int ProjectBrowserModel::columnCount(const QModelIndex&) const {
+int ProjectBrowserModel::columnCount(const QModelIndex&) const
+{
     return 2;
 }
 
-QVariant ProjectBrowserModel::data(const QModelIndex& index, int role) const {
+QVariant ProjectBrowserModel::data(const QModelIndex& index, int role) const
+{
     if (!index.isValid())
         return {};
     if (index.internalId() == 0) {
@@ -95,13 +104,15 @@ QVariant ProjectBrowserModel::data(const QModelIndex& index, int role) const {
     return {};
 }
 
-QVariant ProjectBrowserModel::headerData(int section, Qt::Orientation orientation, int role) const {
+QVariant ProjectBrowserModel::headerData(int section, Qt::Orientation orientation, int role) const
+{
     if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
         return {};
     return section == 0 ? tr("Participant / video") : tr("Details");
 }
 
-QModelIndex ProjectBrowserModel::findVideo(qint64 videoId) const {
+QModelIndex ProjectBrowserModel::findVideo(qint64 videoId) const
+{
     for (std::size_t p = 0; p < m_participants.size(); ++p) {
         const auto& videos = m_participants[p].videos;
         for (std::size_t v = 0; v < videos.size(); ++v) {

@@ -38,7 +38,8 @@ ProjectOverview::ProjectOverview(ProjectSession& session, QWidget* parent)
     , m_session(session)
     , m_title(new QLabel(this))
     , m_subtitle(new QLabel(this))
-    , m_cards(new QGridLayout) {
+    , m_cards(new QGridLayout)
+{
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(24, 20, 24, 20);
     m_title->setObjectName(QStringLiteral("overviewTitle"));
@@ -84,7 +85,8 @@ ProjectOverview::ProjectOverview(ProjectSession& session, QWidget* parent)
     reload();
 }
 
-void ProjectOverview::reload() {
+void ProjectOverview::reload()
+{
     db::Project* project = m_session.project();
     if (!project) {
         m_title->setText(tr("No project open"));
@@ -115,7 +117,8 @@ void ProjectOverview::reload() {
     set("jobs", info.jobs);
 }
 
-QString ProjectOverview::cardValue(const QString& key) const {
+QString ProjectOverview::cardValue(const QString& key) const
+{
     const QLabel* label = m_values.value(key);
     return label ? label->text() : QString();
 }

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 namespace hp::app {
 namespace {
 
-std::vector<DemoStage>& stageList() {
+std::vector<DemoStage>& stageList()
+{
     static std::vector<DemoStage> stages;
     return stages;
 }
@@ -28,7 +29,8 @@ std::vector<DemoStage>& stageList() {
 constexpr const char* kMarker = ".handprobe-demo";
 
 /// The demo folder is ours to rebuild only if it is new or was made by a previous demo.
-void prepareFolder(const fs::path& dir) {
+void prepareFolder(const fs::path& dir)
+{
     if (fs::exists(dir)) {
         if (!fs::is_directory(dir))
             throw core::FileError(dir, "exists and is not a folder");
@@ -42,7 +44,8 @@ void prepareFolder(const fs::path& dir) {
     core::writeFileAtomic(dir / kMarker, "made by handprobe demo; safe to delete\n");
 }
 
-int runDemo(const Args& args, CommandContext& ctx) {
+int runDemo(const Args& args, CommandContext& ctx)
+{
     const fs::path dir = fs::absolute(args.value("out"));
     prepareFolder(dir);
     db::Project project = db::Project::create(dir / "demo.handprobe", "HandProbe demo");
@@ -114,11 +117,13 @@ const CommandRegistration demo{{
 
 } // namespace
 
-DemoStageRegistration::DemoStageRegistration(DemoStage stage) {
+DemoStageRegistration::DemoStageRegistration(DemoStage stage)
+{
     stageList().push_back(std::move(stage));
 }
 
-std::vector<DemoStage> demoStages() {
+std::vector<DemoStage> demoStages()
+{
     std::vector<DemoStage> stages = stageList();
     std::stable_sort(stages.begin(), stages.end(),
                      [](const DemoStage& a, const DemoStage& b) { return a.order < b.order; });

@@ -10,7 +10,8 @@
 namespace hp::app {
 namespace {
 
-nlohmann::json infoJson(const db::Project& project, const db::ProjectInfo& i) {
+nlohmann::json infoJson(const db::Project& project, const db::ProjectInfo& i)
+{
     return {
         {"file", project.file().string()},
         {"name", i.name},
@@ -32,7 +33,8 @@ nlohmann::json infoJson(const db::Project& project, const db::ProjectInfo& i) {
     };
 }
 
-int createProject(const Args& args, CommandContext& ctx) {
+int createProject(const Args& args, CommandContext& ctx)
+{
     db::Project project = db::Project::create(args.positionals().at(0), args.value("name"));
     if (ctx.json)
         ctx.printJson(infoJson(project, project.info()));
@@ -42,7 +44,8 @@ int createProject(const Args& args, CommandContext& ctx) {
     return 0;
 }
 
-int showInfo(const Args& args, CommandContext& ctx) {
+int showInfo(const Args& args, CommandContext& ctx)
+{
     db::Project project = db::Project::open(args.positionals().at(0), /*readOnly=*/false);
     const db::ProjectInfo i = project.info();
     if (ctx.json) {

@@ -9,13 +9,15 @@
 
 namespace hp::core {
 
-double Progress::fraction() const noexcept {
+double Progress::fraction() const noexcept
+{
     if (total <= 0)
         return 0.0;
     return std::clamp(done / total, 0.0, 1.0);
 }
 
-void Feedback::setStage(std::string_view stage) {
+void Feedback::setStage(std::string_view stage)
+{
     if (stage == m_progress.stage)
         return;
     m_progress.stage = std::string(stage);
@@ -25,7 +27,8 @@ void Feedback::setStage(std::string_view stage) {
     emitProgress(true);
 }
 
-void Feedback::setProgress(double done, double total, std::string_view unit) {
+void Feedback::setProgress(double done, double total, std::string_view unit)
+{
     m_progress.done = done;
     m_progress.total = total;
     if (m_progress.unit != unit)
@@ -33,24 +36,29 @@ void Feedback::setProgress(double done, double total, std::string_view unit) {
     emitProgress(total > 0 && done >= total);
 }
 
-void Feedback::message(LogLevel level, std::string_view text) {
+void Feedback::message(LogLevel level, std::string_view text)
+{
     onMessage(level, text);
 }
 
-bool Feedback::isCanceled() const noexcept {
+bool Feedback::isCanceled() const noexcept
+{
     return m_canceled.load(std::memory_order_relaxed) || externalCancel();
 }
 
-void Feedback::throwIfCanceled() const {
+void Feedback::throwIfCanceled() const
+{
     if (isCanceled())
         throw CanceledError();
 }
 
-void Feedback::onMessage(LogLevel level, std::string_view text) {
+void Feedback::onMessage(LogLevel level, std::string_view text)
+{
     logMessage(level, "engine", text);
 }
 
-void Feedback::emitProgress(bool force) {
+void Feedback::emitProgress(bool force)
+{
     const auto now = std::chrono::steady_clock::now();
     if (!force && now - m_lastEmit < std::chrono::milliseconds(100))
         return;
@@ -58,7 +66,8 @@ void Feedback::emitProgress(bool force) {
     onProgress(m_progress);
 }
 
-void RateMeter::update(double done, double total) {
+void RateMeter::update(double done, double total)
+{
     const Clock::time_point now = Clock::now();
     m_total = total;
     if (m_lastDone < 0 || done < m_lastDone) {
@@ -77,13 +86,15 @@ void RateMeter::update(double done, double total) {
     m_lastTime = now;
 }
 
-double RateMeter::etaSeconds() const noexcept {
+double RateMeter::etaSeconds() const noexcept
+{
     if (m_rate <= 0 || m_total <= 0)
         return -1;
     return std::max(0.0, (m_total - m_lastDone) / m_rate);
 }
 
-std::string RateMeter::describe(std::string_view unit) const {
+std::string RateMeter::describe(std::string_view unit) const
+{
     if (m_rate <= 0)
         return {};
     char buf[64];
@@ -99,9 +110,12 @@ SubFeedback::SubFeedback(Feedback& parent, double begin, double end, std::string
     : m_parent(parent)
     , m_begin(begin)
     , m_end(end)
-    , m_prefix(std::move(stagePrefix)) {}
+    , m_prefix(std::move(stagePrefix))
+{
+}
 
-void SubFeedback::onProgress(const Progress& progress) {
+void SubFeedback::onProgress(const Progress& progress)
+{
     std::string stage = m_prefix;
     if (!progress.stage.empty())
         stage += m_prefix.empty() ? progress.stage : ": " + progress.stage;
@@ -112,7 +126,8 @@ void SubFeedback::onProgress(const Progress& progress) {
     m_parent.setProgress(f * 1000.0, 1000.0);
 }
 
-void SubFeedback::onMessage(LogLevel level, std::string_view text) {
+void SubFeedback::onMessage(LogLevel level, std::string_view text)
+{
     m_parent.message(level, text);
 }
 

@@ -16,11 +16,13 @@ namespace fs = std::filesystem;
 namespace hp::core {
 namespace {
 
-std::string errnoText() {
+std::string errnoText()
+{
     return std::strerror(errno);
 }
 
-void fsyncFolder(const fs::path& folder) {
+void fsyncFolder(const fs::path& folder)
+{
     const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY);
     if (fd >= 0) {
         ::fsync(fd);
@@ -30,7 +32,8 @@ void fsyncFolder(const fs::path& folder) {
 
 } // namespace
 
-std::string readFile(const fs::path& path, std::uint64_t maxBytes) {
+std::string readFile(const fs::path& path, std::uint64_t maxBytes)
+{
     std::error_code ec;
     const auto status = fs::status(path, ec);
     if (ec || !fs::exists(status))
@@ -53,14 +56,16 @@ std::string readFile(const fs::path& path, std::uint64_t maxBytes) {
     return data;
 }
 
-void writeFileAtomic(const fs::path& path, std::string_view data) {
+void writeFileAtomic(const fs::path& path, std::string_view data)
+{
     AtomicFileWriter writer(path);
     writer.write(data);
     writer.commit();
 }
 
 AtomicFileWriter::AtomicFileWriter(fs::path target)
-    : m_target(std::move(target)) {
+    : m_target(std::move(target))
+{
     std::random_device rd;
     m_temp = m_target;
     m_temp += str(".tmp-", ::getpid(), "-", rd() % 1000000);
@@ -69,14 +74,16 @@ AtomicFileWriter::AtomicFileWriter(fs::path target)
         throw FileError(m_target, "cannot create: " + errnoText());
 }
 
-AtomicFileWriter::~AtomicFileWriter() {
+AtomicFileWriter::~AtomicFileWriter()
+{
     if (m_fd >= 0) {
         ::close(m_fd);
         ::unlink(m_temp.c_str());
     }
 }
 
-void AtomicFileWriter::write(std::string_view data) {
+void AtomicFileWriter::write(std::string_view data)
+{
     if (m_fd < 0)
         throw FileError(m_target, "write after commit");
     while (!data.empty()) {
@@ -90,7 +97,8 @@ void AtomicFileWriter::write(std::string_view data) {
     }
 }
 
-void AtomicFileWriter::commit() {
+void AtomicFileWriter::commit()
+{
     if (m_fd < 0)
         throw FileError(m_target, "commit twice");
     if (::fsync(m_fd) != 0)
@@ -109,7 +117,8 @@ void AtomicFileWriter::commit() {
     fsyncFolder(m_target.parent_path());
 }
 
-fs::path resolveInside(const fs::path& root, const fs::path& relative) {
+fs::path resolveInside(const fs::path& root, const fs::path& relative)
+{
     if (relative.empty())
         throw InvalidArgument(relative.string(), "empty path");
     if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory())
@@ -121,7 +130,8 @@ fs::path resolveInside(const fs::path& root, const fs::path& relative) {
     return root / relative;
 }
 
-fs::path relativeIfInside(const fs::path& path, const fs::path& base) {
+fs::path relativeIfInside(const fs::path& path, const fs::path& base)
+{
     std::error_code ec;
     const fs::path absPath = fs::weakly_canonical(fs::absolute(path), ec);
     const fs::path absBase = fs::weakly_canonical(fs::absolute(base), ec);

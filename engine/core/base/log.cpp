@@ -9,7 +9,8 @@ namespace {
 
 class StderrSink final : public LogSink {
 public:
-    void write(LogLevel level, std::string_view category, std::string_view message) override {
+    void write(LogLevel level, std::string_view category, std::string_view message) override
+    {
         if (level < LogLevel::Warning)
             return;
         std::fprintf(stderr, "%s: %.*s\n", logLevelName(level), int(message.size()),
@@ -22,7 +23,8 @@ std::shared_ptr<LogSink> g_sink = std::make_shared<StderrSink>();
 
 } // namespace
 
-const char* logLevelName(LogLevel level) noexcept {
+const char* logLevelName(LogLevel level) noexcept
+{
     switch (level) {
     case LogLevel::Debug:
         return "debug";
@@ -36,12 +38,14 @@ const char* logLevelName(LogLevel level) noexcept {
     return "?";
 }
 
-void setLogSink(std::shared_ptr<LogSink> sink) {
+void setLogSink(std::shared_ptr<LogSink> sink)
+{
     std::lock_guard lock(g_sinkMutex);
     g_sink = sink ? std::move(sink) : std::make_shared<StderrSink>();
 }
 
-void logMessage(LogLevel level, std::string_view category, std::string_view message) {
+void logMessage(LogLevel level, std::string_view category, std::string_view message)
+{
     std::shared_ptr<LogSink> sink;
     {
         std::lock_guard lock(g_sinkMutex);

@@ -10,7 +10,8 @@
 
 namespace hp::core {
 
-std::vector<std::string> split(std::string_view text, char separator) {
+std::vector<std::string> split(std::string_view text, char separator)
+{
     std::vector<std::string> parts;
     std::size_t start = 0;
     while (true) {
@@ -23,7 +24,8 @@ std::vector<std::string> split(std::string_view text, char separator) {
     return parts;
 }
 
-std::string_view trim(std::string_view text) noexcept {
+std::string_view trim(std::string_view text) noexcept
+{
     const auto isSpace = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
     while (!text.empty() && isSpace(text.front()))
         text.remove_prefix(1);
@@ -32,7 +34,8 @@ std::string_view trim(std::string_view text) noexcept {
     return text;
 }
 
-std::string join(const std::vector<std::string>& parts, std::string_view separator) {
+std::string join(const std::vector<std::string>& parts, std::string_view separator)
+{
     std::string out;
     for (std::size_t i = 0; i < parts.size(); ++i) {
         if (i)
@@ -42,22 +45,26 @@ std::string join(const std::vector<std::string>& parts, std::string_view separat
     return out;
 }
 
-std::string toLower(std::string_view text) {
+std::string toLower(std::string_view text)
+{
     std::string out(text);
     for (char& c : out)
         c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return out;
 }
 
-bool startsWith(std::string_view text, std::string_view prefix) noexcept {
+bool startsWith(std::string_view text, std::string_view prefix) noexcept
+{
     return text.substr(0, prefix.size()) == prefix;
 }
 
-bool endsWith(std::string_view text, std::string_view suffix) noexcept {
+bool endsWith(std::string_view text, std::string_view suffix) noexcept
+{
     return text.size() >= suffix.size() && text.substr(text.size() - suffix.size()) == suffix;
 }
 
-std::int64_t parseInt(std::string_view text, std::string_view what) {
+std::int64_t parseInt(std::string_view text, std::string_view what)
+{
     const std::string_view t = trim(text);
     std::int64_t value = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -66,7 +73,8 @@ std::int64_t parseInt(std::string_view text, std::string_view what) {
     return value;
 }
 
-double parseDouble(std::string_view text, std::string_view what) {
+double parseDouble(std::string_view text, std::string_view what)
+{
     const std::string_view t = trim(text);
     double value = 0;
     const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
@@ -75,7 +83,8 @@ double parseDouble(std::string_view text, std::string_view what) {
     return value;
 }
 
-std::string printable(std::string_view text, std::size_t maxLength) {
+std::string printable(std::string_view text, std::size_t maxLength)
+{
     std::string out;
     for (char c : text) {
         if (out.size() >= maxLength) {
@@ -94,7 +103,8 @@ std::string printable(std::string_view text, std::size_t maxLength) {
     return out;
 }
 
-std::string formatBytes(double bytes) {
+std::string formatBytes(double bytes)
+{
     static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB"};
     int unit = 0;
     while (std::abs(bytes) >= 1024.0 && unit < 4) {
@@ -106,7 +116,8 @@ std::string formatBytes(double bytes) {
     return buf;
 }
 
-std::string formatDuration(double seconds) {
+std::string formatDuration(double seconds)
+{
     char buf[32];
     if (!std::isfinite(seconds) || seconds < 0)
         return "?";

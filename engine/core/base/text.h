@@ -11,7 +11,8 @@ namespace hp::core {
 
 /// Concatenates anything streamable into one string: str("frame ", 12, " of ", n).
 template <typename... Args>
-std::string str(const Args&... args) {
+std::string str(const Args&... args)
+{
     std::ostringstream out;
     (out << ... << args);
     return out.str();

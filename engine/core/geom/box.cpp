@@ -6,7 +6,10 @@
 
 namespace hp::core {
 
-double Box::area() const noexcept { return std::max(0.0, width()) * std::max(0.0, height()); }
+double Box::area() const noexcept
+{
+    return std::max(0.0, width()) * std::max(0.0, height());
+}
 
 bool Box::isValid() const noexcept
 {

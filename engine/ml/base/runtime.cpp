@@ -15,7 +15,8 @@
 namespace hp::ml {
 namespace {
 
-std::string loadedLibrary(std::string_view needle) {
+std::string loadedLibrary(std::string_view needle)
+{
     struct Search {
         std::string_view needle;
         std::string found;
@@ -34,7 +35,8 @@ std::string loadedLibrary(std::string_view needle) {
     return search.found;
 }
 
-int threadsFromEnvironment() {
+int threadsFromEnvironment()
+{
     if (const char* env = std::getenv("HP_THREADS")) {
         const int n = std::atoi(env);
         if (n > 0)
@@ -45,7 +47,8 @@ int threadsFromEnvironment() {
 
 } // namespace
 
-void configureRuntime(int threads) {
+void configureRuntime(int threads)
+{
     static std::mutex mutex;
     std::lock_guard lock(mutex);
     if (threads <= 0)
@@ -56,7 +59,8 @@ void configureRuntime(int threads) {
         torch::set_num_threads(threads);
 }
 
-RuntimeInfo runtimeInfo() {
+RuntimeInfo runtimeInfo()
+{
     RuntimeInfo info;
     info.torchVersion = TORCH_VERSION;
     info.threads = torch::get_num_threads();
@@ -74,7 +78,8 @@ RuntimeInfo runtimeInfo() {
     return info;
 }
 
-std::string describeRuntime(const RuntimeInfo& info) {
+std::string describeRuntime(const RuntimeInfo& info)
+{
     std::string blas = "reference BLAS";
     if (info.blasLibrary.find("openblas") != std::string::npos)
         blas = info.blasLibrary.find("pthread") != std::string::npos ? "OpenBLAS (pthread)"
@@ -87,7 +92,8 @@ std::string describeRuntime(const RuntimeInfo& info) {
                                         : std::string("CPU only"));
 }
 
-std::string runtimeWarnings(const RuntimeInfo& info) {
+std::string runtimeWarnings(const RuntimeInfo& info)
+{
     std::string out;
     if (info.blasIsReference)
         out += "the reference BLAS is in use (about 40x slower); install libopenblas0-pthread\n";
