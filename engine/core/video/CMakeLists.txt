@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Video in and out: frame-exact FFmpeg reader with a keyframe index, EPIC frame folders,
+# frame caches and a prefetch thread, and an H.264 writer. FFmpeg stays private.
+hp_add_core_module(video
+    SOURCES
+        testpattern.cpp
+        videowriter.cpp
+        detail/ffmpeg.cpp
+    PUBLIC_LIBS hp_core_base opencv_core
+    PRIVATE_LIBS PkgConfig::FFMPEG opencv_imgproc opencv_imgcodecs)
