@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+
+#include <vector>
+
+namespace hp::core {
+
+/// Pillow's resampling filters (PIL.Image.Resampling). `Lanczos` is also Pillow's `ANTIALIAS`
+/// (the same constant in every Pillow since 2.7).
+enum class PillowFilter { Nearest, Box, Bilinear, Hamming, Bicubic, Lanczos };
+
+/// Pillow's `Image.resize(size, filter)` on an 8-bit L (CV_8UC1) or RGB (CV_8UC3) image, bit for
+/// bit (reference.md §0 "Resampling matters"; docs/evaluation.md has the derivation):
+/// * convolution filters (ImagingResample): per output pixel the filter is centred at
+///   (x + 0.5)·scale, its support is the filter's support times max(scale, 1) (so a downscale
+///   antialiases), the weights are normalised to sum 1 and quantised to 22-bit fixed point;
+///   a horizontal pass into an 8-bit intermediate comes first, then the vertical pass; each pass
+///   rounds and clips to 0..255;
+/// * `Nearest` (ImagingScaleAffine): source index (int)((x + 0.5)·scale) with the position
+///   accumulated in double as Pillow does.
+/// A same-size resize returns a copy. Channels of an RGB image are resampled independently.
+///
+/// Throws InvalidArgument for another type or a size below 1x1. Thread-safe.
+cv::Mat pillowResize(const cv::Mat& src, cv::Size size, PillowFilter filter);
+
+/// The source index Pillow's NEAREST resize reads for each destination index along one axis of
+/// `inSize` -> `outSize` (e.g. 1920 -> 384 reads 2, 7, 12, ...). Throws InvalidArgument when a
+/// size is below 1.
+std::vector<int> pillowNearestIndices(int inSize, int outSize);
+
+/// The source index torch's `F.interpolate(mode='nearest')` reads for each destination index:
+/// min(floor(x·scale), inSize-1) with scale = inSize/outSize in float32 and no half-pixel
+/// offset (e.g. 640 -> 256 reads 0, 2, 5, 7, ...). Throws InvalidArgument when a size is below 1.
+std::vector<int> torchNearestIndices(int inSize, int outSize);
+
+/// Pillow's `Image.crop((left, top, right, bottom))`: the box is rounded with Python's round()
+/// (half to even) and the parts outside the image are filled with 0. Any 8-bit type. A box
+/// with right < left (or bottom < top) gives an empty dimension, as in Pillow.
+cv::Mat pillowCrop(const cv::Mat& src, double left, double top, double right, double bottom);
+
+} // namespace hp::core
