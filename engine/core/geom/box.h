@@ -6,6 +6,8 @@ namespace hp::core {
 struct Vec2 {
     double x = 0;
     double y = 0;
+
+    friend bool operator==(const Vec2&, const Vec2&) = default;
 };
 
 /// An axis-aligned box as `left, top, right, bottom` (the HOA convention), in whatever space
