@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+hp_add_qtest(tst_pickle SOURCES tst_pickle.cpp LIBS hp_core_io)
+hp_add_qtest(tst_hoa SOURCES tst_hoa.cpp LIBS hp_core_io)
