@@ -4,7 +4,11 @@
 hp_add_core_module(video
     SOURCES
         testpattern.cpp
+        videoreader.cpp
         videowriter.cpp
         detail/ffmpeg.cpp
+        detail/filereader.cpp
+        detail/folderreader.cpp
+        detail/packetindex.cpp
     PUBLIC_LIBS hp_core_base opencv_core
     PRIVATE_LIBS PkgConfig::FFMPEG opencv_imgproc opencv_imgcodecs)

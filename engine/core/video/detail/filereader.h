@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Private to engine/core/video: VideoReader over a file FFmpeg can demux.
+#pragma once
+
+#include "core/video/detail/ffmpeg.h"
+#include "core/video/detail/packetindex.h"
+#include "core/video/lrucache.h"
+#include "core/video/videoreader.h"
+
+#include <memory>
+
+namespace hp::core::detail {
+
+/// Decodes frames by presentation index: serves the decoded-frame cache, decodes forward when
+/// the target is near ahead, otherwise seeks to the target's keyframe and decodes forward.
+class FileVideoReader final : public VideoReader {
+public:
+    /// Opens `file`, loading or building its packet index. Throws FileError or CanceledError.
+    static std::unique_ptr<FileVideoReader> open(const std::filesystem::path& file,
+                                                 const VideoOpenOptions& options);
+
+    VideoReaderStats stats() const override { return m_stats; }
+
+protected:
+    void readFrame(std::int64_t index, cv::Mat& out) override;
+    double timeOf(std::int64_t index) const override;
+
+private:
+    /// A decoded frame shared with the cache (the pixel buffers are reference-counted).
+    using SharedFrame = std::shared_ptr<AVFrame>;
+
+    FileVideoReader(std::filesystem::path file, VideoInfo info, FormatInputPtr format,
+                    CodecContextPtr decoder, int stream, PacketIndex index,
+                    const VideoOpenOptions& options, bool indexFromCache);
+
+    bool shouldSeek(std::int64_t target) const;
+    void seekTo(std::int64_t target);
+    /// Feeds packets until the decoder returns a frame of the current run; nullptr at end.
+    AVFrame* decodeNext();
+    /// Next packet of our stream into m_packet; false at end of file or on a read error.
+    bool readPacket();
+    void convert(const AVFrame& frame, cv::Mat& out);
+    [[noreturn]] void missing(std::int64_t index, std::string_view why) const;
+
+    FormatInputPtr m_format;
+    CodecContextPtr m_decoder;
+    int m_stream;
+    PacketIndex m_index;
+    double m_timeBase;
+    PacketPtr m_packet;
+    FramePtr m_frame;
+    SwsPtr m_sws;
+    int m_swsWidth = 0;
+    int m_swsHeight = 0;
+    int m_swsFormat = -1;
+    int m_swsColorspace = -1;
+    int m_swsRange = -1;
+    LruCache<SharedFrame> m_cache;
+    VideoReaderStats m_stats;
+
+    // The current decode run: frames from m_runStart on are valid output.
+    bool m_runValid = false;
+    std::int64_t m_runStart = 0;
+    std::int64_t m_lastOutput = -1;
+    bool m_havePending = false; ///< m_packet holds the first packet after a seek
+    bool m_draining = false;    ///< end of input sent to the decoder
+    bool m_ended = false;       ///< decoder fully drained
+};
+
+} // namespace hp::core::detail

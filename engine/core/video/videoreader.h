@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace cv {
+class Mat;
+}
+
+namespace hp::core {
+
+class Feedback;
+
+/// What a video is. Frame numbers everywhere are 0-based; for an EPIC frame folder index 0 is
+/// `frame_0000000001.jpg`, so EPIC frame number = index + 1.
+struct VideoInfo {
+    /// Average frame rate as a fraction (59.94 fps = 60000/1001) and as a number.
+    int fpsNumerator = 0;
+    int fpsDenominator = 1;
+    double fps = 0;
+    /// Frames that can be read, exactly (counted from the packet index, not time x fps).
+    std::int64_t frameCount = 0;
+    /// Frame size in pixels as decoded (sample aspect ratio and rotation metadata are
+    /// ignored: frames come out as stored).
+    int width = 0;
+    int height = 0;
+    /// Codec name ("h264", "mpeg4", ...); "jpeg" or "png" for frame folders.
+    std::string codec;
+    /// Time from the first to the last frame plus one frame period, seconds.
+    double durationSeconds = 0;
+    bool isFrameFolder = false;
+    /// True when the frame durations differ (beyond one tick of timestamp rounding).
+    bool variableFrameRate = false;
+};
+
+/// How VideoReader::open reads a video.
+struct VideoOpenOptions {
+    /// Folder for the packet-index cache files (the project passes
+    /// `<project>.data/video-index/`); empty: index in memory only. Created when needed.
+    std::filesystem::path indexCacheDir;
+    /// Decoder threads; 0 lets FFmpeg choose (frame threads, one per core).
+    int decoderThreads = 0;
+    /// Budget of the decoded-frame cache (YUV frames as decoded, so stepping back within a
+    /// GOP needs no decoding); 0 disables it.
+    std::size_t decodedCacheBytes = std::size_t(256) << 20;
+    /// Frame rate reported for frame folders, which carry none (EPIC: 60000/1001 or 50/1).
+    int frameFolderFpsNumerator = 60000;
+    int frameFolderFpsDenominator = 1001;
+    /// Progress ("bytes") and cancellation of the packet scan on the first open of a file;
+    /// nullptr: none. Not kept after open() returns.
+    Feedback* feedback = nullptr;
+};
+
+/// Counters for tests and benchmarks: how frames were obtained.
+struct VideoReaderStats {
+    std::int64_t seeks = 0;         ///< demuxer seeks (random access outside the GOP)
+    std::int64_t decodedFrames = 0; ///< frames the decoder produced
+    std::int64_t cacheHits = 0;     ///< frames served from the decoded-frame cache
+    bool indexFromCache = false;    ///< the packet index came from the cache file
+};
+
+/// Frame-exact reader for video files (mp4, mkv, avi and anything else FFmpeg demuxes) and
+/// EPIC-style frame folders (`frame_%010d.jpg` or `.png`, numbered from 1 without gaps).
+///
+/// Frame k is the same picture however it is reached: sequential readNext(), random frame(k),
+/// stepping backwards. Files are indexed on first open (every video packet's timestamp and
+/// keyframe flag, in presentation order; cached in `indexCacheDir`, validated against the
+/// file's size and modification time); random access seeks to the nearest keyframe at or
+/// before k and decodes forward, never computing positions from time x fps.
+///
+/// Not thread-safe: use one reader per thread (open() is cheap once the index is cached).
+class VideoReader {
+public:
+    /// Opens a video file or a frame folder. Throws FileError naming the path when it is
+    /// missing, not a video (garbage, truncated beyond repair, no video stream), or a frame
+    /// folder is empty, has a gap or does not start at 1; InvalidArgument for bad options;
+    /// CanceledError when `options.feedback` is cancelled during the scan.
+    static std::unique_ptr<VideoReader> open(const std::filesystem::path& fileOrFrameFolder,
+                                             const VideoOpenOptions& options = {});
+
+    VideoReader(const VideoReader&) = delete;
+    VideoReader& operator=(const VideoReader&) = delete;
+    virtual ~VideoReader();
+
+    const VideoInfo& info() const noexcept { return m_info; }
+    const std::filesystem::path& path() const noexcept { return m_path; }
+
+    /// Frame `index` (0-based) as a new BGR CV_8UC3 image owned by the caller. Throws
+    /// InvalidArgument when index is outside [0, frameCount) and FileError when the data of
+    /// that frame is damaged. Does not move position().
+    cv::Mat frame(std::int64_t index);
+    /// The same into `out`, reusing its buffer when it already has the right size and type.
+    void frame(std::int64_t index, cv::Mat& out);
+
+    /// Reads the frame at position() into `out` (reusing its buffer) and advances; false at
+    /// the end. Consecutive calls decode sequentially, as fast as plain decoding.
+    bool readNext(cv::Mat& out);
+    /// Moves position() to `index` in [0, frameCount]; the next readNext() returns it.
+    /// Throws InvalidArgument outside that range.
+    void seek(std::int64_t index);
+    std::int64_t position() const noexcept { return m_position; }
+
+    /// Presentation time of frame `index` in seconds from the first frame (VFR-aware).
+    /// Throws InvalidArgument outside [0, frameCount).
+    double frameTime(std::int64_t index) const;
+
+    virtual VideoReaderStats stats() const { return {}; }
+
+protected:
+    VideoReader(std::filesystem::path path, VideoInfo info);
+
+    /// Decodes frame `index` (already range-checked) into `out`.
+    virtual void readFrame(std::int64_t index, cv::Mat& out) = 0;
+    /// Seconds from the first frame to frame `index` (already range-checked).
+    virtual double timeOf(std::int64_t index) const = 0;
+
+    void checkIndex(std::int64_t index, std::int64_t end) const;
+
+private:
+    std::filesystem::path m_path;
+    VideoInfo m_info;
+    std::int64_t m_position = 0;
+};
+
+/// The info of a video or frame folder, for the importer (builds and caches the index like
+/// open()). Throws like VideoReader::open.
+VideoInfo probeVideo(const std::filesystem::path& fileOrFrameFolder,
+                     const VideoOpenOptions& options = {});
+
+} // namespace hp::core
