@@ -1,9 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "db/project.h"
 
+#include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
 #include "db/migrations.h"
+
+#include <sqlite3.h>
 
 #include <cstring>
 #include <fstream>
@@ -185,6 +188,49 @@ ProjectInfo Project::info()
     i.jobs = count(c, "SELECT count(*) FROM jobs");
     i.evalRuns = count(c, "SELECT count(*) FROM eval_runs");
     return i;
+}
+
+void Project::backupTo(const fs::path& target, core::Feedback& feedback)
+{
+    if (fs::exists(target))
+        throw core::FileError(target, "already exists; choose a new backup file");
+    fs::path temp = target;
+    temp += ".partial";
+    fs::remove(temp);
+    feedback.setStage("backing up " + m_file.filename().string());
+    {
+        Connection destination = Connection::open(temp, Connection::Mode::CreateNew);
+        sqlite3_backup* backup =
+            sqlite3_backup_init(destination.handle(), "main", m_connection.handle(), "main");
+        if (!backup)
+            throw core::FileError(target, std::string("cannot start backup: ") +
+                                              sqlite3_errmsg(destination.handle()));
+        int rc = SQLITE_OK;
+        // Small steps with short pauses: writers in other connections get the lock between them.
+        while (rc == SQLITE_OK || rc == SQLITE_BUSY || rc == SQLITE_LOCKED) {
+            rc = sqlite3_backup_step(backup, 256);
+            const int total = sqlite3_backup_pagecount(backup);
+            feedback.setProgress(total - sqlite3_backup_remaining(backup), total, "pages");
+            if (feedback.isCanceled()) {
+                sqlite3_backup_finish(backup);
+                fs::remove(temp);
+                feedback.throwIfCanceled();
+            }
+            if (rc == SQLITE_BUSY || rc == SQLITE_LOCKED)
+                sqlite3_sleep(20);
+        }
+        const int finish = sqlite3_backup_finish(backup);
+        if (rc != SQLITE_DONE || finish != SQLITE_OK) {
+            const std::string why = sqlite3_errstr(rc != SQLITE_DONE ? rc : finish);
+            fs::remove(temp);
+            throw core::FileError(target, "backup failed: " + why);
+        }
+        if (const std::string problem = integrityProblem(destination); !problem.empty()) {
+            fs::remove(temp);
+            throw core::FileError(target, "backup failed its integrity check: " + problem);
+        }
+    }
+    fs::rename(temp, target);
 }
 
 } // namespace hp::db

@@ -8,6 +8,10 @@
 #include <string>
 #include <string_view>
 
+namespace hp::core {
+class Feedback;
+}
+
 namespace hp::db {
 
 /// Counts shown by `handprobe project info` and the GUI status bar.
@@ -67,6 +71,12 @@ public:
     void setMetaValue(std::string_view key, std::string_view value);
 
     ProjectInfo info();
+
+    /// Copies the project to `target` with SQLite's online backup API while the project stays
+    /// in use (other connections keep reading and writing; the copy is a consistent snapshot).
+    /// The copy is written to a temp file, checked with `integrity_check`, then renamed, so a
+    /// failure never leaves a half backup. Refuses an existing `target`. Reports pages copied.
+    void backupTo(const std::filesystem::path& target, core::Feedback& feedback);
 
 private:
     Project(Connection connection, std::filesystem::path file);

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "db/migrations.h"
 #include "db/project.h"
@@ -8,6 +9,7 @@
 
 #include <sqlite3.h>
 
+#include <atomic>
 #include <fstream>
 #include <random>
 #include <thread>
@@ -186,6 +188,35 @@ private Q_SLOTS:
         reading.reset();
         QVERIFY(reading.step());
         QCOMPARE(reading.columnInt(0), 1);
+    }
+
+    void backupWhileAnotherConnectionWrites()
+    {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "p.handprobe");
+        db::Project p = db::Project::create(file);
+        db::VideoRepository videos(p.connection());
+        for (int i = 0; i < 500; ++i)
+            videos.add({0, "P01_" + std::to_string(i), "P01", "v.mp4", "file", 50, i, 456, 256});
+        std::atomic<bool> stop{false};
+        std::thread writer([&] {
+            db::Connection c = p.connect();
+            for (int i = 0; !stop; ++i)
+                db::writeTransaction(c, [&] {
+                    c.prepare("INSERT INTO participants(code) VALUES (?)")
+                        .bind(1, "W" + std::to_string(i))
+                        .run();
+                });
+        });
+        core::Feedback fb;
+        const fs::path backup = test::path(dir, "copy.handprobe");
+        p.backupTo(backup, fb);
+        stop = true;
+        writer.join();
+        db::Project copy = db::Project::open(backup);
+        QCOMPARE(copy.info().videos, 500);
+        QVERIFY(!fs::exists(test::path(dir, "copy.handprobe.partial")));
+        QVERIFY_THROWS_EXCEPTION(core::FileError, p.backupTo(backup, fb)); // never overwrites
     }
 
     void videoRepositoryRoundTrip()

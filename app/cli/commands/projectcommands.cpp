@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `handprobe project create|info`.
 #include "app/cli/command.h"
+#include "app/cli/consolefeedback.h"
 #include "db/project.h"
 
 #include <nlohmann/json.hpp>
@@ -72,6 +73,18 @@ int showInfo(const Args& args, CommandContext& ctx)
     return 0;
 }
 
+int backupProject(const Args& args, CommandContext& ctx)
+{
+    db::Project project = db::Project::open(args.positionals().at(0));
+    const std::string target = args.value("out");
+    project.backupTo(target, ctx.feedback);
+    if (ctx.json)
+        ctx.printJson({{"project", project.file().string()}, {"backup", target}});
+    else
+        ctx.out << "backed up " << project.file().string() << " to " << target << "\n";
+    return 0;
+}
+
 const CommandRegistration create{{
     "project create",
     "Create an empty project file.",
@@ -95,6 +108,21 @@ const CommandRegistration info{{
             .positionals("FILE.handprobe", "The project file.", 1, 1);
     },
     showInfo,
+    true,
+}};
+
+const CommandRegistration backup{{
+    "project backup",
+    "Copy a project safely while it is in use.",
+    [] {
+        return CommandLine("project backup",
+                           "Copy a project with SQLite's online backup API: other programs may "
+                           "keep reading and writing it; the copy is a consistent snapshot, "
+                           "integrity-checked before it appears under its name.")
+            .positionals("FILE.handprobe", "The project file.", 1, 1)
+            .required("out", "BACKUP.handprobe", "The backup file to create (must not exist).");
+    },
+    backupProject,
     true,
 }};
 
