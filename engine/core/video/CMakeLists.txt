@@ -3,6 +3,8 @@
 # frame caches and a prefetch thread, and an H.264 writer. FFmpeg stays private.
 hp_add_core_module(video
     SOURCES
+        framecache.cpp
+        frameprefetcher.cpp
         testpattern.cpp
         videoreader.cpp
         videowriter.cpp
