@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "core/geom/detections.h"
+
+#include <vector>
+
+namespace hp::core {
+
+/// The hand-object matcher of reference §1a (`get_hand_object_interactions`).
+///
+/// Candidate objects are those with `score >= objectThreshold`; a hand with
+/// `score <= handThreshold` is skipped (hands of every contact state are matched, as in the
+/// vendored copy). Each remaining hand is matched to the candidate whose box centre is nearest
+/// (squared Euclidean distance; the first candidate wins a tie) to `hand centre + offset`.
+///
+/// The match is computed after multiplying x by `scaleX` and y by `scaleY` (boxes and offsets),
+/// i.e. in the caller's coordinate space: 1, 1 for normalised coordinates, the frame width and
+/// height for pixels. The nearest object depends on the aspect, so callers keep the reference
+/// caller's space (object tracks: normalised; ACP hand tracks: pixels).
+///
+/// Returns one value per hand of `frame`: the index into `frame.objects` of its object, or -1
+/// when the hand is skipped or no object is a candidate (the reference crashes there).
+/// Pure; thread-safe.
+std::vector<int> matchHandsToObjects(const FrameDetections& frame, double objectThreshold,
+                                     double handThreshold, double scaleX = 1.0,
+                                     double scaleY = 1.0);
+
+} // namespace hp::core

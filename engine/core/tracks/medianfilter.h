@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace hp::core {
+
+/// How a window with an even number of values picks its median.
+enum class EvenMedian {
+    Upper, ///< the upper-middle value (rank n/2 of 0..n-1): scipy `ndimage.median_filter`
+    Mean,  ///< the mean of the two middle values: numpy `median` / `nanmedian`
+};
+
+/// The index a scipy `mode='reflect'` border maps `index` to for a line of `length` values:
+/// half-sample symmetric extension (d c b a | a b c d | d c b a), repeated as often as needed
+/// for windows longer than the line. `length` must be > 0.
+int reflectIndex(int index, int length) noexcept;
+
+/// 1-D median filter with scipy's window placement and `reflect` borders: the window of
+/// element i covers i - size/2 .. i + (size-1)/2 (for size 10: i-5 .. i+4). With
+/// EvenMedian::Upper it equals `scipy.ndimage.median_filter(x, size, mode='reflect')`
+/// (reference §2.1). Values must not be NaN. Returns a vector of x.size() values; empty in,
+/// empty out. Throws InvalidArgument when size < 1.
+std::vector<double> medianFilter(std::span<const double> x, int size,
+                                 EvenMedian even = EvenMedian::Upper);
+
+/// `scipy.ndimage.generic_filter(x, np.nanmedian, size, mode='reflect')` (reference §2.2):
+/// the same windows, NaNs ignored, the two middle values averaged for an even count, NaN when
+/// the whole window is NaN. Throws InvalidArgument when size < 1.
+std::vector<double> nanMedianFilter(std::span<const double> x, int size);
+
+} // namespace hp::core
