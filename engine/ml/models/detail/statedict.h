@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Copying named tensors (a torch.save'd state dict, a checkpoint's model) into a module.
+#pragma once
+
+#include "ml/models/detail/resnet.h"
+#include "ml/models/detail/torchfile.h"
+
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hp::ml::detail {
+
+/// Every parameter then every buffer of `module` with its dotted torch name ("layer1.0.bn1.
+/// running_mean"), the keys of Python's `module.state_dict()`. The tensors alias the module's.
+NamedTensors moduleState(const torch::nn::Module& module);
+
+struct LoadOptions {
+    /// Module key `k` is looked up in the file as `filePrefix + k` ("network.trunk." ...).
+    std::string filePrefix;
+    /// File keys (after the prefix) starting with one of these may be left unused ("fc.").
+    std::vector<std::string> ignoredKeys;
+    /// Accept file keys that match nothing in the module (a fuller checkpoint).
+    bool allowUnused = false;
+};
+
+/// Copies the tensors named like the module's parameters and buffers into them (no grad,
+/// converting dtype, keeping the module's device). Strict: a missing key, a shape mismatch or
+/// (unless allowed) an unused key throws core::FileError naming `source` and the key. BN
+/// `num_batches_tracked` may be absent (files from torch < 0.4.1). Not thread-safe with a
+/// concurrent forward on the same module.
+void loadModuleState(torch::nn::Module& module, const NamedTensors& tensors,
+                     const std::filesystem::path& source, const LoadOptions& options = {});
+
+/// Loads a torchvision ResNet state dict file into `model` (fc.* is ignored when the model
+/// has no classifier). Throws core::FileError.
+void loadResNetWeights(ResNetImpl& model, const std::filesystem::path& file);
+
+} // namespace hp::ml::detail

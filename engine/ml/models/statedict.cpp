@@ -1,0 +1,81 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ml/models/detail/statedict.h"
+
+#include "core/base/error.h"
+#include "core/base/text.h"
+
+#include <unordered_map>
+#include <unordered_set>
+
+namespace hp::ml::detail {
+namespace {
+
+std::string shapeText(const torch::Tensor& t)
+{
+    std::string out = "[";
+    for (int64_t d = 0; d < t.dim(); ++d)
+        out += core::str(d ? ", " : "", t.size(d));
+    return out + "]";
+}
+
+} // namespace
+
+NamedTensors moduleState(const torch::nn::Module& module)
+{
+    NamedTensors out;
+    for (const auto& item : module.named_parameters(/*recurse=*/true))
+        out.emplace_back(item.key(), item.value());
+    for (const auto& item : module.named_buffers(/*recurse=*/true))
+        out.emplace_back(item.key(), item.value());
+    return out;
+}
+
+void loadModuleState(torch::nn::Module& module, const NamedTensors& tensors,
+                     const std::filesystem::path& source, const LoadOptions& options)
+{
+    std::unordered_map<std::string, const torch::Tensor*> byName;
+    for (const auto& [name, tensor] : tensors)
+        byName.emplace(name, &tensor);
+    std::unordered_set<std::string> used;
+    torch::NoGradGuard noGrad;
+    for (auto& [name, target] : moduleState(module)) {
+        const std::string key = options.filePrefix + name;
+        const auto it = byName.find(key);
+        if (it == byName.end()) {
+            if (name.ends_with("num_batches_tracked")) {
+                target.zero_();
+                continue;
+            }
+            throw core::FileError(source, core::str("missing ", key));
+        }
+        const torch::Tensor& value = *it->second;
+        if (value.sizes() != target.sizes())
+            throw core::FileError(source, core::str(key, " has shape ", shapeText(value),
+                                                    ", the model expects ", shapeText(target)));
+        target.copy_(value);
+        used.insert(key);
+    }
+    if (options.allowUnused)
+        return;
+    for (const auto& [name, tensor] : tensors) {
+        if (used.count(name) || !name.starts_with(options.filePrefix))
+            continue;
+        const std::string local = name.substr(options.filePrefix.size());
+        bool ignored = false;
+        for (const auto& prefix : options.ignoredKeys)
+            ignored = ignored || local.starts_with(prefix);
+        if (!ignored)
+            throw core::FileError(
+                source, core::str("unexpected ", name, " (not a parameter of the model)"));
+    }
+}
+
+void loadResNetWeights(ResNetImpl& model, const std::filesystem::path& file)
+{
+    LoadOptions options;
+    if (model.options().numClasses == 0)
+        options.ignoredKeys = {"fc."};
+    loadModuleState(model, readStateDict(file), file, options);
+}
+
+} // namespace hp::ml::detail
