@@ -15,11 +15,19 @@ function(hp_add_library target)
     target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
 endfunction()
 
-# hp_add_qtest(<name> SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s] [ENV ...])
-# One Qt Test executable per test class, run headless.
+# hp_add_qtest(<name> SOURCES ... LIBS ... [LABELS ...] [TIMEOUT s] [ENV ...] [SANITIZE])
+# One Qt Test executable per test class, run headless. SANITIZE puts the test in the set the
+# `asan` preset builds and runs (engine and db unit tests: parsers, storage, algorithms).
+add_custom_target(hp_sanitized_tests)
 function(hp_add_qtest name)
-    cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
+    cmake_parse_arguments(ARG "SANITIZE" "TIMEOUT" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
+    if(ARG_SANITIZE)
+        list(APPEND ARG_LABELS sanitize)
+    endif()
     add_executable(${name} ${ARG_SOURCES})
+    if(ARG_SANITIZE)
+        add_dependencies(hp_sanitized_tests ${name})
+    endif()
     target_link_libraries(${name} PRIVATE Qt6::Test ${ARG_LIBS})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
     target_compile_definitions(${name} PRIVATE

@@ -3,7 +3,8 @@
 # The two set-up commands of the README, on a fresh Debian 12 machine (as root or with sudo):
 #   ./packaging/dev.sh run   install packages, build (Release, build/), run `handprobe demo`
 #                            and open the GUI on the demo project when a display is available
-#   ./packaging/dev.sh test  install packages, build, run the whole test suite (ctest)
+#   ./packaging/dev.sh test  install packages, build, run the whole test suite (ctest), then the
+#                            engine and db unit tests again under ASan+UBSan (build-asan/)
 # Extra arguments after `run` go to `handprobe demo` (e.g. --out DIR).
 set -euo pipefail
 
@@ -68,6 +69,11 @@ test)
     t0=$SECONDS
     ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)"
     say "tests ran in $((SECONDS - t0)) s"
+    # The engine and db unit tests once more under AddressSanitizer + UBSan.
+    t0=$SECONDS
+    (cd "$here" && cmake --preset asan >/dev/null && cmake --build --preset asan -j "$(nproc)" \
+        && ctest --preset asan -j "$(nproc)")
+    say "sanitizer build and tests ran in $((SECONDS - t0)) s"
     ;;
 *)
     echo "usage: $0 run [demo options] | test" >&2

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-hp_add_qtest(tst_project SOURCES tst_project.cpp LIBS handprobe::db SQLite::SQLite3)
-hp_add_qtest(tst_jobrepository SOURCES tst_jobrepository.cpp LIBS handprobe::db)
+hp_add_qtest(tst_project SOURCES tst_project.cpp LIBS handprobe::db SQLite::SQLite3 SANITIZE)
+hp_add_qtest(tst_jobrepository SOURCES tst_jobrepository.cpp LIBS handprobe::db SANITIZE)
 
 # The crash-safety harness: a writer child process killed with SIGKILL at random points.
 add_executable(hp_crashwriter crashwriter.cpp)
