@@ -48,3 +48,6 @@ if(HP_BUILD_BENCH)
     add_subdirectory(bench)
 endif()
 
+if(HP_BUILD_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_subdirectory(fuzz)
+endif()
