@@ -16,16 +16,14 @@ using namespace hp;
 
 namespace {
 
-/// Starts the writer, lets it run for `ms` (reading its acks), SIGKILLs it; returns the last
-/// acknowledged edit number.
+/// Starts the writer, waits for its first acknowledged edit, lets it run `ms` more (reading its
+/// acks) and SIGKILLs it; returns the last acknowledged edit number (-1 if it never wrote).
 long runAndKill(const QString& project, const QString& mode, int ms)
 {
     QProcess writer;
-    writer.start(QStringLiteral(HP_CRASHWRITER), {project, mode});
+    writer.start(QStringLiteral(HP_DBWRITER), {project, mode, QStringLiteral("P01")});
     if (!writer.waitForStarted())
         return -1;
-    QElapsedTimer timer;
-    timer.start();
     long lastAck = 0;
     QByteArray pending;
     const auto drain = [&] {
@@ -38,14 +36,21 @@ long runAndKill(const QString& project, const QString& mode, int ms)
                 lastAck = line.mid(4).toLong();
         }
     };
-    while (timer.elapsed() < ms) {
+    QElapsedTimer timer;
+    timer.start();
+    while (lastAck == 0 && timer.elapsed() < 20000) {
         writer.waitForReadyRead(5);
+        drain();
+    }
+    timer.restart();
+    while (timer.elapsed() < ms) {
+        writer.waitForReadyRead(1);
         drain();
     }
     ::kill(pid_t(writer.processId()), SIGKILL);
     writer.waitForFinished();
     drain(); // acks written before the kill are still in the pipe
-    return lastAck;
+    return lastAck > 0 ? lastAck : -1;
 }
 
 } // namespace
@@ -69,12 +74,10 @@ private Q_SLOTS:
         db::Project::create(file.toStdString());
         QRandomGenerator rng(1234);
         long acknowledged = 0;
-        int killedMidStream = 0;
         for (int trial = 0; trial < trials; ++trial) {
-            const long acked = runAndKill(file, mode, 20 + int(rng.bounded(80)));
-            QVERIFY2(acked >= 0, "writer did not start");
+            const long acked = runAndKill(file, mode, int(rng.bounded(40)));
+            QVERIFY2(acked > 0, "the writer never committed an edit");
             acknowledged += acked;
-            killedMidStream += acked > 0 ? 1 : 0;
             db::Project p = db::Project::open(file.toStdString()); // runs integrity_check
             db::Connection& c = p.connection();
             QCOMPARE(QString::fromStdString(c.queryText("PRAGMA integrity_check")),
@@ -95,15 +98,16 @@ private Q_SLOTS:
                 QVERIFY(rows >= acked);
                 if (rows > 0) {
                     const std::int64_t newest = c.queryInt("SELECT max(frame_count) FROM videos");
-                    QCOMPARE(QString::fromStdString(p.metaValue("name")), QString::number(newest));
+                    QCOMPARE(QString::fromStdString(p.metaValue("writer/P01")),
+                             QString::number(newest));
                 }
-                c.exec("DELETE FROM videos; DELETE FROM participants");
+                c.exec("DELETE FROM videos; DELETE FROM participants; "
+                       "DELETE FROM meta WHERE key = 'writer/P01'");
             }
         }
-        // The kills must land while edits are flowing, or the test proves nothing.
-        QVERIFY2(killedMidStream >= trials / 2, qPrintable(QString::number(killedMidStream)));
-        qInfo("%d kills survived (%s): %d mid-stream, %ld acknowledged edits all present", trials,
-              qPrintable(mode), killedMidStream, acknowledged);
+        // Every kill lands while edits are flowing (after the first acknowledged one).
+        qInfo("%d kills mid-stream survived (%s), %ld acknowledged edits all present", trials,
+              qPrintable(mode), acknowledged);
     }
 };
 
