@@ -291,6 +291,7 @@ def main():
     quirks = Quirks(args.fix_quirks)
 
     start = time.perf_counter()
+    cpu_start = time.process_time()
     results = []
     for video in videos:
         r = {"id": video["id"]}
@@ -302,13 +303,15 @@ def main():
             r["acp"] = acp_frames(video)
         results.append(r)
     seconds = time.perf_counter() - start
+    cpu_seconds = time.process_time() - cpu_start
 
     frames = sum(len(v["frames"]) for v in videos)
     if args.time:
         tracks = sum(len(r.get("tracks", [])) for r in results)
         samples = sum(len(t["samples"]) for r in results for t in r.get("tracks", []))
         entries = sum(len(t["entries"]) for r in results for t in r.get("tracks", []))
-        json.dump({"frames": frames, "seconds": seconds, "frames_per_second": frames / seconds,
+        json.dump({"frames": frames, "seconds": seconds, "cpu_seconds": cpu_seconds,
+                   "frames_per_cpu_second": frames / cpu_seconds,
                    "tracks": tracks, "entries": entries, "samples": samples}, sys.stdout)
         sys.stdout.write("\n")
         return

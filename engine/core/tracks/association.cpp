@@ -5,16 +5,25 @@
 
 namespace hp::core {
 
-std::vector<int> matchHandsToObjects(const FrameDetections& frame, double objectThreshold,
-                                     double handThreshold, double scaleX, double scaleY)
+namespace {
+
+/// Box centre after scaling, computed as the reference does (`scale` then `center`).
+Vec2 scaledCenter(const Box& b, double sx, double sy) noexcept
 {
-    std::vector<int> matches(frame.hands.size(), -1);
+    return {(b.left * sx + b.right * sx) / 2, (b.top * sy + b.bottom * sy) / 2};
+}
+
+} // namespace
+
+void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, double handThreshold,
+                         double scaleX, double scaleY, std::vector<int>& matches)
+{
+    matches.assign(frame.hands.size(), -1);
     for (std::size_t h = 0; h < frame.hands.size(); ++h) {
         const HandDetection& hand = frame.hands[h];
         if (double(hand.score) <= handThreshold)
             continue;
-        // Scale first, then take centres, as the reference does (`scale` then `center`).
-        const Vec2 c = hand.box.scaled(scaleX, scaleY).center();
+        const Vec2 c = scaledCenter(hand.box, scaleX, scaleY);
         const double px = c.x + hand.objectOffset.x * scaleX;
         const double py = c.y + hand.objectOffset.y * scaleY;
         double best = std::numeric_limits<double>::infinity();
@@ -22,7 +31,7 @@ std::vector<int> matchHandsToObjects(const FrameDetections& frame, double object
             const ObjectDetection& object = frame.objects[o];
             if (!(double(object.score) >= objectThreshold))
                 continue;
-            const Vec2 oc = object.box.scaled(scaleX, scaleY).center();
+            const Vec2 oc = scaledCenter(object.box, scaleX, scaleY);
             const double d = (oc.x - px) * (oc.x - px) + (oc.y - py) * (oc.y - py);
             if (d < best) { // strict: the first nearest candidate wins a tie (argmin)
                 best = d;
@@ -30,6 +39,13 @@ std::vector<int> matchHandsToObjects(const FrameDetections& frame, double object
             }
         }
     }
+}
+
+std::vector<int> matchHandsToObjects(const FrameDetections& frame, double objectThreshold,
+                                     double handThreshold, double scaleX, double scaleY)
+{
+    std::vector<int> matches;
+    matchHandsToObjects(frame, objectThreshold, handThreshold, scaleX, scaleY, matches);
     return matches;
 }
 

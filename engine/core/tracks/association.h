@@ -26,4 +26,8 @@ std::vector<int> matchHandsToObjects(const FrameDetections& frame, double object
                                      double handThreshold, double scaleX = 1.0,
                                      double scaleY = 1.0);
 
+/// The same into `matches` (resized to the hand count), for loops that reuse one buffer.
+void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, double handThreshold,
+                         double scaleX, double scaleY, std::vector<int>& matches);
+
 } // namespace hp::core

@@ -26,60 +26,80 @@ void checkSize(int size)
         throw InvalidArgument("median filter size", "must be at least 1");
 }
 
-/// Fills `window` with the reflected values around element i.
-void gather(std::span<const double> x, int i, int size, std::vector<double>& window)
+/// Element `at` of the reflected line.
+double valueAt(std::span<const double> x, int at)
 {
     const int n = int(x.size());
-    const int first = i - size / 2;
-    window.clear();
-    for (int k = 0; k < size; ++k) {
-        const int at = first + k;
-        window.push_back(x[(at >= 0 && at < n) ? at : reflectIndex(at, n)]);
-    }
+    return x[std::size_t((at >= 0 && at < n) ? at : reflectIndex(at, n))];
 }
 
-/// Median of `v` (modified in place), n = v.size() > 0.
-double medianOf(std::vector<double>& v, EvenMedian even)
+/// The median of a sorted, non-empty window.
+double medianOf(const std::vector<double>& sorted, EvenMedian even)
 {
-    const std::size_t mid = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + mid, v.end());
-    const double upper = v[mid];
-    if (v.size() % 2 == 1 || even == EvenMedian::Upper)
-        return upper;
-    const double lower = *std::max_element(v.begin(), v.begin() + mid);
-    return (lower + upper) / 2;
+    const std::size_t mid = sorted.size() / 2;
+    if (sorted.size() % 2 == 1 || even == EvenMedian::Upper)
+        return sorted[mid];
+    return (sorted[mid - 1] + sorted[mid]) / 2;
+}
+
+/// Slides the window of scipy's placement over x, keeping its non-NaN values sorted (one
+/// removal and one insertion per step instead of a selection per element), and writes
+/// `medianOf` of each window, or NaN for a window with no value.
+std::vector<double> slidingMedian(std::span<const double> x, int size, EvenMedian even)
+{
+    checkSize(size);
+    const int n = int(x.size());
+    std::vector<double> out(x.size());
+    if (n == 0)
+        return out;
+    const int before = size / 2; // the window of i is [i - before, i - before + size)
+    std::vector<double> window;
+    window.reserve(std::size_t(size));
+    for (int k = 0; k < size; ++k) {
+        const double v = valueAt(x, k - before);
+        if (!std::isnan(v))
+            window.push_back(v);
+    }
+    std::sort(window.begin(), window.end());
+    for (int i = 0;; ++i) {
+        out[std::size_t(i)] =
+            window.empty() ? std::numeric_limits<double>::quiet_NaN() : medianOf(window, even);
+        if (i + 1 == n)
+            break;
+        const double leaving = valueAt(x, i - before);
+        const double entering = valueAt(x, i - before + size);
+        if (std::isnan(leaving) || std::isnan(entering)) {
+            if (!std::isnan(leaving))
+                window.erase(std::lower_bound(window.begin(), window.end(), leaving));
+            if (!std::isnan(entering))
+                window.insert(std::upper_bound(window.begin(), window.end(), entering), entering);
+            continue;
+        }
+        // The common case: replace one value and shift it into order (a few moves).
+        std::size_t p =
+            std::size_t(std::lower_bound(window.begin(), window.end(), leaving) - window.begin());
+        if (entering >= leaving) {
+            for (; p + 1 < window.size() && window[p + 1] < entering; ++p)
+                window[p] = window[p + 1];
+        } else {
+            for (; p > 0 && window[p - 1] > entering; --p)
+                window[p] = window[p - 1];
+        }
+        window[p] = entering;
+    }
+    return out;
 }
 
 } // namespace
 
 std::vector<double> medianFilter(std::span<const double> x, int size, EvenMedian even)
 {
-    checkSize(size);
-    std::vector<double> out(x.size());
-    std::vector<double> window;
-    window.reserve(std::size_t(size));
-    for (int i = 0; i < int(x.size()); ++i) {
-        gather(x, i, size, window);
-        out[i] = medianOf(window, even);
-    }
-    return out;
+    return slidingMedian(x, size, even);
 }
 
 std::vector<double> nanMedianFilter(std::span<const double> x, int size)
 {
-    checkSize(size);
-    std::vector<double> out(x.size());
-    std::vector<double> window;
-    window.reserve(std::size_t(size));
-    for (int i = 0; i < int(x.size()); ++i) {
-        gather(x, i, size, window);
-        window.erase(
-            std::remove_if(window.begin(), window.end(), [](double v) { return std::isnan(v); }),
-            window.end());
-        out[i] = window.empty() ? std::numeric_limits<double>::quiet_NaN()
-                                : medianOf(window, EvenMedian::Mean);
-    }
-    return out;
+    return slidingMedian(x, size, EvenMedian::Mean);
 }
 
 } // namespace hp::core

@@ -20,8 +20,9 @@ int reflectIndex(int index, int length) noexcept;
 /// 1-D median filter with scipy's window placement and `reflect` borders: the window of
 /// element i covers i - size/2 .. i + (size-1)/2 (for size 10: i-5 .. i+4). With
 /// EvenMedian::Upper it equals `scipy.ndimage.median_filter(x, size, mode='reflect')`
-/// (reference §2.1). Values must not be NaN. Returns a vector of x.size() values; empty in,
-/// empty out. Throws InvalidArgument when size < 1.
+/// (reference §2.1). Values should not be NaN (they would be skipped, where scipy sorts them
+/// last). Returns x.size() values; empty in, empty out. O(n * size). Throws InvalidArgument when
+/// size < 1.
 std::vector<double> medianFilter(std::span<const double> x, int size,
                                  EvenMedian even = EvenMedian::Upper);
 

@@ -18,18 +18,54 @@ void ObjectTracker::keep(ObjectTrack&& track)
     }
 }
 
+namespace {
+
+/// iou() with a cheap exit for boxes that do not overlap, the common case across tracks.
+double overlapIou(const Box& a, const Box& b) noexcept
+{
+    if (a.right <= b.left || b.right <= a.left || a.bottom <= b.top || b.bottom <= a.top)
+        return 0.0;
+    return iou(a, b);
+}
+
+} // namespace
+
 void ObjectTracker::addFrame(std::span<const ObjectDetection> objects)
 {
     const int rows = int(m_active.size());
     const int cols = int(objects.size());
     m_cost.assign(std::size_t(rows) * cols, 0.0);
+    m_rowNonZero.assign(std::size_t(rows), 0);
+    m_colNonZero.assign(std::size_t(cols), 0);
+    m_confident.clear();
+    for (int j = 0; j < cols; ++j)
+        if (double(objects[j].score) > m_options.scoreThreshold)
+            m_confident.push_back(j);
+    bool isolated = true; // at most one non-zero cost per row and per column
     for (int t = 0; t < rows; ++t) {
         const Box& box = m_active[t].track.last.box;
-        for (int j = 0; j < cols; ++j)
-            if (double(objects[j].score) > m_options.scoreThreshold)
-                m_cost[std::size_t(t) * cols + j] = -iou(box, objects[j].box);
+        for (const int j : m_confident) {
+            const double overlap = overlapIou(box, objects[j].box);
+            if (overlap == 0.0)
+                continue;
+            m_cost[std::size_t(t) * cols + j] = -overlap;
+            isolated = isolated && ++m_rowNonZero[t] == 1 && ++m_colNonZero[j] == 1;
+        }
     }
-    const std::span<const int> assigned = m_solver.solve(m_cost, rows, cols);
+    // When the non-zero costs form a partial matching, every optimal assignment contains all
+    // of those pairs (swapping one in only lowers the cost), and the zero-cost pairs are
+    // dropped below anyway: the kept pairs are the solver's without running it.
+    std::span<const int> assigned;
+    if (isolated) {
+        m_direct.assign(std::size_t(rows), -1);
+        for (int t = 0; t < rows; ++t)
+            for (int j = 0; j < cols && m_rowNonZero[t]; ++j)
+                if (m_cost[std::size_t(t) * cols + j] != 0.0)
+                    m_direct[t] = j;
+        assigned = m_direct;
+    } else {
+        assigned = m_solver.solve(m_cost, rows, cols);
+    }
 
     m_objectTaken.assign(std::size_t(cols), 0);
     m_next.clear();
@@ -53,8 +89,8 @@ void ObjectTracker::addFrame(std::span<const ObjectDetection> objects)
         else
             m_next.push_back(std::move(active));
     }
-    for (int j = 0; j < cols; ++j) {
-        if (m_objectTaken[j] || !(double(objects[j].score) > m_options.scoreThreshold))
+    for (const int j : m_confident) {
+        if (m_objectTaken[j])
             continue;
         Active started;
         started.track.entries.push_back({m_frame, j});

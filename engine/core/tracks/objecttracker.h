@@ -80,6 +80,10 @@ private:
     std::vector<ObjectTrack> m_kept;
     std::vector<double> m_cost;
     std::vector<char> m_objectTaken;
+    std::vector<int> m_rowNonZero;
+    std::vector<int> m_colNonZero;
+    std::vector<int> m_direct;
+    std::vector<int> m_confident; ///< this frame's objects with score > scoreThreshold
     AssignmentSolver m_solver;
     int m_frame = 0;
 };

@@ -15,13 +15,14 @@ std::vector<int> associateTrackHands(const ObjectTrack& track,
 {
     std::vector<int> picked(track.entries.size(), -1);
     std::array<int, 2> sideCount{0, 0};
+    std::vector<int> matches;
     for (std::size_t e = 0; e < track.entries.size(); ++e) {
         const TrackEntry& entry = track.entries[e];
         const FrameDetections& frame = frames[std::size_t(entry.frame)];
         if (frame.hands.empty())
             continue;
-        const std::vector<int> matches =
-            matchHandsToObjects(frame, options.objectThreshold, options.handThreshold);
+        matchHandsToObjects(frame, options.objectThreshold, options.handThreshold, 1.0, 1.0,
+                            matches);
 
         std::array<float, 2> sideMax{-std::numeric_limits<float>::infinity(),
                                      -std::numeric_limits<float>::infinity()};

@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// bench_tracks [--videos N] [--frames F] [--seed S] [--python-videos K] [--python EXE]
+//              [--no-python] [--repeat R]
+//
+// Object-track mining speed (`handprobe mine --kind objects --no-crops`: linking with the
+// Hungarian solver, box smoothing, hand association, sampling, segments) on a synthetic set
+// of N videos x F detection frames, against bench/tracks/reference_tracks.py, a
+// straightforward Python + NumPy/SciPy (`linear_sum_assignment`, `median_filter`)
+// implementation of the same algorithm, run side by side on the same detections.
+//
+// Prints detection frames per CPU second for both (CPU time, so other processes on a busy
+// machine distort it less than wall time; wall time is shown too), the ratio, and the work
+// done (tracks,
+// entries, samples), which must agree between the two (exit status 1 otherwise). The Python
+// side runs on the first K videos (default: all) so a quick run stays quick; rates are per
+// frame either way. Peak memory is printed per video count to show it stays flat.
+#include "core/tracks/minedtrack.h"
+#include "core/tracks/objecttracker.h"
+#include "core/tracks/sampling.h"
+
+#include "detectionsynth.h"
+
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace hp;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// CPU seconds of this process (the miner is single-threaded).
+double cpuSeconds()
+{
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+struct Work {
+    long long frames = 0;
+    long long tracks = 0;
+    long long entries = 0;
+    long long samples = 0;
+};
+
+/// Mines the object tracks of `frames` the way `handprobe mine --kind objects` does.
+void mineVideo(const std::vector<core::FrameDetections>& frames, double fps, Work& work)
+{
+    std::vector<core::ObjectTrack> tracks = core::linkObjectTracks(frames);
+    const int rate = core::objectSampleRate(fps);
+    for (core::ObjectTrack& t : tracks) {
+        work.entries += long(t.entries.size());
+        const core::MinedObjectTrack m =
+            core::mineObjectTrack(std::move(t), frames, rate, core::Quirks::reference());
+        work.samples += long(m.samples.size());
+        ++work.tracks;
+    }
+    work.frames += long(frames.size());
+}
+
+long peakRssKiB()
+{
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return usage.ru_maxrss;
+}
+
+/// Extracts `"key": number` from the script's one-line JSON.
+double jsonNumber(const std::string& text, const std::string& key)
+{
+    const std::size_t at = text.find("\"" + key + "\":");
+    return at == std::string::npos ? -1 : std::atof(text.c_str() + at + key.size() + 3);
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    int videos = 100, frames = 1500, pythonVideos = -1, repeat = 3;
+    std::uint64_t seed = 1;
+    std::string python = "/usr/bin/python3";
+    bool runPython = true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> const char* {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "%s needs a value\n", a.c_str());
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        if (a == "--videos")
+            videos = std::atoi(next());
+        else if (a == "--frames")
+            frames = std::atoi(next());
+        else if (a == "--seed")
+            seed = std::strtoull(next(), nullptr, 10);
+        else if (a == "--python-videos")
+            pythonVideos = std::atoi(next());
+        else if (a == "--python")
+            python = next();
+        else if (a == "--no-python")
+            runPython = false;
+        else if (a == "--repeat")
+            repeat = std::max(1, std::atoi(next()));
+        else {
+            std::fprintf(stderr, "usage: bench_tracks [--videos N] [--frames F] [--seed S] "
+                                 "[--python-videos K] [--python EXE] [--no-python] "
+                                 "[--repeat R]\n");
+            return 2;
+        }
+    }
+    if (pythonVideos < 0 || pythonVideos > videos)
+        pythonVideos = videos;
+
+    // Alternate EPIC's two common frame rates (sample rate 6 and 5).
+    std::vector<bench::SynthVideo> set;
+    for (int v = 0; v < videos; ++v) {
+        bench::DetectionSynthOptions o;
+        o.frames = frames;
+        o.fps = v % 3 == 2 ? 50.0 : 59.94;
+        o.seed = seed * 1000003 + std::uint64_t(v);
+        set.push_back({"B" + std::to_string(v), o.fps, 456, 256, bench::synthesizeDetections(o)});
+    }
+    const long rssAfterInput = peakRssKiB();
+
+    // C++: best of `repeat` passes over the whole set; peak memory sampled as videos go.
+    double best = 1e300, bestWall = 1e300;
+    Work cpp, cppSubset;
+    std::vector<long> rssAt;
+    for (int r = 0; r < repeat; ++r) {
+        Work w, subset;
+        const auto t0 = Clock::now();
+        const double c0 = cpuSeconds();
+        for (int v = 0; v < videos; ++v) {
+            mineVideo(set[std::size_t(v)].frames, set[std::size_t(v)].fps, w);
+            if (v + 1 == pythonVideos)
+                subset = w;
+            if (r == 0 && (v + 1 == 1 || v + 1 == videos / 2 || v + 1 == videos))
+                rssAt.push_back(peakRssKiB());
+        }
+        best = std::min(best, cpuSeconds() - c0);
+        bestWall = std::min(bestWall, std::chrono::duration<double>(Clock::now() - t0).count());
+        cpp = w;
+        cppSubset = subset;
+    }
+    const double cppRate = double(cpp.frames) / best;
+    std::printf("synthetic set: %d videos x %d detection frames (%lld frames)\n", videos, frames,
+                cpp.frames);
+    std::printf("C++      %12.0f frames/CPU-s  (%.3f CPU s, %.3f s wall, best of %d)  tracks %lld  "
+                "entries %lld  samples %lld\n",
+                cppRate, best, bestWall, repeat, cpp.tracks, cpp.entries, cpp.samples);
+    std::printf("peak RSS: %ld KiB with the input generated; %ld / %ld / %ld KiB after 1 / %d / "
+                "%d videos mined\n",
+                rssAfterInput, rssAt.empty() ? 0 : rssAt[0], rssAt.size() > 1 ? rssAt[1] : 0,
+                rssAt.size() > 2 ? rssAt[2] : 0, videos / 2, videos);
+    if (!runPython)
+        return 0;
+
+    const fs::path dir = fs::temp_directory_path() / "handprobe-bench-tracks";
+    fs::create_directories(dir);
+    const fs::path input = dir / "detections.json";
+    {
+        std::FILE* f = std::fopen(input.c_str(), "w");
+        if (!f) {
+            std::fprintf(stderr, "%s: cannot write\n", input.c_str());
+            return 1;
+        }
+        bench::writeReferenceInput(
+            f, std::vector<bench::SynthVideo>(set.begin(), set.begin() + pythonVideos));
+        std::fclose(f);
+    }
+    const std::string command =
+        python + " " + HP_REFERENCE_SCRIPT + " " + input.string() + " --kind objects --time";
+    std::FILE* pipe = popen(command.c_str(), "r");
+    std::string out;
+    char buffer[4096];
+    while (pipe && std::fgets(buffer, sizeof buffer, pipe))
+        out += buffer;
+    if (!pipe || pclose(pipe) != 0 || out.empty()) {
+        std::fprintf(stderr, "python reference failed: %s\n", command.c_str());
+        return 1;
+    }
+    const double pyRate = jsonNumber(out, "frames_per_cpu_second");
+    const long long pyTracks = (long long)jsonNumber(out, "tracks");
+    const long long pyEntries = (long long)jsonNumber(out, "entries");
+    const long long pySamples = (long long)jsonNumber(out, "samples");
+    std::printf(
+        "Python   %12.0f frames/CPU-s  (%.3f CPU s, %.3f s wall on %d videos)  tracks %lld  "
+        "entries %lld  samples %lld\n",
+        pyRate, jsonNumber(out, "cpu_seconds"), jsonNumber(out, "seconds"), pythonVideos, pyTracks,
+        pyEntries, pySamples);
+    std::printf("speed-up %12.1fx\n", cppRate / pyRate);
+    if (pyTracks != cppSubset.tracks || pyEntries != cppSubset.entries ||
+        pySamples != cppSubset.samples) {
+        std::fprintf(stderr,
+                     "MISMATCH: C++ on the same %d videos: tracks %lld entries %lld "
+                     "samples %lld\n",
+                     pythonVideos, cppSubset.tracks, cppSubset.entries, cppSubset.samples);
+        return 1;
+    }
+    std::printf("work agrees with the Python reference on %d videos\n", pythonVideos);
+    return 0;
+}
