@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 
 namespace hp::core {
 namespace {
@@ -137,12 +138,71 @@ unsigned char clip8(std::int32_t sum)
     return static_cast<unsigned char>(std::clamp(sum >> kPrecisionBits, 0, 255));
 }
 
+/// The horizontal kernels of an L image laid out for a fixed-length inner loop: every output
+/// pixel reads `taps` (a multiple of 8) source pixels from `start`, with zero weights where
+/// Pillow's kernel is shorter, so the compiler can vectorise the taps.
+struct FixedTaps {
+    int taps = 0;
+    std::vector<int> start;
+    std::vector<std::int32_t> weights; // outSize x taps
+};
+
+/// nullopt when the source row is shorter than the padded kernel (tiny images).
+std::optional<FixedTaps> fixedTaps(const Coefficients& c, int inSize)
+{
+    FixedTaps f;
+    f.taps = (c.taps + 7) / 8 * 8;
+    if (f.taps > inSize)
+        return std::nullopt;
+    const std::size_t outSize = c.first.size();
+    f.start.resize(outSize);
+    f.weights.assign(outSize * std::size_t(f.taps), 0);
+    for (std::size_t xx = 0; xx < outSize; ++xx) {
+        const int start = std::min(c.first[xx], inSize - f.taps);
+        f.start[xx] = start;
+        std::copy_n(&c.weights[xx * std::size_t(c.taps)], c.count[xx],
+                    &f.weights[xx * std::size_t(f.taps) + std::size_t(c.first[xx] - start)]);
+    }
+    return f;
+}
+
+// Integer sums are exact in any order, so these loops give Pillow's per-pixel sums while
+// vectorising; AVX2 (8 x 32-bit multiplies) is picked at run time where the CPU has it.
+__attribute__((target_clones("avx2", "default"))) void
+horizontalGreyRow(const unsigned char* in, unsigned char* out, const FixedTaps& f)
+{
+    const std::size_t taps = std::size_t(f.taps);
+    for (std::size_t xx = 0; xx < f.start.size(); ++xx) {
+        const unsigned char* line = in + f.start[xx];
+        const std::int32_t* k = &f.weights[xx * taps];
+        std::int32_t sum = 1 << (kPrecisionBits - 1);
+        for (std::size_t x = 0; x < taps; ++x)
+            sum += std::int32_t(line[x]) * k[x];
+        out[xx] = clip8(sum);
+    }
+}
+
+__attribute__((target_clones("avx2", "default"))) void
+accumulateRow(const unsigned char* in, std::int32_t weight, std::int32_t* sums, int count)
+{
+    for (int i = 0; i < count; ++i)
+        sums[i] += std::int32_t(in[i]) * weight;
+}
+
 /// Horizontal pass over source rows [rowBegin, rowEnd).
 cv::Mat resampleHorizontal(const cv::Mat& src, int outWidth, int rowBegin, int rowEnd,
                            const Coefficients& c)
 {
     const int channels = src.channels();
     cv::Mat out(rowEnd - rowBegin, outWidth, src.type());
+    if (channels == 1) {
+        if (const std::optional<FixedTaps> f = fixedTaps(c, src.cols)) {
+            for (int y = rowBegin; y < rowEnd; ++y)
+                horizontalGreyRow(src.ptr<unsigned char>(y), out.ptr<unsigned char>(y - rowBegin),
+                                  *f);
+            return out;
+        }
+    }
     for (int y = rowBegin; y < rowEnd; ++y) {
         const unsigned char* in = src.ptr<unsigned char>(y);
         unsigned char* dst = out.ptr<unsigned char>(y - rowBegin);
@@ -170,14 +230,9 @@ cv::Mat resampleVertical(const cv::Mat& src, int outHeight, int rowOffset, const
     for (int yy = 0; yy < outHeight; ++yy) {
         const std::int32_t* k = &c.weights[std::size_t(yy) * c.taps];
         std::fill(sums.begin(), sums.end(), 1 << (kPrecisionBits - 1));
-        // Integer sums: accumulating row by row gives Pillow's per-pixel sums exactly and
-        // lets the compiler vectorise along the row.
-        for (int y = 0; y < c.count[yy]; ++y) {
-            const unsigned char* in = src.ptr<unsigned char>(c.first[yy] - rowOffset + y);
-            const std::int32_t w = k[y];
-            for (int i = 0; i < values; ++i)
-                sums[i] += std::int32_t(in[i]) * w;
-        }
+        for (int y = 0; y < c.count[yy]; ++y)
+            accumulateRow(src.ptr<unsigned char>(c.first[yy] - rowOffset + y), k[y], sums.data(),
+                          values);
         unsigned char* dst = out.ptr<unsigned char>(yy);
         for (int i = 0; i < values; ++i)
             dst[i] = clip8(sums[i]);

@@ -7,6 +7,7 @@
 
 #include <libdeflate.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -81,34 +82,57 @@ int paeth(int a, int b, int c)
 }
 
 /// Reverses the PNG filter of one row into `out`; `prev` is the previous decoded row (zeros
-/// above the first). Returns false for an unknown filter type.
+/// above the first). Returns false for an unknown filter type. The first `bpp` bytes have no
+/// left neighbour and are done apart, so the main loops carry no per-byte branch.
 bool unfilterRow(int type, const unsigned char* in, const unsigned char* prev, unsigned char* out,
-                 std::size_t rowBytes, int bpp)
+                 std::size_t rowBytes, std::size_t bpp)
 {
+    const std::size_t head = std::min(bpp, rowBytes);
     switch (type) {
     case 0:
         std::memcpy(out, in, rowBytes);
         return true;
     case 1:
-        for (std::size_t i = 0; i < rowBytes; ++i)
-            out[i] = static_cast<unsigned char>(in[i] + (i >= std::size_t(bpp) ? out[i - bpp] : 0));
+        std::memcpy(out, in, head);
+        if (bpp == 1) { // keep the running value in a register, not a store-load chain
+            unsigned char left = out[0];
+            for (std::size_t i = 1; i < rowBytes; ++i)
+                out[i] = left = static_cast<unsigned char>(in[i] + left);
+            return true;
+        }
+        for (std::size_t i = bpp; i < rowBytes; ++i)
+            out[i] = static_cast<unsigned char>(in[i] + out[i - bpp]);
         return true;
     case 2:
         for (std::size_t i = 0; i < rowBytes; ++i)
             out[i] = static_cast<unsigned char>(in[i] + prev[i]);
         return true;
     case 3:
-        for (std::size_t i = 0; i < rowBytes; ++i) {
-            const int left = i >= std::size_t(bpp) ? out[i - bpp] : 0;
-            out[i] = static_cast<unsigned char>(in[i] + ((left + prev[i]) >> 1));
-        }
+        for (std::size_t i = 0; i < head; ++i)
+            out[i] = static_cast<unsigned char>(in[i] + (prev[i] >> 1));
+        for (std::size_t i = bpp; i < rowBytes; ++i)
+            out[i] = static_cast<unsigned char>(in[i] + ((out[i - bpp] + prev[i]) >> 1));
         return true;
     case 4:
-        for (std::size_t i = 0; i < rowBytes; ++i) {
-            const bool hasLeft = i >= std::size_t(bpp);
-            const int left = hasLeft ? out[i - bpp] : 0;
-            const int upLeft = hasLeft ? prev[i - bpp] : 0;
-            out[i] = static_cast<unsigned char>(in[i] + paeth(left, prev[i], upLeft));
+        for (std::size_t i = 0; i < head; ++i) // paeth(0, up, 0) is up
+            out[i] = static_cast<unsigned char>(in[i] + prev[i]);
+        // Where the row above is flat (b == c) the predictor is the left pixel: the common
+        // case in masks and heatmaps, and a well-predicted branch.
+        if (bpp == 1) {
+            int left = out[0];
+            for (std::size_t i = 1; i < rowBytes; ++i) {
+                const int predictor =
+                    prev[i] == prev[i - 1] ? left : paeth(left, prev[i], prev[i - 1]);
+                left = (in[i] + predictor) & 0xff;
+                out[i] = static_cast<unsigned char>(left);
+            }
+            return true;
+        }
+        for (std::size_t i = bpp; i < rowBytes; ++i) {
+            const int left = out[i - bpp];
+            const int predictor =
+                prev[i] == prev[i - bpp] ? left : paeth(left, prev[i], prev[i - bpp]);
+            out[i] = static_cast<unsigned char>(in[i] + predictor);
         }
         return true;
     default:
@@ -120,18 +144,54 @@ struct DecompressorDeleter {
     void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
 };
 
+/// Scratch space for the inflated rows, kept per thread: allocating (and faulting in) a fresh
+/// multi-MB buffer per file cost more than the decoding itself. Buffers above 64 MiB are not
+/// kept.
+unsigned char* inflateBuffer(std::size_t bytes)
+{
+    constexpr std::size_t kKeep = std::size_t(64) << 20;
+    thread_local std::unique_ptr<unsigned char[]> kept;
+    thread_local std::size_t keptSize = 0;
+    thread_local std::unique_ptr<unsigned char[]> large;
+    if (bytes > kKeep) {
+        large.reset(new unsigned char[bytes]);
+        return large.get();
+    }
+    large.reset();
+    if (keptSize < bytes) {
+        kept.reset(new unsigned char[bytes]);
+        keptSize = bytes;
+    }
+    return kept.get();
+}
+
 } // namespace
 
 cv::Mat readPng(const std::filesystem::path& path, std::uint64_t maxBytes)
 {
+    cv::Mat image;
+    readPng(path, image, maxBytes);
+    return image;
+}
+
+void readPng(const std::filesystem::path& path, cv::Mat& image, std::uint64_t maxBytes)
+{
     // A PNG never holds more than the decoded bytes plus a little (deflate cannot expand much);
     // the file-size guard keeps a mistaken multi-GB input from being read at all.
     const std::string data = readFile(path, maxBytes + (std::uint64_t(1) << 20));
-    return decodePng(std::as_bytes(std::span(data)), path, maxBytes);
+    decodePng(std::as_bytes(std::span(data)), path, image, maxBytes);
 }
 
 cv::Mat decodePng(std::span<const std::byte> bytes, const std::filesystem::path& path,
                   std::uint64_t maxBytes)
+{
+    cv::Mat image;
+    decodePng(bytes, path, image, maxBytes);
+    return image;
+}
+
+void decodePng(std::span<const std::byte> bytes, const std::filesystem::path& path, cv::Mat& image,
+               std::uint64_t maxBytes)
 {
     const auto* file = reinterpret_cast<const unsigned char*>(bytes.data());
     const std::size_t size = bytes.size();
@@ -188,14 +248,14 @@ cv::Mat decodePng(std::span<const std::byte> bytes, const std::filesystem::path&
 
     const std::size_t rowBytes = std::size_t(header.width) * std::size_t(header.channels);
     const std::size_t expected = (rowBytes + 1) * header.height;
-    std::vector<unsigned char> filtered(expected);
+    unsigned char* filtered = inflateBuffer(expected);
     std::unique_ptr<libdeflate_decompressor, DecompressorDeleter> inflater(
         libdeflate_alloc_decompressor());
     if (!inflater)
         throw FileError(path, "out of memory for the decompressor");
     std::size_t produced = 0;
     const libdeflate_result result = libdeflate_zlib_decompress(
-        inflater.get(), compressed.data(), compressed.size(), filtered.data(), expected, &produced);
+        inflater.get(), compressed.data(), compressed.size(), filtered, expected, &produced);
     if (result == LIBDEFLATE_SHORT_OUTPUT)
         throw FileError(path, str("image data ends early: ", produced, " of ", expected,
                                   " bytes (truncated or damaged file)"));
@@ -205,16 +265,15 @@ cv::Mat decodePng(std::span<const std::byte> bytes, const std::filesystem::path&
     if (result != LIBDEFLATE_SUCCESS)
         throw FileError(path, "corrupt image data (bad deflate stream)");
 
-    cv::Mat image(int(header.height), int(header.width), CV_8UC(header.channels));
+    image.create(int(header.height), int(header.width), CV_8UC(header.channels));
     const std::vector<unsigned char> zeros(rowBytes, 0);
     for (int y = 0; y < image.rows; ++y) {
-        const unsigned char* in = filtered.data() + std::size_t(y) * (rowBytes + 1);
+        const unsigned char* in = filtered + std::size_t(y) * (rowBytes + 1);
         const unsigned char* prev = y > 0 ? image.ptr<unsigned char>(y - 1) : zeros.data();
         if (!unfilterRow(in[0], in + 1, prev, image.ptr<unsigned char>(y), rowBytes,
-                         header.channels))
+                         std::size_t(header.channels)))
             throw FileError(path, str("row ", y, ": unknown filter type ", int(in[0])));
     }
-    return image;
 }
 
 } // namespace hp::core

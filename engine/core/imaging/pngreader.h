@@ -24,8 +24,15 @@ namespace hp::core {
 /// filter). Thread-safe (no shared state).
 cv::Mat readPng(const std::filesystem::path& path, std::uint64_t maxBytes = std::uint64_t(1) << 30);
 
+/// readPng() into `image`, reusing its buffer when the size and type match (a loop over
+/// same-sized files then allocates nothing). Same failures; `image` is unspecified after one.
+void readPng(const std::filesystem::path& path, cv::Mat& image,
+             std::uint64_t maxBytes = std::uint64_t(1) << 30);
+
 /// readPng() on bytes already in memory; `path` only names the data in error messages.
 cv::Mat decodePng(std::span<const std::byte> bytes, const std::filesystem::path& path,
                   std::uint64_t maxBytes = std::uint64_t(1) << 30);
+void decodePng(std::span<const std::byte> bytes, const std::filesystem::path& path, cv::Mat& image,
+               std::uint64_t maxBytes = std::uint64_t(1) << 30);
 
 } // namespace hp::core

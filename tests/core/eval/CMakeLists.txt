@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+hp_add_qtest(tst_averageprecision SOURCES tst_averageprecision.cpp LIBS hp_core_eval)
+hp_add_qtest(tst_roibenchmark SOURCES tst_roibenchmark.cpp
+    LIBS hp_core_eval opencv_imgcodecs opencv_imgproc)
