@@ -6,6 +6,11 @@
 
 namespace hp::core {
 
+PyValue::PyValue(Value value)
+    : m_value(std::move(value))
+{
+}
+
 PyValue PyValue::boolean(bool value)
 {
     return PyValue(Value(std::in_place_index<1>, value));

@@ -86,10 +86,7 @@ private:
     using Value = std::variant<std::monostate, bool, std::int64_t, double, Str, Bytes, Tuple, List,
                                Dict, NdArray>;
 
-    explicit PyValue(Value value)
-        : m_value(std::move(value))
-    {
-    }
+    explicit PyValue(Value value);
     [[noreturn]] void wrongKind(Kind wanted) const;
 
     Value m_value;
