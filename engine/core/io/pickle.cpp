@@ -437,7 +437,7 @@ private:
             appendRaw(&n.i, sizeof n.i);
             return;
         case NodeKind::Float:
-            if (n.f == double(std::int64_t(n.f)) && std::abs(n.f) < 9e18) {
+            if (std::abs(n.f) < 9e18 && n.f == double(std::int64_t(n.f))) {
                 const std::int64_t asInt = std::int64_t(n.f);
                 out += 'i';
                 appendRaw(&asInt, sizeof asInt);

@@ -278,6 +278,22 @@ private Q_SLOTS:
         }
     }
 
+    /// Python's key equality: 1, 1.0 and True are one key; NaN and huge floats are keys of
+    /// their own (and converting them must not overflow an integer).
+    void floatDictKeys()
+    {
+        const V value = readPickle(bytesOf(writePickle(V::dict({
+            {V::integer(1), s("int")},
+            {V::real(std::numeric_limits<double>::quiet_NaN()), s("nan")},
+            {V::real(1e300), s("huge")},
+            {V::real(1.0), s("float one")},
+            {V::boolean(true), s("true")},
+        }))));
+        QCOMPARE(value.dictItems().size(), std::size_t(3));
+        QCOMPARE(value.dictItems()[0].key.asInt(), std::int64_t(1));
+        QCOMPARE(value.dictItems()[0].value.asStr(), std::string("true"));
+    }
+
     void limitsApply()
     {
         const std::string data = readFixture("plain_p4.pkl");
