@@ -4,8 +4,11 @@
 hp_add_core_module(eval
     SOURCES
         averageprecision.cpp
+        benchmarksplit.cpp
         framepool.cpp
+        gaobenchmark.cpp
         numpyargsort.cpp
         roibenchmark.cpp
+        statesbenchmark.cpp
         statesmetric.cpp
-    PUBLIC_LIBS hp_core_base hp_core_imaging opencv_core nlohmann_json::nlohmann_json)
+    PUBLIC_LIBS hp_core_base hp_core_imaging hp_core_io opencv_core nlohmann_json::nlohmann_json)

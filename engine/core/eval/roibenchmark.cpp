@@ -4,8 +4,8 @@
 
 #include "core/base/error.h"
 #include "core/base/feedback.h"
-#include "core/base/files.h"
 #include "core/base/text.h"
+#include "core/eval/benchmarksplit.h"
 #include "core/eval/framepool.h"
 #include "core/imaging/pillowblur.h"
 #include "core/imaging/pillowresample.h"
@@ -106,38 +106,6 @@ const RoiCurve& RoiReport::at(std::string_view category, int dilation) const
         "category", str("no EPIC-ROI result for category ", category, " with dilation ", dilation));
 }
 
-std::vector<std::string> readRoiSplit(const std::filesystem::path& framesJson,
-                                      std::string_view split)
-{
-    if (split != "val" && split != "test")
-        throw InvalidArgument("--split", str("expected val or test, got '", printable(split), "'"));
-    nlohmann::json json;
-    try {
-        json = nlohmann::json::parse(readFile(framesJson, std::uint64_t(64) << 20));
-    } catch (const nlohmann::json::exception& e) {
-        throw FileError(framesJson, str("not valid JSON: ", e.what()));
-    }
-    const std::string key = std::string(split) + "_images";
-    if (!json.is_object() || !json.contains(key) || !json[key].is_array())
-        throw FileError(framesJson,
-                        "no '" + key + "' list (expected EPIC-ROI annotated_frames.json)");
-    std::vector<std::string> frames;
-    for (const nlohmann::json& name : json[key]) {
-        if (!name.is_string())
-            throw FileError(framesJson, "'" + key + "' holds a non-string entry");
-        std::string frame = name.get<std::string>();
-        if (endsWith(frame, ".png"))
-            frame.resize(frame.size() - 4);
-        // Names become file names below the data folders: refuse anything path-like.
-        if (frame.empty() || frame.find('/') != std::string::npos || frame == "." || frame == "..")
-            throw FileError(framesJson, "invalid frame name '" + printable(frame) + "'");
-        frames.push_back(std::move(frame));
-    }
-    if (frames.empty())
-        throw FileError(framesJson, "'" + key + "' is empty");
-    return frames;
-}
-
 cv::Mat prepareRoiPrediction(const cv::Mat& prediction, int blurRadius)
 {
     checkGrey(prediction, "prediction");
@@ -194,7 +162,7 @@ RoiReport evaluateRoi(const RoiOptions& options, Feedback& feedback)
     RoiReport report;
     report.split = options.split;
     std::vector<std::string> missingFiles;
-    for (const std::string& frame : readRoiSplit(options.framesJson, options.split)) {
+    for (const std::string& frame : readBenchmarkSplit(options.framesJson, options.split, ".png")) {
         const auto pred = predictionPath(options.predictions, frame);
         const auto mrcnn = predictionPath(options.maskRcnn, frame);
         const bool missing = !std::filesystem::exists(pred);

@@ -82,11 +82,6 @@ struct RoiReport {
     const RoiCurve& at(std::string_view category, int dilation) const;
 };
 
-/// The frame names (without ".png") of split "val" or "test" in annotated_frames.json.
-/// Throws FileError for a missing/malformed file, InvalidArgument for another split.
-std::vector<std::string> readRoiSplit(const std::filesystem::path& framesJson,
-                                      std::string_view split);
-
 /// A standalone prediction as the reference scores it: Pillow ANTIALIAS resize of the 8-bit
 /// map to 384x216, then GaussianBlur(blurRadius / 5) when blurRadius > 0 (integer division, as
 /// `bradius // factor`). `prediction` is CV_8UC1 of any size. Throws InvalidArgument otherwise.

@@ -2,3 +2,5 @@
 hp_add_qtest(tst_averageprecision SOURCES tst_averageprecision.cpp LIBS hp_core_eval)
 hp_add_qtest(tst_roibenchmark SOURCES tst_roibenchmark.cpp
     LIBS hp_core_eval opencv_imgcodecs opencv_imgproc)
+hp_add_qtest(tst_gaobenchmark SOURCES tst_gaobenchmark.cpp LIBS hp_core_eval hp_core_io)
+hp_add_qtest(tst_statesbenchmark SOURCES tst_statesbenchmark.cpp LIBS hp_core_eval)

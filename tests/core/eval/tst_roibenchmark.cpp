@@ -4,6 +4,7 @@
 // synthetic full-resolution data (/usr/bin/python3), and the error paths.
 #include "core/base/error.h"
 #include "core/base/feedback.h"
+#include "core/eval/benchmarksplit.h"
 #include "core/eval/roibenchmark.h"
 
 #include "testsupport.h"
@@ -141,7 +142,8 @@ private Q_SLOTS:
         HP_REQUIRE_SHARED_DATA(kRoiData / "roi-data");
         const fs::path data = hp::test::sharedDataDir() / kRoiData;
         QTemporaryDir dir;
-        const std::vector<std::string> frames = readRoiSplit(data / "annotated_frames.json", "val");
+        const std::vector<std::string> frames =
+            readBenchmarkSplit(data / "annotated_frames.json", "val", ".png");
         QCOMPARE(frames.size(), std::size_t(32));
         const cv::Mat v = syntheticPredictor();
         for (const std::string& f : frames)
@@ -175,7 +177,8 @@ private Q_SLOTS:
         const fs::path data = hp::test::sharedDataDir() / kRoiData;
         QTemporaryDir dir;
         // Tiny constant predictions: the counts do not depend on them.
-        for (const std::string& f : readRoiSplit(data / "annotated_frames.json", "test"))
+        for (const std::string& f :
+             readBenchmarkSplit(data / "annotated_frames.json", "test", ".png"))
             writePng(fs::path(dir.path().toStdString()) / ("final_" + f + ".png"),
                      cv::Mat(4, 4, CV_8UC1, cv::Scalar(100)));
         RoiOptions o;
