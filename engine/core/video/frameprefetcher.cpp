@@ -104,7 +104,11 @@ void FramePrefetcher::run()
             bool failed = false;
             if (!m_cache.contains(next)) {
                 try {
-                    m_cache.put(next, m_reader->frame(next));
+                    // Sequential reading: no second (decoded) copy of frames this cache holds.
+                    cv::Mat frame;
+                    m_reader->seek(next);
+                    m_reader->readNext(frame);
+                    m_cache.put(next, frame);
                 } catch (const Error& e) {
                     // Not requested, so nobody to tell; a request for it reports the error.
                     logMessage(LogLevel::Debug, "video", e.what());

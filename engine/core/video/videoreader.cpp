@@ -15,6 +15,9 @@ namespace hp::core {
 std::unique_ptr<VideoReader> VideoReader::open(const fs::path& fileOrFrameFolder,
                                                const VideoOpenOptions& options)
 {
+    if (options.decodedCacheFrames < 0)
+        throw InvalidArgument("decoded cache frames",
+                              str(options.decodedCacheFrames, " must not be negative"));
     if (options.decoderThreads < 0 || options.decoderThreads > 64)
         throw InvalidArgument("decoder threads", str(options.decoderThreads, " is outside 0..64"));
     if (options.frameFolderFpsNumerator < 1 || options.frameFolderFpsDenominator < 1)
@@ -50,14 +53,14 @@ cv::Mat VideoReader::frame(std::int64_t index)
 void VideoReader::frame(std::int64_t index, cv::Mat& out)
 {
     checkIndex(index, m_info.frameCount);
-    readFrame(index, out);
+    readFrame(index, out, Access::Random);
 }
 
 bool VideoReader::readNext(cv::Mat& out)
 {
     if (m_position >= m_info.frameCount)
         return false;
-    readFrame(m_position, out);
+    readFrame(m_position, out, Access::Sequential);
     ++m_position;
     return true;
 }

@@ -44,9 +44,12 @@ struct VideoOpenOptions {
     std::filesystem::path indexCacheDir;
     /// Decoder threads; 0 lets FFmpeg choose (frame threads, one per core).
     int decoderThreads = 0;
-    /// Budget of the decoded-frame cache (YUV frames as decoded, so stepping back within a
-    /// GOP needs no decoding); 0 disables it.
-    std::size_t decodedCacheBytes = std::size_t(256) << 20;
+    /// Frames the decoded-frame cache holds (YUV as decoded, about 1.5 bytes a pixel: 11 MiB
+    /// at 456x256, 200 MiB at 1920x1080). Filled by frame(), not readNext(). A random access
+    /// keeps the 32 frames before its target, so stepping back from there needs no decoding.
+    /// 0 disables it (cold seeks then skip more work). Kept small on purpose: a large cache
+    /// slows decoding (every held frame is a decoder buffer that cannot be reused).
+    int decodedCacheFrames = 64;
     /// Frame rate reported for frame folders, which carry none (EPIC: 60000/1001 or 50/1).
     int frameFolderFpsNumerator = 60000;
     int frameFolderFpsDenominator = 1001;
@@ -89,15 +92,18 @@ public:
     const VideoInfo& info() const noexcept { return m_info; }
     const std::filesystem::path& path() const noexcept { return m_path; }
 
-    /// Frame `index` (0-based) as a new BGR CV_8UC3 image owned by the caller. Throws
+    /// Frame `index` (0-based) as a new BGR CV_8UC3 image owned by the caller (continuous
+    /// rows; the buffer may extend a few bytes past the last pixel). Throws
     /// InvalidArgument when index is outside [0, frameCount) and FileError when the data of
     /// that frame is damaged. Does not move position().
     cv::Mat frame(std::int64_t index);
-    /// The same into `out`, reusing its buffer when it already has the right size and type.
+    /// The same into `out`, reusing its buffer when it is one this reader allocated with the
+    /// right size (so a loop that passes the same Mat allocates once).
     void frame(std::int64_t index, cv::Mat& out);
 
     /// Reads the frame at position() into `out` (reusing its buffer) and advances; false at
-    /// the end. Consecutive calls decode sequentially, as fast as plain decoding.
+    /// the end. Consecutive calls decode sequentially, as fast as plain decoding: this path
+    /// does not fill the decoded-frame cache (use it for whole-video passes).
     bool readNext(cv::Mat& out);
     /// Moves position() to `index` in [0, frameCount]; the next readNext() returns it.
     /// Throws InvalidArgument outside that range.
@@ -113,8 +119,12 @@ public:
 protected:
     VideoReader(std::filesystem::path path, VideoInfo info);
 
+    /// How a frame is asked for: Random (frame()) keeps what it decodes for stepping back,
+    /// Sequential (readNext()) streams.
+    enum class Access { Random, Sequential };
+
     /// Decodes frame `index` (already range-checked) into `out`.
-    virtual void readFrame(std::int64_t index, cv::Mat& out) = 0;
+    virtual void readFrame(std::int64_t index, cv::Mat& out, Access access) = 0;
     /// Seconds from the first frame to frame `index` (already range-checked).
     virtual double timeOf(std::int64_t index) const = 0;
 

@@ -38,6 +38,8 @@ constexpr Fixture kFixtures[] = {
     {"mpeg4.avi", 160, 96, 60, 12, 0, false, VideoCodec::Mpeg4},
     {"odd.mp4", 161, 97, 60, 20, 2, false, VideoCodec::H264},
     {"oddmpeg4.avi", 163, 99, 40, 10, 0, false, VideoCodec::Mpeg4},
+    // The EPIC frame size; 456 is not a multiple of 16, which swscale's SIMD rounds up to.
+    {"epic.mp4", 456, 256, 60, 30, 2, false, VideoCodec::H264},
 };
 
 std::int64_t bytesDifferent(const cv::Mat& a, const cv::Mat& b)
@@ -135,12 +137,12 @@ private Q_SLOTS:
         const Fixture& f = kFixtures[fixture];
         const std::vector<cv::Mat> sequential = readAll(file(f.name));
         VideoOpenOptions options;
-        options.decodedCacheBytes = decodedCache ? options.decodedCacheBytes : 0;
+        options.decodedCacheFrames = decodedCache ? options.decodedCacheFrames : 0;
         const auto reader = VideoReader::open(file(f.name), options);
         // Without the cache every backward step decodes from the keyframe (up to 250 frames
         // here), so those rows check fewer frames to stay fast.
-        const int randomFrames = decodedCache ? 150 : 50;
-        const int backwardsFrom = decodedCache ? 0 : std::max(0, f.frames - 30);
+        const int randomFrames = decodedCache ? 100 : 40;
+        const int backwardsFrom = std::max(0, f.frames - (decodedCache ? 100 : 30));
         std::mt19937 rng(fixture * 17 + 1);
         std::uniform_int_distribution<int> pick(0, f.frames - 1);
         for (int i = 0; i < randomFrames; ++i) {
@@ -163,13 +165,13 @@ private Q_SLOTS:
         const auto reader = VideoReader::open(file(f.name));
         reader->frame(f.frames - 1);
         const VideoReaderStats before = reader->stats();
-        for (int k = f.frames - 2; k > f.frames - 40; --k)
+        for (int k = f.frames - 2; k >= f.frames - 33; --k)
             reader->frame(k);
         reader->frame(f.frames - 1);
         const VideoReaderStats after = reader->stats();
         QCOMPARE(after.seeks, before.seeks);
         QCOMPARE(after.decodedFrames, before.decodedFrames);
-        QCOMPARE(after.cacheHits - before.cacheHits, std::int64_t(39));
+        QCOMPARE(after.cacheHits - before.cacheHits, std::int64_t(33));
     }
 
     void sparseForwardReadsDoNotSeek()
@@ -177,7 +179,7 @@ private Q_SLOTS:
         // Track mining reads every 6th frame: that must stay one sequential decode.
         const Fixture& f = kFixtures[0];
         VideoOpenOptions options;
-        options.decodedCacheBytes = 0;
+        options.decodedCacheFrames = 0;
         const auto reader = VideoReader::open(file(f.name), options);
         const TestPattern pattern(f.width, f.height);
         for (int k = 0; k < f.frames; k += 6)
@@ -189,7 +191,7 @@ private Q_SLOTS:
     {
         const Fixture& f = kFixtures[2];
         VideoOpenOptions options;
-        options.decodedCacheBytes = 0;
+        options.decodedCacheFrames = 0;
         const auto reader = VideoReader::open(file(f.name), options);
         const TestPattern pattern(f.width, f.height);
         QCOMPARE(pattern.readNumber(reader->frame(260)), std::int64_t(260));
@@ -238,24 +240,34 @@ private Q_SLOTS:
         QTest::addColumn<QString>("name");
         QTest::newRow("odd 4:4:4 h264") << "odd.mp4";
         QTest::newRow("odd 4:2:0 mpeg4") << "oddmpeg4.avi";
-        QTest::newRow("even") << "closed.mp4";
+        QTest::newRow("EPIC 456x256") << "epic.mp4";
+        QTest::newRow("multiple of 16") << "closed.mp4";
     }
     void conversionStaysInsideTheImage()
     {
-        // SIMD colour conversion must not write past the last pixel of an odd-sized frame.
+        // swscale's SIMD stores run past the end of a row (widths that are not a multiple of
+        // 16). A caller's buffer - here a view into a larger image - is therefore never written
+        // into: the reader converts into a buffer of its own with room after the last row.
         QFETCH(QString, name);
         const auto reader = VideoReader::open(file(qPrintable(name)));
         const int w = reader->info().width;
         const int h = reader->info().height;
-        cv::Mat guarded(h + 1, w, CV_8UC3, cv::Scalar(1, 2, 3));
-        cv::Mat out = guarded.rowRange(0, h);
-        const std::uint8_t* data = out.data;
+        const cv::Scalar fill(1, 2, 3);
+        cv::Mat canvas(h + 1, w, CV_8UC3, fill);
+        cv::Mat out = canvas.rowRange(0, h);
         reader->frame(3, out);
-        QCOMPARE(out.data, data); // the buffer was reused
-        QCOMPARE(
-            cv::norm(guarded.row(h), cv::Mat(1, w, CV_8UC3, cv::Scalar(1, 2, 3)), cv::NORM_INF),
-            0.0);
+        QVERIFY(out.data != canvas.data);
+        QCOMPARE(cv::norm(canvas, cv::Mat(h + 1, w, CV_8UC3, fill), cv::NORM_INF), 0.0);
+        QVERIFY(out.isContinuous());
         QCOMPARE(TestPattern(w, h).readNumber(out), std::int64_t(3));
+        // The reader's own buffer is reused by the next read, random or sequential.
+        const std::uint8_t* own = out.data;
+        reader->frame(5, out);
+        QCOMPARE(out.data, own);
+        reader->seek(6);
+        QVERIFY(reader->readNext(out));
+        QCOMPARE(out.data, own);
+        QCOMPARE(TestPattern(w, h).readNumber(out), std::int64_t(6));
     }
 
     void indexOutOfRange()

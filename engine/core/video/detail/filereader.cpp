@@ -27,6 +27,12 @@ constexpr int kMaxPacketsToKeyframe = 512;
 /// Consecutive decoder errors after which the rest of the stream counts as undecodable.
 constexpr int kMaxDecodeErrors = 256;
 constexpr int kMaxSide = 16384;
+/// Random access fully decodes (and caches) this many frames before the target, so stepping
+/// back from it is instant; non-reference frames further back are skipped.
+constexpr std::int64_t kScrubWindow = 32;
+/// Bytes allocated after the last pixel of an output image: swscale's SIMD stores run past the
+/// end of a row (24 bytes at 456 pixels wide, measured), harmless only when memory follows.
+constexpr std::size_t kOutputSlack = 256;
 
 std::int64_t modificationNs(const fs::path& file)
 {
@@ -215,7 +221,7 @@ FileVideoReader::FileVideoReader(fs::path file, VideoInfo info, FormatInputPtr f
     , m_timeBase(av_q2d(m_format->streams[stream]->time_base))
     , m_packet(allocPacket())
     , m_frame(allocFrame())
-    , m_cache(options.decodedCacheBytes)
+    , m_cache(std::size_t(options.decodedCacheFrames))
 {
     m_stats.indexFromCache = indexFromCache;
 }
@@ -225,7 +231,7 @@ double FileVideoReader::timeOf(std::int64_t index) const
     return double(m_index.framePts[std::size_t(index)] - m_index.framePts.front()) * m_timeBase;
 }
 
-void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out)
+void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out, Access access)
 {
     if (SharedFrame* cached = m_cache.find(index)) {
         ++m_stats.cacheHits;
@@ -234,21 +240,18 @@ void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out)
     }
     if (shouldSeek(index))
         seekTo(index);
+    const bool keep = access == Access::Random && m_cache.capacity() > 0;
+    m_skipBefore = keep ? index - kScrubWindow : index;
     for (;;) {
         AVFrame* frame = decodeNext();
         if (!frame)
             missing(index, "the stream ends before it");
-        if (m_cache.capacity() > 0) {
-            std::size_t bytes = 0;
-            for (const AVBufferRef* buffer : frame->buf)
-                if (buffer)
-                    bytes += buffer->size;
+        if (keep) {
             AVFrame* copy = av_frame_clone(frame);
             if (!copy)
                 throw std::bad_alloc();
             m_cache.insert(m_lastOutput,
-                           SharedFrame(copy, [](AVFrame* f) noexcept { av_frame_free(&f); }),
-                           bytes);
+                           SharedFrame(copy, [](AVFrame* f) noexcept { av_frame_free(&f); }), 1);
         }
         if (m_lastOutput == index) {
             convert(*frame, out);
@@ -354,19 +357,45 @@ AVFrame* FileVideoReader::decodeNext()
             continue;
         }
         m_havePending = false;
-        rc = avcodec_send_packet(m_decoder.get(), m_packet.get());
-        av_packet_unref(m_packet.get());
-        if (rc < 0 && rc != AVERROR(EAGAIN))
-            logMessage(LogLevel::Debug, "video",
-                       str(path().string(), ": skipped a damaged packet: ", avErrorText(rc)));
+        sendPacket();
     }
+}
+
+void FileVideoReader::sendPacket()
+{
+    const std::int64_t ts = m_packet->pts != AV_NOPTS_VALUE ? m_packet->pts : m_packet->dts;
+    const std::int64_t shown = ts == AV_NOPTS_VALUE ? -1 : m_index.frameOf(ts);
+    const AVDiscard skip =
+        shown >= 0 && shown < m_skipBefore ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
+    if (m_decoder->skip_frame != skip)
+        m_decoder->skip_frame = skip;
+    const int rc = avcodec_send_packet(m_decoder.get(), m_packet.get());
+    av_packet_unref(m_packet.get());
+    if (rc < 0 && rc != AVERROR(EAGAIN))
+        logMessage(LogLevel::Debug, "video",
+                   str(path().string(), ": skipped a damaged packet: ", avErrorText(rc)));
+}
+
+void FileVideoReader::prepareOutput(cv::Mat& out) const
+{
+    const int width = info().width;
+    const int height = info().height;
+    const std::size_t bytes = std::size_t(width) * std::size_t(height) * 3;
+    // Reuse only a buffer of our own making: the slack of any other buffer (a view into a
+    // larger image) belongs to the caller.
+    if (out.type() == CV_8UC3 && out.cols == width && out.rows == height &&
+        out.data == out.datastart && out.datalimit > out.datastart &&
+        std::size_t(out.datalimit - out.datastart) == bytes + kOutputSlack)
+        return;
+    const cv::Mat buffer(1, int(bytes + kOutputSlack), CV_8UC1);
+    out = buffer.colRange(0, int(bytes)).reshape(3, height);
 }
 
 void FileVideoReader::convert(const AVFrame& frame, cv::Mat& out)
 {
     const int width = info().width;
     const int height = info().height;
-    out.create(height, width, CV_8UC3);
+    prepareOutput(out);
     const auto format = AVPixelFormat(frame.format);
     // sws_getCachedContext replaces the context when the source changes; its colour details
     // must then be set again.

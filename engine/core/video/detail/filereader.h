@@ -22,7 +22,7 @@ public:
     VideoReaderStats stats() const override { return m_stats; }
 
 protected:
-    void readFrame(std::int64_t index, cv::Mat& out) override;
+    void readFrame(std::int64_t index, cv::Mat& out, Access access) override;
     double timeOf(std::int64_t index) const override;
 
 private:
@@ -39,7 +39,13 @@ private:
     AVFrame* decodeNext();
     /// Next packet of our stream into m_packet; false at end of file or on a read error.
     bool readPacket();
+    /// Feeds one packet, letting the decoder skip it when it is a non-reference frame shown
+    /// before m_skipBefore.
+    void sendPacket();
     void convert(const AVFrame& frame, cv::Mat& out);
+    /// Makes `out` a continuous BGR image of the frame size followed by kOutputSlack bytes,
+    /// reusing its buffer only when this reader allocated it.
+    void prepareOutput(cv::Mat& out) const;
     [[noreturn]] void missing(std::int64_t index, std::string_view why) const;
 
     FormatInputPtr m_format;
@@ -55,13 +61,15 @@ private:
     int m_swsFormat = -1;
     int m_swsColorspace = -1;
     int m_swsRange = -1;
-    LruCache<SharedFrame> m_cache;
+    LruCache<SharedFrame> m_cache; ///< capacity and cost in frames
     VideoReaderStats m_stats;
 
     // The current decode run: frames from m_runStart on are valid output.
     bool m_runValid = false;
     std::int64_t m_runStart = 0;
     std::int64_t m_lastOutput = -1;
+    /// Non-reference frames shown before this one are not decoded (nothing needs them).
+    std::int64_t m_skipBefore = 0;
     bool m_havePending = false; ///< m_packet holds the first packet after a seek
     bool m_draining = false;    ///< end of input sent to the decoder
     bool m_ended = false;       ///< decoder fully drained

@@ -121,7 +121,7 @@ fs::path FrameFolderReader::framePath(std::int64_t index) const
     return path() / frameName(index + 1, m_extension);
 }
 
-void FrameFolderReader::readFrame(std::int64_t index, cv::Mat& out)
+void FrameFolderReader::readFrame(std::int64_t index, cv::Mat& out, Access)
 {
     const fs::path file = framePath(index);
     decodeInto(file, m_bytes, out);

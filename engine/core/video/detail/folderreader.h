@@ -23,7 +23,7 @@ public:
     std::filesystem::path framePath(std::int64_t index) const;
 
 protected:
-    void readFrame(std::int64_t index, cv::Mat& out) override;
+    void readFrame(std::int64_t index, cv::Mat& out, Access access) override;
     double timeOf(std::int64_t index) const override;
 
 private:
