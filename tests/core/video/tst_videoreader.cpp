@@ -38,6 +38,8 @@ constexpr Fixture kFixtures[] = {
     {"mpeg4.avi", 160, 96, 60, 12, 0, false, VideoCodec::Mpeg4},
     {"odd.mp4", 161, 97, 60, 20, 2, false, VideoCodec::H264},
     {"oddmpeg4.avi", 163, 99, 40, 10, 0, false, VideoCodec::Mpeg4},
+    // AVI stores no presentation times: B-frames are only in order with generated pts.
+    {"bframes.avi", 160, 96, 60, 12, 2, false, VideoCodec::Mpeg4},
     // The EPIC frame size; 456 is not a multiple of 16, which swscale's SIMD rounds up to.
     {"epic.mp4", 456, 256, 60, 30, 2, false, VideoCodec::H264},
 };
@@ -455,13 +457,17 @@ private Q_SLOTS:
         QTest::newRow("random bytes") << "garbage";
         QTest::newRow("text named .mp4") << "text";
         QTest::newRow("truncated mp4 (index at the end)") << "truncated";
+        QTest::newRow("raw H.264 stream (no timestamps)") << "raw";
     }
     void unreadableFilesGiveFileErrors()
     {
         QFETCH(QString, kind);
         QTemporaryDir dir;
-        const fs::path bad = fs::path(dir.path().toStdString()) / "bad.mp4";
-        if (kind == "empty") {
+        const fs::path bad =
+            fs::path(dir.path().toStdString()) / (kind == "raw" ? "bad.h264" : "bad.mp4");
+        if (kind == "raw") {
+            hp::test::writePatternVideo(bad, 64, 32, 5, VideoWriterOptions{});
+        } else if (kind == "empty") {
             hp::test::writeBytes(bad, "");
         } else if (kind == "garbage") {
             std::mt19937 rng(3);
@@ -481,6 +487,8 @@ private Q_SLOTS:
         } catch (const FileError& e) {
             QCOMPARE(e.path(), bad);
             QVERIFY(std::string(e.what()).starts_with(bad.string() + ": "));
+            if (kind == "raw")
+                QVERIFY2(QString(e.what()).contains("no timestamps"), e.what());
         }
     }
 

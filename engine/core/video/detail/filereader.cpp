@@ -34,9 +34,13 @@ constexpr std::int64_t kScrubWindow = 32;
 /// end of a row (24 bytes at 456 pixels wide, measured), harmless only when memory follows.
 constexpr std::size_t kOutputSlack = 256;
 
+/// Modification time in ns since the epoch; 0 when unknown.
 std::int64_t modificationNs(const fs::path& file)
 {
-    const auto time = fs::last_write_time(file);
+    std::error_code ec;
+    const auto time = fs::last_write_time(file, ec);
+    if (ec)
+        return 0;
     return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
 }
 
@@ -138,6 +142,9 @@ std::unique_ptr<FileVideoReader> FileVideoReader::open(const fs::path& file,
     if (rc < 0)
         throw FileError(file, "not a readable video: " + avErrorText(rc));
     FormatInputPtr format(rawFormat);
+    // Containers without presentation times (AVI) leave reordered frames without a pts;
+    // libavformat can derive them from the parser, which makes display order exact.
+    format->flags |= AVFMT_FLAG_GENPTS;
     rc = avformat_find_stream_info(format.get(), nullptr);
     if (rc < 0)
         throw FileError(file, "cannot read the stream information: " + avErrorText(rc));
@@ -176,7 +183,7 @@ std::unique_ptr<FileVideoReader> FileVideoReader::open(const fs::path& file,
     std::error_code ec;
     FileStamp stamp;
     stamp.size = fs::file_size(file, ec);
-    stamp.mtimeNs = ec ? 0 : modificationNs(file);
+    stamp.mtimeNs = modificationNs(file);
     stamp.streamIndex = stream;
     stamp.timeBaseNum = st.time_base.num;
     stamp.timeBaseDen = st.time_base.den;
@@ -197,7 +204,10 @@ std::unique_ptr<FileVideoReader> FileVideoReader::open(const fs::path& file,
         }
     }
     if (index->framePts.empty())
-        throw FileError(file, "contains no decodable video frames (truncated or damaged?)");
+        throw FileError(file, index->droppedPackets > 0
+                                  ? "its video packets carry no timestamps (a raw elementary "
+                                    "stream? remux it into .mp4 or .mkv) or are all damaged"
+                                  : "contains no video frames (truncated or damaged?)");
     if (index->droppedPackets > 0)
         logMessage(LogLevel::Debug, "video",
                    str(file.string(), ": ", index->droppedPackets,
