@@ -1,0 +1,762 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `handprobe import videos|detections|narrations|epic-states|epic-roi`: data into a project.
+// Every import is transactional per unit (a video, a CSV file, an ROI frame) and resumable:
+// what is already in is skipped, a rejected unit leaves the project as it was, and the
+// summary lists what was added, skipped and rejected, and why. Any rejection exits 1.
+#include "app/cli/command.h"
+#include "app/cli/consolefeedback.h"
+#include "core/base/error.h"
+#include "core/base/feedback.h"
+#include "core/base/files.h"
+#include "core/base/text.h"
+#include "core/imaging/pngreader.h"
+#include "core/io/epic.h"
+#include "core/io/hoa.h"
+#include "core/video/videoreader.h"
+#include "db/connection.h"
+#include "db/detectionrepository.h"
+#include "db/narrationrepository.h"
+#include "db/project.h"
+#include "db/videorepository.h"
+
+#include <nlohmann/json.hpp>
+
+#include <opencv2/core/mat.hpp>
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <ostream>
+#include <set>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace hp::app {
+namespace {
+
+/// What one import did: added, skipped (with why) and rejected (with why) inputs.
+class ImportReport {
+public:
+    explicit ImportReport(std::string what)
+        : m_what(std::move(what))
+    {
+    }
+
+    void added(const std::string& input, json detail = json::object())
+    {
+        detail["input"] = input;
+        m_added.push_back(std::move(detail));
+    }
+    void skipped(const std::string& input, const std::string& reason)
+    {
+        m_skipped.push_back({{"input", input}, {"reason", reason}});
+    }
+    void rejected(CommandContext& ctx, const std::string& input, const std::string& reason)
+    {
+        ctx.feedback.finishLine();
+        ctx.err << "rejected " << input << ": " << reason << "\n";
+        m_rejected.push_back({{"input", input}, {"reason", reason}});
+    }
+    /// Totals shown in the summary line ("frames": 1234).
+    void count(const std::string& key, std::int64_t n)
+    {
+        m_totals[key] = m_totals.value(key, 0) + n;
+    }
+
+    /// Prints the summary; 1 when anything was rejected.
+    int finish(CommandContext& ctx) const
+    {
+        ctx.feedback.finishLine();
+        if (ctx.json) {
+            ctx.printJson({{"import", m_what},
+                           {"added", m_added},
+                           {"skipped", m_skipped},
+                           {"rejected", m_rejected},
+                           {"totals", m_totals}});
+        } else {
+            ctx.out << "import " << m_what << ": " << m_added.size() << " added, "
+                    << m_skipped.size() << " skipped, " << m_rejected.size() << " rejected";
+            for (const auto& [key, value] : m_totals.items())
+                ctx.out << ", " << value.get<std::int64_t>() << " " << key;
+            ctx.out << "\n";
+            for (const json& s : m_skipped)
+                ctx.out << "  skipped " << s["input"].get<std::string>() << ": "
+                        << s["reason"].get<std::string>() << "\n";
+            for (const json& r : m_rejected)
+                ctx.out << "  rejected " << r["input"].get<std::string>() << ": "
+                        << r["reason"].get<std::string>() << "\n";
+        }
+        return m_rejected.empty() ? 0 : 1;
+    }
+
+private:
+    std::string m_what;
+    json m_added = json::array();
+    json m_skipped = json::array();
+    json m_rejected = json::array();
+    json m_totals = json::object();
+};
+
+db::Project openProject(const Args& args)
+{
+    return db::Project::open(args.value("project"));
+}
+
+CommandLine withProject(CommandLine line)
+{
+    return line.required("project", "FILE.handprobe", "The project to import into.");
+}
+
+std::vector<fs::path> sortedEntries(const fs::path& dir)
+{
+    std::vector<fs::path> out;
+    for (const auto& e : fs::directory_iterator(dir))
+        out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// ---- videos -------------------------------------------------------------------------------
+
+bool isFrameFolder(const fs::path& dir)
+{
+    return fs::is_regular_file(dir / "frame_0000000001.jpg") ||
+           fs::is_regular_file(dir / "frame_0000000001.png");
+}
+
+bool hasVideoExtension(const fs::path& file)
+{
+    static const std::set<std::string> kExtensions = {".mp4",  ".mkv", ".avi", ".mov",
+                                                      ".webm", ".m4v", ".mpg", ".mpeg"};
+    return kExtensions.count(core::toLower(file.extension().string())) > 0;
+}
+
+/// Video files and frame folders named by the arguments, in order; missing paths rejected.
+std::vector<fs::path> collectVideos(const std::vector<std::string>& args, ImportReport& report,
+                                    CommandContext& ctx)
+{
+    std::vector<fs::path> out;
+    std::function<void(const fs::path&)> walk = [&](const fs::path& dir) {
+        for (const fs::path& p : sortedEntries(dir)) {
+            if (fs::is_directory(p)) {
+                if (isFrameFolder(p))
+                    out.push_back(p);
+                else
+                    walk(p);
+            } else if (hasVideoExtension(p)) {
+                out.push_back(p);
+            }
+        }
+    };
+    for (const std::string& arg : args) {
+        const fs::path p = fs::absolute(arg);
+        if (!fs::exists(p))
+            report.rejected(ctx, arg, "no such file or folder");
+        else if (fs::is_directory(p) && !isFrameFolder(p))
+            walk(p);
+        else
+            out.push_back(p);
+    }
+    return out;
+}
+
+/// Participant and video code: from an EPIC name (P01_11), else the parent folder names the
+/// participant and the file (or folder) name the video.
+core::EpicVideoName videoName(const fs::path& path)
+{
+    const std::string stem =
+        fs::is_directory(path) ? path.filename().string() : path.stem().string();
+    if (auto epic = core::parseEpicVideoId(stem))
+        return *epic;
+    return {path.parent_path().filename().string(), stem};
+}
+
+int importVideos(const Args& args, CommandContext& ctx)
+{
+    db::Project project = openProject(args);
+    ImportReport report("videos");
+    const std::vector<fs::path> inputs = collectVideos(args.positionals(), report, ctx);
+    db::VideoRepository videos(project.connection());
+    core::VideoOpenOptions options;
+    options.indexCacheDir = project.dataDir() / "video-index";
+    ctx.feedback.setStage("import videos");
+    for (std::size_t k = 0; k < inputs.size(); ++k) {
+        ctx.feedback.throwIfCanceled();
+        ctx.feedback.setProgress(double(k), double(inputs.size()), "videos");
+        const fs::path& path = inputs[k];
+        const core::EpicVideoName name = videoName(path);
+        if (videos.findByCode(name.video)) {
+            report.skipped(path.string(),
+                           core::str("video ", name.video, " is already in the project"));
+            continue;
+        }
+        db::VideoRecord record;
+        try {
+            const auto reader = core::VideoReader::open(path, options);
+            const core::VideoInfo& info = reader->info();
+            if (info.frameCount <= 0)
+                throw core::FileError(path, "has no frames");
+            record = {0,
+                      name.video,
+                      name.participant,
+                      project.storePath(path),
+                      info.isFrameFolder ? "frames" : "file",
+                      info.fps,
+                      info.frameCount,
+                      info.width,
+                      info.height};
+        } catch (const core::CanceledError&) {
+            throw;
+        } catch (const core::Error& e) {
+            report.rejected(ctx, path.string(), e.what());
+            continue;
+        }
+        db::writeTransaction(project.connection(), [&] { videos.add(record); });
+        report.added(path.string(), {{"video", record.code},
+                                     {"participant", record.participant},
+                                     {"frames", record.frameCount},
+                                     {"fps", record.fps},
+                                     {"size", core::str(record.width, "x", record.height)}});
+        report.count("frames", record.frameCount);
+    }
+    return report.finish(ctx);
+}
+
+// ---- detections ---------------------------------------------------------------------------
+
+std::vector<fs::path> collectPickles(const std::vector<std::string>& args, ImportReport& report,
+                                     CommandContext& ctx)
+{
+    std::vector<fs::path> out;
+    for (const std::string& arg : args) {
+        const fs::path p = fs::absolute(arg);
+        if (!fs::exists(p)) {
+            report.rejected(ctx, arg, "no such file or folder");
+        } else if (fs::is_directory(p)) {
+            // <root>/<PID>/<VID>.pkl, or the pickles of one participant folder.
+            for (const auto& e : fs::recursive_directory_iterator(p))
+                if (e.is_regular_file() && e.path().extension() == ".pkl")
+                    out.push_back(e.path());
+        } else {
+            out.push_back(p);
+        }
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+/// The rows to store for one HOA pickle; throws core::Error with the reason it is refused.
+std::vector<db::DetectionFrameRow> checkedFrames(const fs::path& file, const db::VideoRecord& video,
+                                                 std::int64_t tolerance,
+                                                 db::DetectionSource& source)
+{
+    const std::vector<std::string> raw = core::readHoaPickleRaw(file);
+    const std::int64_t difference = std::int64_t(raw.size()) - video.frameCount;
+    if (std::abs(difference) > tolerance)
+        throw core::Error(core::str("has ", raw.size(), " frames of detections but video ",
+                                    video.code, " has ", video.frameCount, " frames"));
+    std::vector<db::DetectionFrameRow> rows;
+    rows.reserve(raw.size());
+    core::DetectionCheck check;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+        core::FrameDetections frame;
+        try {
+            frame = core::decodeDetections(std::as_bytes(std::span(raw[i])));
+        } catch (const core::Error& e) {
+            throw core::Error(core::str("frame ", i + 1, " (index ", i, "): ", e.what()));
+        }
+        if (!frame.videoId.empty() && frame.videoId != video.code)
+            throw core::Error(core::str("frame index ", i, " belongs to video '",
+                                        core::printable(frame.videoId), "', not ", video.code));
+        if (frame.frameNumber != 0 && frame.frameNumber != std::int32_t(i + 1))
+            throw core::Error(core::str("frame index ", i, " says frame_number ", frame.frameNumber,
+                                        ", expected ", i + 1));
+        core::checkDetections(frame, std::int64_t(i), check);
+        source.handCount += std::int64_t(frame.hands.size());
+        source.objectCount += std::int64_t(frame.objects.size());
+        rows.push_back(
+            {std::int64_t(i), int(frame.hands.size()), int(frame.objects.size()), raw[i]});
+    }
+    if (!check.ok())
+        throw core::Error(check.summary());
+    source.frameCount = std::int64_t(rows.size());
+    return rows;
+}
+
+int importDetections(const Args& args, CommandContext& ctx)
+{
+    if (args.value("format") != "epic-hoa")
+        throw UsageError(core::str("--format: unknown format '", args.value("format"),
+                                   "' (supported: epic-hoa)"));
+    const long long tolerance = args.intValue("frame-tolerance");
+    if (tolerance < 0)
+        throw UsageError("--frame-tolerance: must be 0 or more");
+    db::Project project = openProject(args);
+    ImportReport report("detections");
+    const std::vector<fs::path> files = collectPickles(args.positionals(), report, ctx);
+    db::VideoRepository videos(project.connection());
+    db::DetectionRepository detections(project.connection());
+    ctx.feedback.setStage("import detections");
+    for (std::size_t k = 0; k < files.size(); ++k) {
+        ctx.feedback.throwIfCanceled();
+        ctx.feedback.setProgress(double(k), double(files.size()), "videos");
+        const fs::path& file = files[k];
+        const std::string code = file.stem().string();
+        const auto video = videos.findByCode(code);
+        if (!video) {
+            report.rejected(
+                ctx, file.string(),
+                core::str("video ", code, " is not in the project (import videos first)"));
+            continue;
+        }
+        if (detections.source(video->id)) {
+            report.skipped(file.string(), core::str("video ", code, " already has detections"));
+            continue;
+        }
+        db::DetectionSource source;
+        source.videoId = video->id;
+        source.format = "epic-hoa";
+        source.path = project.storePath(file);
+        std::vector<db::DetectionFrameRow> rows;
+        try {
+            rows = checkedFrames(file, *video, tolerance, source);
+        } catch (const core::FileError& e) {
+            report.rejected(ctx, file.string(), e.reason());
+            continue;
+        } catch (const core::Error& e) {
+            report.rejected(ctx, file.string(), e.what());
+            continue;
+        }
+        db::writeTransaction(project.connection(), [&] { detections.addVideo(source, rows); });
+        report.added(file.string(), {{"video", code},
+                                     {"frames", source.frameCount},
+                                     {"hands", source.handCount},
+                                     {"objects", source.objectCount}});
+        report.count("frames", source.frameCount);
+        report.count("hands", source.handCount);
+        report.count("objects", source.objectCount);
+    }
+    return report.finish(ctx);
+}
+
+// ---- narrations ---------------------------------------------------------------------------
+
+int importNarrations(const Args& args, CommandContext& ctx)
+{
+    db::Project project = openProject(args);
+    ImportReport report("narrations");
+    db::VideoRepository videos(project.connection());
+    db::NarrationRepository narrations(project.connection());
+    ctx.feedback.setStage("import narrations");
+    for (const std::string& arg : args.positionals()) {
+        ctx.feedback.throwIfCanceled();
+        std::vector<core::EpicNarration> rows;
+        try {
+            rows = core::readEpicNarrations(arg);
+        } catch (const core::Error& e) {
+            report.rejected(ctx, arg, e.what());
+            continue;
+        }
+        std::int64_t added = 0, present = 0, otherVideos = 0;
+        std::set<std::string> missingVideos;
+        db::writeTransaction(project.connection(), [&] {
+            added = present = otherVideos = 0;
+            missingVideos.clear();
+            std::map<std::string, std::optional<db::VideoRecord>> cache;
+            for (const core::EpicNarration& n : rows) {
+                auto [it, fresh] = cache.try_emplace(n.videoId);
+                if (fresh)
+                    it->second = videos.findByCode(n.videoId);
+                if (!it->second) {
+                    ++otherVideos;
+                    missingVideos.insert(n.videoId);
+                } else if (narrations.exists(n.narrationId)) {
+                    ++present;
+                } else {
+                    narrations.add({0, it->second->id, n.narrationId, n.startFrame, n.stopFrame,
+                                    n.narration, n.verb, n.verbClass, n.noun, n.nounClass,
+                                    n.allNouns});
+                    ++added;
+                }
+            }
+        });
+        if (added)
+            report.added(arg, {{"narrations", added}});
+        if (present)
+            report.skipped(arg, core::str(present, " narrations already imported"));
+        if (otherVideos)
+            report.skipped(arg, core::str(otherVideos, " narrations of ", missingVideos.size(),
+                                          " videos not in the project"));
+        report.count("narrations", added);
+    }
+    return report.finish(ctx);
+}
+
+// ---- EPIC-STATES --------------------------------------------------------------------------
+
+/// The crop box [l, t, r, b] of an epic-states.json entry; throws core::Error when malformed.
+std::array<std::int64_t, 4> cropBox(const json& entry)
+{
+    const json& b = entry.at("bb_epicstates");
+    if (!b.is_array() || b.size() != 4)
+        throw core::Error("bb_epicstates is not a list of 4 integers");
+    std::array<std::int64_t, 4> box{};
+    for (std::size_t k = 0; k < 4; ++k) {
+        if (!b[k].is_number_integer())
+            throw core::Error("bb_epicstates is not a list of 4 integers");
+        box[k] = b[k].get<std::int64_t>();
+    }
+    if (box[0] < 0 || box[1] < 0 || box[0] >= box[2] || box[1] >= box[3])
+        throw core::Error(core::str("bb_epicstates [", box[0], ", ", box[1], ", ", box[2], ", ",
+                                    box[3], "] is empty, negative or inverted"));
+    return box;
+}
+
+/// "P07_09" from a crop name "00023481_P07_09_17041_17521_0_-2_0.jpg", or "".
+std::string videoOfCrop(const std::string& file)
+{
+    const auto parts = core::split(file, '_');
+    if (parts.size() < 3)
+        return {};
+    const std::string code = parts[1] + "_" + parts[2];
+    return core::parseEpicVideoId(code) ? code : std::string();
+}
+
+int importEpicStates(const Args& args, CommandContext& ctx)
+{
+    db::Project project = openProject(args);
+    ImportReport report("epic-states");
+    const std::string csvPath = args.positionals().at(0);
+    const std::optional<std::string> jsonPath =
+        args.positionals().size() > 1 ? std::optional(args.positionals()[1]) : std::nullopt;
+    std::vector<core::EpicStatesRow> rows;
+    json entries = json::object();
+    try {
+        rows = core::readEpicStatesCsv(csvPath);
+        if (jsonPath) {
+            try {
+                entries = json::parse(core::readFile(*jsonPath));
+            } catch (const json::exception& e) {
+                throw core::FileError(*jsonPath, core::str("not valid JSON: ", e.what()));
+            }
+            if (!entries.is_object())
+                throw core::FileError(*jsonPath, "expected a JSON object keyed by crop file name");
+        }
+    } catch (const core::Error& e) {
+        report.rejected(ctx, csvPath, e.what());
+        return report.finish(ctx);
+    }
+    // Check every row first, so a bad row leaves the project untouched.
+    std::vector<std::string> problems;
+    for (const core::EpicStatesRow& r : rows) {
+        if (!jsonPath) {
+            if (videoOfCrop(r.file).empty())
+                problems.push_back(core::str(csvPath, ":", r.line, ": cannot tell the video of '",
+                                             core::printable(r.file), "'"));
+            continue;
+        }
+        const auto it = entries.find(r.file);
+        try {
+            if (it == entries.end())
+                throw core::Error(
+                    core::str("no entry for '", core::printable(r.file), "' in ", *jsonPath));
+            cropBox(*it);
+            it->at("video_id").get<std::string>();
+            it->at("frame").get<std::int64_t>();
+        } catch (const std::exception& e) {
+            problems.push_back(core::str(csvPath, ":", r.line, ": ", e.what()));
+        }
+    }
+    if (!problems.empty()) {
+        std::string reason =
+            core::str(problems.size(), " bad rows, nothing imported; first: ", problems.front());
+        report.rejected(ctx, csvPath, reason);
+        return report.finish(ctx);
+    }
+    std::int64_t labels = 0, crops = 0, present = 0;
+    db::writeTransaction(project.connection(), [&] {
+        labels = crops = present = 0;
+        db::Connection& c = project.connection();
+        db::Statement findCrop = c.prepare("SELECT id FROM state_crops WHERE file = ?");
+        db::Statement addCrop = c.prepare(
+            "INSERT INTO state_crops(file, category, participant, video_code, frame_number, split, "
+            "box_l, box_t, box_r, box_b, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        db::Statement findLabel =
+            c.prepare("SELECT 1 FROM state_labels WHERE crop_id = ? AND source_row = ?");
+        db::Statement addLabel = c.prepare(
+            "INSERT INTO state_labels(crop_id, states, source_row, annotator) VALUES (?, ?, ?, ?)");
+        for (const core::EpicStatesRow& r : rows) {
+            ctx.feedback.throwIfCanceled();
+            std::int64_t cropId = 0;
+            findCrop.bind(1, r.file);
+            if (findCrop.step()) {
+                cropId = findCrop.columnInt(0);
+            } else if (jsonPath) {
+                const json& e = entries[r.file];
+                const auto box = cropBox(e);
+                addCrop
+                    .bindAll(r.file, r.object, r.pid, e.at("video_id").get<std::string>(),
+                             e.at("frame").get<std::int64_t>(), r.split, box[0], box[1], box[2],
+                             box[3], e.dump())
+                    .run();
+                cropId = c.lastInsertId();
+                ++crops;
+            } else {
+                addCrop
+                    .bindAll(r.file, r.object, r.pid, videoOfCrop(r.file), nullptr, r.split,
+                             nullptr, nullptr, nullptr, nullptr, "{}")
+                    .run();
+                cropId = c.lastInsertId();
+                ++crops;
+            }
+            findCrop.reset();
+            findLabel.bindAll(cropId, r.index);
+            const bool exists = findLabel.step();
+            findLabel.reset();
+            if (exists) {
+                ++present;
+                continue;
+            }
+            addLabel.bindAll(cropId, r.state, r.index, "epic-states").run();
+            ++labels;
+        }
+    });
+    if (labels)
+        report.added(csvPath, {{"labels", labels}, {"crops", crops}});
+    if (present)
+        report.skipped(csvPath, core::str(present, " labels already imported"));
+    report.count("labels", labels);
+    report.count("crops", crops);
+    return report.finish(ctx);
+}
+
+// ---- EPIC-ROI -----------------------------------------------------------------------------
+
+struct RoiLayer {
+    std::string category; ///< "1".."4", "1234"
+    int slack = 0;        ///< 0 or 20
+    fs::path file;
+};
+
+/// Split of each frame name from annotated_frames.json beside or above the mask folders.
+std::map<std::string, std::string> roiSplits(const fs::path& root)
+{
+    std::map<std::string, std::string> splits;
+    for (const fs::path& candidate :
+         {root / "annotated_frames.json", root.parent_path() / "annotated_frames.json"}) {
+        if (!fs::is_regular_file(candidate))
+            continue;
+        json j;
+        try {
+            j = json::parse(core::readFile(candidate));
+        } catch (const json::exception& e) {
+            throw core::FileError(candidate, core::str("not valid JSON: ", e.what()));
+        }
+        for (const auto& [key, split] :
+             {std::pair{"val_images", "validation"}, std::pair{"test_images", "test"}})
+            for (const json& name : j.value(key, json::array()))
+                if (name.is_string())
+                    splits[fs::path(name.get<std::string>()).stem().string()] = split;
+        break;
+    }
+    return splits;
+}
+
+/// Decodes and checks the layers of one frame; returns the frame size.
+cv::Size checkRoiLayers(const std::vector<RoiLayer>& layers, std::vector<std::string>& pngs)
+{
+    cv::Size size;
+    for (const RoiLayer& layer : layers) {
+        std::string bytes = core::readFile(layer.file, std::uint64_t(256) << 20);
+        const cv::Mat mask = core::decodePng(std::as_bytes(std::span(bytes)), layer.file);
+        if (mask.type() != CV_8UC1)
+            throw core::FileError(layer.file, "not an 8-bit greyscale mask");
+        if (size.area() == 0)
+            size = mask.size();
+        else if (mask.size() != size)
+            throw core::FileError(layer.file, core::str("is ", mask.cols, "x", mask.rows,
+                                                        ", other layers of the frame are ",
+                                                        size.width, "x", size.height));
+        for (int y = 0; y < mask.rows; ++y) {
+            const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
+            for (int x = 0; x < mask.cols; ++x)
+                if (row[x] != 0 && row[x] != 64 && row[x] != 128 && row[x] != 255)
+                    throw core::FileError(layer.file,
+                                          core::str("pixel (", x, ", ", y, ") has value ",
+                                                    int(row[x]), "; masks hold 0, 64, 128, 255"));
+        }
+        pngs.push_back(std::move(bytes));
+    }
+    return size;
+}
+
+int importEpicRoi(const Args& args, CommandContext& ctx)
+{
+    db::Project project = openProject(args);
+    ImportReport report("epic-roi");
+    const fs::path root = fs::absolute(args.positionals().at(0));
+    std::map<std::string, std::vector<RoiLayer>> frames;
+    if (fs::is_directory(root)) {
+        for (const char* slack : {"0", "20"})
+            for (const char* category : {"1", "2", "3", "4", "1234"}) {
+                const fs::path dir = root / core::str("GT", slack, "_cat", category);
+                if (!fs::is_directory(dir))
+                    continue;
+                for (const fs::path& file : sortedEntries(dir))
+                    if (file.extension() == ".png")
+                        frames[file.stem().string()].push_back(
+                            {category, int(core::parseInt(slack, "slack")), file});
+            }
+    }
+    if (frames.empty()) {
+        report.rejected(ctx, root.string(),
+                        "no GT{0,20}_cat{1,2,3,4,1234}/<frame>.png masks found");
+        return report.finish(ctx);
+    }
+    const auto splits = roiSplits(root);
+    db::Connection& c = project.connection();
+    ctx.feedback.setStage("import epic-roi");
+    std::size_t done = 0;
+    for (const auto& [name, layers] : frames) {
+        ctx.feedback.throwIfCanceled();
+        ctx.feedback.setProgress(double(done++), double(frames.size()), "frames");
+        const std::size_t marker = name.find("_frame_");
+        const auto video = marker == std::string::npos
+                               ? std::nullopt
+                               : core::parseEpicVideoId(name.substr(0, marker));
+        std::int64_t frameNumber = 0;
+        try {
+            if (!video)
+                throw core::InvalidArgument(name, "");
+            frameNumber = core::parseInt(name.substr(marker + 7), "frame number");
+        } catch (const core::InvalidArgument&) {
+            report.rejected(ctx, name, "not an EPIC-ROI frame name (<video>_frame_<number>)");
+            continue;
+        }
+        db::Statement existing =
+            c.prepare("SELECT f.id, (SELECT COUNT(*) FROM roi_rasters r WHERE r.frame_id = f.id) "
+                      "FROM roi_frames f WHERE f.name = ?");
+        existing.bind(1, name);
+        if (existing.step() && existing.columnInt(1) >= std::int64_t(layers.size())) {
+            report.skipped(name, "already imported");
+            continue;
+        }
+        std::vector<std::string> pngs;
+        cv::Size size;
+        try {
+            size = checkRoiLayers(layers, pngs);
+        } catch (const core::Error& e) {
+            report.rejected(ctx, name, e.what());
+            continue;
+        }
+        const auto split = splits.find(name);
+        db::writeTransaction(c, [&] {
+            c.prepare(
+                 "INSERT INTO roi_frames(name, video_code, frame_number, width, height, split) "
+                 "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT(name) DO NOTHING")
+                .bindAll(name, video->video, frameNumber, std::int64_t(size.width),
+                         std::int64_t(size.height),
+                         split == splits.end() ? std::string() : split->second)
+                .run();
+            db::Statement id = c.prepare("SELECT id FROM roi_frames WHERE name = ?");
+            id.bind(1, name);
+            id.step();
+            const std::int64_t frameId = id.columnInt(0);
+            db::Statement add =
+                c.prepare("INSERT OR IGNORE INTO roi_rasters(frame_id, category, slack, png) "
+                          "VALUES (?, ?, ?, ?)");
+            for (std::size_t k = 0; k < layers.size(); ++k)
+                add.bindAll(frameId, layers[k].category, std::int64_t(layers[k].slack),
+                            db::Blob{std::as_bytes(std::span(pngs[k]))})
+                    .run();
+        });
+        report.added(
+            name, {{"layers", layers.size()}, {"size", core::str(size.width, "x", size.height)}});
+        report.count("layers", std::int64_t(layers.size()));
+    }
+    return report.finish(ctx);
+}
+
+// ---- registration -------------------------------------------------------------------------
+
+const CommandRegistration videosCommand{{
+    "import videos",
+    "Add video files or EPIC frame folders to a project.",
+    [] {
+        return withProject(CommandLine("import videos",
+                                       "Probe video files and EPIC frame folders "
+                                       "(frame_0000000001.jpg ...) and add them to the project. "
+                                       "Participant and video come from EPIC names (P01_11), "
+                                       "else from the folder and file names."))
+            .positionals("DIR|FILE", "Videos, frame folders, or folders searched for them.", 1, -1);
+    },
+    importVideos,
+    true,
+}};
+
+const CommandRegistration detectionsCommand{{
+    "import detections",
+    "Import hand-object detections (EPIC-KITCHENS HOA pickles).",
+    [] {
+        return withProject(CommandLine("import detections",
+                                       "Import per-video HOA detection pickles "
+                                       "(<root>/<PID>/<VID>.pkl, a list of protobuf Detections "
+                                       "per frame) for videos already in the project. A video's "
+                                       "pickle is refused when its frame count disagrees with "
+                                       "the video, a message does not decode, or a box is "
+                                       "NaN/inf, negative, above 1 or inverted."))
+            .required("format", "FORMAT", "Input format: epic-hoa.")
+            .option("frame-tolerance", "N",
+                    "Accept this many frames more or fewer than the video has.", "0")
+            .positionals("DIR|FILE", "Detection folders or .pkl files.", 1, -1);
+    },
+    importDetections,
+    true,
+}};
+
+const CommandRegistration narrationsCommand{{
+    "import narrations",
+    "Import EPIC-KITCHENS narrations (action segments) for the project's videos.",
+    [] {
+        return withProject(CommandLine("import narrations",
+                                       "Import the action segments of EPIC_100_*.csv files for "
+                                       "the videos in the project (rows of other videos are "
+                                       "skipped). A malformed row rejects its whole file."))
+            .positionals("CSV", "EPIC_100_train.csv, EPIC_100_validation.csv, ...", 1, -1);
+    },
+    importNarrations,
+    true,
+}};
+
+const CommandRegistration statesCommand{{
+    "import epic-states",
+    "Import EPIC-STATES labels, crop boxes and splits.",
+    [] {
+        return withProject(CommandLine("import epic-states",
+                                       "Import epic-states-annotations.csv (labels, splits, one "
+                                       "label row per CSV row, states kept verbatim) and, when "
+                                       "given, epic-states.json (crop boxes and source frames)."))
+            .positionals("CSV [JSON]", "The annotations CSV and optionally the crops JSON.", 1, 2);
+    },
+    importEpicStates,
+    true,
+}};
+
+const CommandRegistration roiCommand{{
+    "import epic-roi",
+    "Import EPIC-ROI ground-truth masks as raster layers.",
+    [] {
+        return withProject(CommandLine("import epic-roi",
+                                       "Import the masks of DIR/GT{0,20}_cat{1,2,3,4,1234}/<frame>"
+                                       ".png (8-bit, values 0/64/128/255) as raster layers per "
+                                       "category and slack, with the splits of "
+                                       "annotated_frames.json beside or above DIR."))
+            .positionals("DIR", "The roi-data folder.", 1, 1);
+    },
+    importEpicRoi,
+    true,
+}};
+
+} // namespace
+} // namespace hp::app
