@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace hp::core {
+
+/// A video frame rate as an exact fraction: 50/1 or 60000/1001 (59.94, the NTSC rate most
+/// EPIC-KITCHENS videos have; the track sampler of reference 2.1 treats it differently from 50).
+struct FrameRate {
+    int numerator = 50;
+    int denominator = 1;
+
+    double value() const noexcept { return double(numerator) / denominator; }
+    /// "50" or "59.94".
+    std::string label() const;
+    /// As EPIC_100_video_info.csv writes it: "50.0", "59.9400599400599".
+    std::string csvText() const;
+
+    friend bool operator==(const FrameRate&, const FrameRate&) = default;
+};
+
+/// What `handprobe synth` generates. Sizes are pixels of the written videos; the world itself
+/// is resolution-independent, so detections and ground truth do not depend on the size.
+struct SynthConfig {
+    int participants = 2;         ///< kitchens P01..; 1..99
+    int videosPerParticipant = 2; ///< videos Pxx_01..; 1..99
+    double seconds = 20;          ///< per video; 1..600
+    FrameRate fps;
+    int width = 456; ///< 456x256 (the EPIC rgb_frames size) or 1920x1080 (full resolution)
+    int height = 256;
+    std::uint64_t seed = 0;
+
+    /// Frames per video: seconds x fps, rounded.
+    int framesPerVideo() const noexcept;
+    int videoCount() const noexcept { return participants * videosPerParticipant; }
+    /// Throws InvalidArgument naming the option ("--fps", "--size", ...) when a value is out of
+    /// range.
+    void validate() const;
+};
+
+/// Parses "50" or "59.94" (also "60000/1001"). Throws InvalidArgument("--fps", ...) otherwise.
+FrameRate parseFrameRate(std::string_view text);
+/// Parses "456x256" or "1920x1080". Throws InvalidArgument("--size", ...) otherwise.
+void parseVideoSize(std::string_view text, int& width, int& height);
+
+/// EPIC-style ids: participantId(0) == "P01", videoId(0, 1) == "P01_02".
+std::string participantId(int participant);
+std::string videoId(int participant, int video);
+
+} // namespace hp::core
