@@ -350,26 +350,39 @@ int main(int argc, char** argv)
             t = pick(rng);
         const Hashes expected = sequentialHashes(file, targets);
 
+        // Defaults: frame-threaded sequential decoding, single-threaded random access, 64
+        // decoded frames cached. The variants show what each choice is worth.
         VideoOpenOptions cold;
         cold.decodedCacheFrames = 0; // every random access decodes from a keyframe
-        VideoOpenOptions coldOneThread = cold;
-        coldOneThread.decoderThreads = 1;
+        VideoOpenOptions coldThreaded = cold;
+        coldThreaded.seekDecoderThreads = 0;
+        VideoOpenOptions oneThread;
+        oneThread.decoderThreads = 1;
         OpenCvSubject opencv(file);
         OurSubject ours(file, "videoreader", VideoOpenOptions{});
         OurSubject oursCold(file, "videoreader cache off", cold);
-        OurSubject oursOne(file, "videoreader 1 thread", coldOneThread);
-        std::vector<Subject*> all = {&opencv, &ours, &oursCold, &oursOne};
+        OurSubject oursThreaded(file, "  + frame-thread seeks", coldThreaded);
+        OurSubject oursOne(file, "videoreader 1 thread", oneThread);
+        std::vector<Subject*> all = {&opencv, &ours, &oursCold, &oursThreaded, &oursOne};
         std::vector<Result> results(all.size());
-        std::vector<Result*> r = {&results[0], &results[1], &results[2], &results[3]};
+        std::vector<Result*> r;
+        for (Result& x : results)
+            r.push_back(&x);
 
-        measureSequential({&opencv, &ours, &oursOne}, {r[0], r[1], r[3]});
-        for (std::size_t s : {0, 1, 3})
+        measureSequential({&opencv, &ours, &oursOne}, {r[0], r[1], r[4]});
+        for (std::size_t s : {0, 1, 4})
             checkSequential(*all[s], pattern, results[s]);
-        measureSeeks(all, r, targets, pattern, expected);
-        measureScrub(all, r, frames);
+        measureSeeks({&opencv, &ours, &oursCold, &oursThreaded}, {r[0], r[1], r[2], r[3]}, targets,
+                     pattern, expected);
+        measureScrub({&opencv, &ours}, {r[0], r[1]}, frames);
 
         for (std::size_t s = 0; s < all.size(); ++s) {
             const Result& x = results[s];
+            if (s == 4) { // sequential only
+                std::printf("%-15s %-22s %8.1f %7.2f |\n", spec.name, all[s]->name(), x.seqFps,
+                            x.seqCpuMs);
+                continue;
+            }
             char seq[64] = "       -       -";
             if (x.seqFrames > 0)
                 std::snprintf(seq, sizeof seq, "%8.1f %7.2f", x.seqFps, x.seqCpuMs);
@@ -390,7 +403,7 @@ int main(int argc, char** argv)
                     we.seqCpuMs / cv.seqCpuMs, verdict(seqTarget));
         std::fflush(stdout);
         bool correct = we.seqFrames == spec.frames;
-        for (std::size_t s : {1, 2, 3})
+        for (std::size_t s : {1, 2, 3, 4})
             correct = correct && results[s].seqWrong == 0 && results[s].seekWrong == 0 &&
                       results[s].seekNotSequential == 0;
         allCorrect = allCorrect && correct;
@@ -403,12 +416,12 @@ int main(int argc, char** argv)
             "\"index_ms\": %.1f, \"seq_fps\": {\"ours\": %.1f, \"ours_1thread\": %.1f, "
             "\"opencv\": %.1f}, \"seq_cpu_ms\": {\"ours\": %.3f, \"opencv\": %.3f}, "
             "\"seek_median_ms\": {\"ours\": %.2f, \"ours_cold\": %.2f, \"opencv\": %.2f}, "
-            "\"seek_p95_ms\": {\"ours\": %.2f, \"ours_cold\": %.2f, \"ours_cold_1thread\": %.2f, "
+            "\"seek_p95_ms\": {\"ours\": %.2f, \"ours_cold\": %.2f, \"ours_cold_threaded\": %.2f, "
             "\"opencv\": %.2f}, \"seek_cpu_p95_ms\": {\"ours\": %.2f, \"ours_cold\": %.2f, "
             "\"opencv\": %.2f}, \"scrub_median_ms\": {\"ours\": %.3f, \"opencv\": %.2f}, "
             "\"opencv_wrong_frames\": %lld, \"correct\": %s}",
             spec.name, spec.width, spec.height, static_cast<long long>(frames), spec.gop, indexMs,
-            we.seqFps, results[3].seqFps, cv.seqFps, we.seqCpuMs, cv.seqCpuMs, we.seek.median,
+            we.seqFps, results[4].seqFps, cv.seqFps, we.seqCpuMs, cv.seqCpuMs, we.seek.median,
             results[2].seek.median, cv.seek.median, we.seek.p95, results[2].seek.p95,
             results[3].seek.p95, cv.seek.p95, we.seekCpu.p95, results[2].seekCpu.p95,
             cv.seekCpu.p95, we.scrub.median, cv.scrub.median,

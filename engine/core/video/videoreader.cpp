@@ -18,8 +18,9 @@ std::unique_ptr<VideoReader> VideoReader::open(const fs::path& fileOrFrameFolder
     if (options.decodedCacheFrames < 0)
         throw InvalidArgument("decoded cache frames",
                               str(options.decodedCacheFrames, " must not be negative"));
-    if (options.decoderThreads < 0 || options.decoderThreads > 64)
-        throw InvalidArgument("decoder threads", str(options.decoderThreads, " is outside 0..64"));
+    for (const int threads : {options.decoderThreads, options.seekDecoderThreads})
+        if (threads < 0 || threads > 64)
+            throw InvalidArgument("decoder threads", str(threads, " is outside 0..64"));
     if (options.frameFolderFpsNumerator < 1 || options.frameFolderFpsDenominator < 1)
         throw InvalidArgument("frame folder fps", str(options.frameFolderFpsNumerator, "/",
                                                       options.frameFolderFpsDenominator,

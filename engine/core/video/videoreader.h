@@ -42,8 +42,14 @@ struct VideoOpenOptions {
     /// Folder for the packet-index cache files (the project passes
     /// `<project>.data/video-index/`); empty: index in memory only. Created when needed.
     std::filesystem::path indexCacheDir;
-    /// Decoder threads; 0 lets FFmpeg choose (frame threads, one per core).
+    /// Decoder threads for sequential reading (readNext); 0 lets FFmpeg choose (frame
+    /// threads, one per core).
     int decoderThreads = 0;
+    /// Decoder threads for random access (frame()). One by default: frame threads must refill
+    /// their pipeline after every seek, which costs about 45% more CPU per seek and gave a
+    /// worse p95 latency on a busy machine (bench_video). A second decoder is opened for this
+    /// when the two counts differ.
+    int seekDecoderThreads = 1;
     /// Frames the decoded-frame cache holds (YUV as decoded, about 1.5 bytes a pixel: 11 MiB
     /// at 456x256, 200 MiB at 1920x1080). Filled by frame(), not readNext(). A random access
     /// keeps the 32 frames before its target, so stepping back from there needs no decoding.
@@ -103,7 +109,8 @@ public:
 
     /// Reads the frame at position() into `out` (reusing its buffer) and advances; false at
     /// the end. Consecutive calls decode sequentially, as fast as plain decoding: this path
-    /// does not fill the decoded-frame cache (use it for whole-video passes).
+    /// does not fill the decoded-frame cache (use it for whole-video passes). On a FileError
+    /// (damaged frame) position() stays at that frame; seek(position() + 1) skips it.
     bool readNext(cv::Mat& out);
     /// Moves position() to `index` in [0, frameCount]; the next readNext() returns it.
     /// Throws InvalidArgument outside that range.

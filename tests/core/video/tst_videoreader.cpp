@@ -161,6 +161,37 @@ private Q_SLOTS:
             QCOMPARE(bytesDifferent(reader->frame(k), sequential[k]), std::int64_t(0));
     }
 
+    void mixedSequentialAndRandomAccess_data()
+    {
+        QTest::addColumn<int>("seekThreads");
+        QTest::newRow("separate seek decoder (default)") << 1;
+        QTest::newRow("one shared decoder") << 0;
+    }
+    void mixedSequentialAndRandomAccess()
+    {
+        // readNext and frame() use different decoders by default; switching between them
+        // mid-stream must not change which picture a number means.
+        QFETCH(int, seekThreads);
+        const Fixture& f = kFixtures[1]; // open GOPs with B-frames
+        VideoOpenOptions options;
+        options.seekDecoderThreads = seekThreads;
+        const auto reader = VideoReader::open(file(f.name), options);
+        const TestPattern pattern(f.width, f.height);
+        cv::Mat frame;
+        for (int i = 0; i < 20; ++i) {
+            QVERIFY(reader->readNext(frame));
+            QCOMPARE(pattern.readNumber(frame), std::int64_t(i));
+        }
+        QCOMPARE(pattern.readNumber(reader->frame(100)), std::int64_t(100));
+        QCOMPARE(pattern.readNumber(reader->frame(99)), std::int64_t(99));
+        for (int i = 20; i < 70; ++i) {
+            QVERIFY(reader->readNext(frame));
+            QCOMPARE(pattern.readNumber(frame), std::int64_t(i));
+            if (i % 16 == 0)
+                QCOMPARE(pattern.readNumber(reader->frame(149 - i)), std::int64_t(149 - i));
+        }
+    }
+
     void decodedCacheMakesStepsBackCheap()
     {
         const Fixture& f = kFixtures[2]; // long GOP: stepping back without it re-decodes

@@ -101,6 +101,24 @@ bool isFullRangeFormat(AVPixelFormat format)
     }
 }
 
+CodecContextPtr openDecoder(const fs::path& file, const AVCodec& codec, const AVStream& stream,
+                            int threads)
+{
+    CodecContextPtr decoder(avcodec_alloc_context3(&codec));
+    if (!decoder)
+        throw std::bad_alloc();
+    int rc = avcodec_parameters_to_context(decoder.get(), stream.codecpar);
+    if (rc < 0)
+        throw FileError(file, "cannot set up the decoder: " + avErrorText(rc));
+    decoder->thread_count = threads;
+    decoder->thread_type = FF_THREAD_FRAME | FF_THREAD_SLICE;
+    decoder->pkt_timebase = stream.time_base;
+    rc = avcodec_open2(decoder.get(), &codec, nullptr);
+    if (rc < 0)
+        throw FileError(file, str("cannot open the ", codec.name, " decoder: ", avErrorText(rc)));
+    return decoder;
+}
+
 VideoInfo describe(const AVStream& stream, const PacketIndex& index)
 {
     VideoInfo info;
@@ -167,18 +185,8 @@ std::unique_ptr<FileVideoReader> FileVideoReader::open(const fs::path& file,
         if (int(i) != stream)
             format->streams[i]->discard = AVDISCARD_ALL;
 
-    CodecContextPtr decoder(avcodec_alloc_context3(codec));
-    if (!decoder)
-        throw std::bad_alloc();
-    rc = avcodec_parameters_to_context(decoder.get(), st.codecpar);
-    if (rc < 0)
-        throw FileError(file, "cannot set up the decoder: " + avErrorText(rc));
-    decoder->thread_count = options.decoderThreads;
-    decoder->thread_type = FF_THREAD_FRAME | FF_THREAD_SLICE;
-    decoder->pkt_timebase = st.time_base;
-    rc = avcodec_open2(decoder.get(), codec, nullptr);
-    if (rc < 0)
-        throw FileError(file, str("cannot open the ", codec->name, " decoder: ", avErrorText(rc)));
+    // Opened now so that an unusable codec is an error of open(), not of the first frame.
+    CodecContextPtr decoder = openDecoder(file, *codec, st, options.decoderThreads);
 
     std::error_code ec;
     FileStamp stamp;
@@ -216,16 +224,19 @@ std::unique_ptr<FileVideoReader> FileVideoReader::open(const fs::path& file,
 
     VideoInfo info = describe(st, *index);
     return std::unique_ptr<FileVideoReader>(
-        new FileVideoReader(file, std::move(info), std::move(format), std::move(decoder), stream,
-                            std::move(*index), options, fromCache));
+        new FileVideoReader(file, std::move(info), std::move(format), codec, std::move(decoder),
+                            stream, std::move(*index), options, fromCache));
 }
 
 FileVideoReader::FileVideoReader(fs::path file, VideoInfo info, FormatInputPtr format,
-                                 CodecContextPtr decoder, int stream, PacketIndex index,
-                                 const VideoOpenOptions& options, bool indexFromCache)
+                                 const AVCodec* codec, CodecContextPtr sequentialDecoder,
+                                 int stream, PacketIndex index, const VideoOpenOptions& options,
+                                 bool indexFromCache)
     : VideoReader(std::move(file), std::move(info))
     , m_format(std::move(format))
-    , m_decoder(std::move(decoder))
+    , m_codec(codec)
+    , m_decoders{std::move(sequentialDecoder), nullptr}
+    , m_threads{options.decoderThreads, options.seekDecoderThreads}
     , m_stream(stream)
     , m_index(std::move(index))
     , m_timeBase(av_q2d(m_format->streams[stream]->time_base))
@@ -234,6 +245,15 @@ FileVideoReader::FileVideoReader(fs::path file, VideoInfo info, FormatInputPtr f
     , m_cache(std::size_t(options.decodedCacheFrames))
 {
     m_stats.indexFromCache = indexFromCache;
+}
+
+AVCodecContext* FileVideoReader::decoderFor(Access access)
+{
+    if (access == Access::Sequential || m_threads[1] == m_threads[0])
+        return m_decoders[0].get();
+    if (!m_decoders[1])
+        m_decoders[1] = openDecoder(path(), *m_codec, *m_format->streams[m_stream], m_threads[1]);
+    return m_decoders[1].get();
 }
 
 double FileVideoReader::timeOf(std::int64_t index) const
@@ -249,7 +269,7 @@ void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out, Access access)
         return;
     }
     if (shouldSeek(index))
-        seekTo(index);
+        seekTo(index, access);
     const bool keep = access == Access::Random && m_cache.capacity() > 0;
     m_skipBefore = keep ? index - kScrubWindow : index;
     for (;;) {
@@ -282,9 +302,13 @@ bool FileVideoReader::shouldSeek(std::int64_t target) const
     return forward > fromKeyframe + kSeekCostFrames;
 }
 
-void FileVideoReader::seekTo(std::int64_t target)
+void FileVideoReader::seekTo(std::int64_t target, Access access)
 {
     ++m_stats.seeks;
+    AVCodecContext* decoder = decoderFor(access);
+    if (m_decoder && m_decoder != decoder)
+        avcodec_flush_buffers(m_decoder); // its run ends here; drop what it holds
+    m_decoder = decoder;
     AVFormatContext* format = m_format.get();
     // Tries one demuxer seek; succeeds when it lands on a keyframe from which `wanted`
     // decodes, that is at or before it.
@@ -295,7 +319,7 @@ void FileVideoReader::seekTo(std::int64_t target)
         m_ended = false;
         if (av_seek_frame(format, m_stream, ts, AVSEEK_FLAG_BACKWARD) < 0)
             return false;
-        avcodec_flush_buffers(m_decoder.get());
+        avcodec_flush_buffers(m_decoder);
         for (int skipped = 0;; ++skipped) {
             if (skipped == kMaxPacketsToKeyframe || !readPacket())
                 return false;
@@ -343,7 +367,7 @@ AVFrame* FileVideoReader::decodeNext()
 {
     int errors = 0;
     for (;;) {
-        int rc = avcodec_receive_frame(m_decoder.get(), m_frame.get());
+        int rc = avcodec_receive_frame(m_decoder, m_frame.get());
         if (rc == 0) {
             ++m_stats.decodedFrames;
             const std::int64_t ts = m_frame->best_effort_timestamp != AV_NOPTS_VALUE
@@ -362,7 +386,7 @@ AVFrame* FileVideoReader::decodeNext()
         if (rc != AVERROR(EAGAIN))
             continue; // a damaged frame; the decoder goes on with the next one
         if (!m_havePending && !readPacket()) {
-            avcodec_send_packet(m_decoder.get(), nullptr);
+            avcodec_send_packet(m_decoder, nullptr);
             m_draining = true;
             continue;
         }
@@ -379,7 +403,7 @@ void FileVideoReader::sendPacket()
         shown >= 0 && shown < m_skipBefore ? AVDISCARD_NONREF : AVDISCARD_DEFAULT;
     if (m_decoder->skip_frame != skip)
         m_decoder->skip_frame = skip;
-    const int rc = avcodec_send_packet(m_decoder.get(), m_packet.get());
+    const int rc = avcodec_send_packet(m_decoder, m_packet.get());
     av_packet_unref(m_packet.get());
     if (rc < 0 && rc != AVERROR(EAGAIN))
         logMessage(LogLevel::Debug, "video",

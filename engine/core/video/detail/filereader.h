@@ -30,11 +30,15 @@ private:
     using SharedFrame = std::shared_ptr<AVFrame>;
 
     FileVideoReader(std::filesystem::path file, VideoInfo info, FormatInputPtr format,
-                    CodecContextPtr decoder, int stream, PacketIndex index,
-                    const VideoOpenOptions& options, bool indexFromCache);
+                    const AVCodec* codec, CodecContextPtr sequentialDecoder, int stream,
+                    PacketIndex index, const VideoOpenOptions& options, bool indexFromCache);
+
+    /// The decoder for `access`, opened on first use.
+    AVCodecContext* decoderFor(Access access);
 
     bool shouldSeek(std::int64_t target) const;
-    void seekTo(std::int64_t target);
+    /// Seeks to `target`'s keyframe and starts a run on the decoder for `access`.
+    void seekTo(std::int64_t target, Access access);
     /// Feeds packets until the decoder returns a frame of the current run; nullptr at end.
     AVFrame* decodeNext();
     /// Next packet of our stream into m_packet; false at end of file or on a read error.
@@ -49,7 +53,13 @@ private:
     [[noreturn]] void missing(std::int64_t index, std::string_view why) const;
 
     FormatInputPtr m_format;
-    CodecContextPtr m_decoder;
+    const AVCodec* m_codec;
+    /// Decoders by access, sharing the demuxer: [0] streams (readNext; frame threads),
+    /// [1] seeks (frame(); one thread by default, since frame threads refill their pipeline
+    /// after every seek). [1] stays empty when both thread counts are equal.
+    CodecContextPtr m_decoders[2];
+    int m_threads[2];                    ///< requested thread counts (0: FFmpeg's choice)
+    AVCodecContext* m_decoder = nullptr; ///< the current run's decoder
     int m_stream;
     PacketIndex m_index;
     double m_timeBase;
