@@ -44,15 +44,25 @@ void readGreyPng(const std::filesystem::path& path, std::string_view what, cv::M
                                   " channels"));
 }
 
+/// Whether a row holds a value other than 0/64/128/255: compares only, so that it vectorises
+/// (the check runs over every pixel of every mask).
+__attribute__((target_clones("avx2", "default"))) bool hasBadMaskValue(const unsigned char* row,
+                                                                       int count)
+{
+    unsigned char bad = 0;
+    for (int x = 0; x < count; ++x) {
+        const unsigned char v = row[x];
+        bad |= static_cast<unsigned char>((v != 0) & (v != 64) & (v != 128) & (v != 255));
+    }
+    return bad != 0;
+}
+
 /// Throws naming the first pixel that is not 0/64/128/255.
 void checkMaskValues(const cv::Mat& mask, const std::filesystem::path& path)
 {
     for (int y = 0; y < mask.rows; ++y) {
         const unsigned char* row = mask.ptr<unsigned char>(y);
-        bool bad = false;
-        for (int x = 0; x < mask.cols; ++x) // branch-free so that it vectorises
-            bad |= row[x] != 0 && row[x] != 64 && row[x] != 128 && row[x] != 255;
-        if (!bad)
+        if (!hasBadMaskValue(row, mask.cols))
             continue;
         for (int x = 0; x < mask.cols; ++x)
             if (row[x] != 0 && row[x] != 64 && row[x] != 128 && row[x] != 255)

@@ -7,6 +7,10 @@
 
 #include <libdeflate.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -70,6 +74,38 @@ Header parseHeader(const unsigned char* data, std::uint32_t length,
     return h;
 }
 
+#if defined(__SSE2__)
+/// out[i] = in[i] + out[i-1] (mod 256) over 16 bytes with `carry` holding out[-1] in every
+/// byte: a log-step prefix sum, so a Sub row (or a Paeth row under a flat row) costs a few
+/// instructions per 16 bytes instead of a one-byte-per-cycle dependency chain. Returns the
+/// next carry (out[15] in every byte), kept in a register.
+__m128i prefixSum16(const unsigned char* in, unsigned char* out, __m128i carry)
+{
+    __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 1));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 2));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 4));
+    x = _mm_add_epi8(x, _mm_slli_si128(x, 8));
+    x = _mm_add_epi8(x, carry);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out), x);
+    const __m128i high = _mm_shufflehi_epi16(_mm_unpackhi_epi8(x, x), 0xff);
+    return _mm_shuffle_epi32(high, 0xff);
+}
+
+unsigned char lastByte(__m128i carry)
+{
+    return static_cast<unsigned char>(_mm_cvtsi128_si32(carry));
+}
+
+/// Whether prev[i] == prev[i-1] for the 16 positions from `prev`.
+bool flat16(const unsigned char* prev)
+{
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev));
+    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev - 1));
+    return _mm_movemask_epi8(_mm_cmpeq_epi8(b, c)) == 0xffff;
+}
+#endif
+
 int paeth(int a, int b, int c)
 {
     const int p = a + b - c;
@@ -96,7 +132,14 @@ bool unfilterRow(int type, const unsigned char* in, const unsigned char* prev, u
         std::memcpy(out, in, head);
         if (bpp == 1) { // keep the running value in a register, not a store-load chain
             unsigned char left = out[0];
-            for (std::size_t i = 1; i < rowBytes; ++i)
+            std::size_t i = 1;
+#if defined(__SSE2__)
+            __m128i carry = _mm_set1_epi8(static_cast<char>(left));
+            for (; i + 16 <= rowBytes; i += 16)
+                carry = prefixSum16(in + i, out + i, carry);
+            left = lastByte(carry);
+#endif
+            for (; i < rowBytes; ++i)
                 out[i] = left = static_cast<unsigned char>(in[i] + left);
             return true;
         }
@@ -120,11 +163,26 @@ bool unfilterRow(int type, const unsigned char* in, const unsigned char* prev, u
         // case in masks and heatmaps, and a well-predicted branch.
         if (bpp == 1) {
             int left = out[0];
-            for (std::size_t i = 1; i < rowBytes; ++i) {
-                const int predictor =
-                    prev[i] == prev[i - 1] ? left : paeth(left, prev[i], prev[i - 1]);
-                left = (in[i] + predictor) & 0xff;
-                out[i] = static_cast<unsigned char>(left);
+            std::size_t i = 1;
+            while (i < rowBytes) {
+#if defined(__SSE2__)
+                // Under 16 flat pixels the predictor is always the left one: a prefix sum.
+                if (i + 16 <= rowBytes && flat16(prev + i)) {
+                    __m128i carry = _mm_set1_epi8(static_cast<char>(left));
+                    do {
+                        carry = prefixSum16(in + i, out + i, carry);
+                        i += 16;
+                    } while (i + 16 <= rowBytes && flat16(prev + i));
+                    left = lastByte(carry);
+                    continue;
+                }
+#endif
+                for (const std::size_t end = std::min(i + 16, rowBytes); i < end; ++i) {
+                    const int predictor =
+                        prev[i] == prev[i - 1] ? left : paeth(left, prev[i], prev[i - 1]);
+                    left = (in[i] + predictor) & 0xff;
+                    out[i] = static_cast<unsigned char>(left);
+                }
             }
             return true;
         }

@@ -375,6 +375,27 @@ private Q_SLOTS:
         }
     }
 
+    void decodesEpicRoiMasksLikeLibpng()
+    {
+        // The real masks (long runs, every PNG filter type) against libpng via OpenCV.
+        HP_REQUIRE_SHARED_DATA("epic-roi/roi-data");
+        const fs::path root = hp::test::sharedDataDir() / "epic-roi" / "roi-data";
+        int checked = 0;
+        for (const char* folder : {"GT0_cat1234", "GT20_cat2", "GT20_cat4"}) {
+            int n = 0;
+            for (const auto& entry : fs::directory_iterator(root / folder)) {
+                if (n++ == 4)
+                    break;
+                const cv::Mat libpng = cv::imread(entry.path().string(), cv::IMREAD_UNCHANGED);
+                const QString diff = firstDifference(readPng(entry.path()), libpng);
+                QVERIFY2(diff.isEmpty(),
+                         qPrintable(QString::fromStdString(entry.path().string()) + ": " + diff));
+                ++checked;
+            }
+        }
+        QCOMPARE(checked, 12);
+    }
+
     void decodesOpenCvPngs_data()
     {
         QTest::addColumn<int>("channels");
