@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Exact cosine top-k (reference.md §8) against a brute-force double-precision search, and the
+// visualisation's diversity rules.
+#include "core/base/error.h"
+#include "core/neighbours/cosineindex.h"
+
+#include "testsupport.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+using namespace hp::core;
+
+namespace {
+
+std::vector<float> randomRows(std::int64_t rows, int dim, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> normal;
+    std::vector<float> data(std::size_t(rows) * dim);
+    for (float& v : data)
+        v = normal(rng);
+    return data;
+}
+
+std::vector<NeighbourHit> bruteForce(const std::vector<float>& data, std::int64_t rows, int dim,
+                                     const float* q, int k)
+{
+    std::vector<std::pair<double, std::int64_t>> all;
+    double qn = 0;
+    for (int i = 0; i < dim; ++i)
+        qn += double(q[i]) * q[i];
+    for (std::int64_t r = 0; r < rows; ++r) {
+        double dot = 0, xn = 0;
+        for (int i = 0; i < dim; ++i) {
+            dot += double(data[std::size_t(r) * dim + i]) * q[i];
+            xn += double(data[std::size_t(r) * dim + i]) * data[std::size_t(r) * dim + i];
+        }
+        all.push_back({-dot / std::max(std::sqrt(xn * qn), 1e-8), r});
+    }
+    std::sort(all.begin(), all.end());
+    std::vector<NeighbourHit> out;
+    for (int i = 0; i < k; ++i)
+        out.push_back({all[std::size_t(i)].second, float(-all[std::size_t(i)].first)});
+    return out;
+}
+
+} // namespace
+
+class TestCosineIndex : public QObject {
+    Q_OBJECT
+private Q_SLOTS:
+    void matchesBruteForce_data()
+    {
+        QTest::addColumn<qlonglong>("rows");
+        QTest::addColumn<int>("dim");
+        QTest::addColumn<bool>("simd");
+        QTest::addColumn<int>("threads");
+        QTest::newRow("512-d, SIMD, 2 threads") << 40000LL << 512 << true << 2;
+        QTest::newRow("512-d, Eigen, 1 thread") << 3000LL << 512 << false << 1;
+        QTest::newRow("37-d (kernel tail), SIMD") << 20000LL << 37 << true << 2;
+        QTest::newRow("fewer rows than k") << 5LL << 8 << true << 2;
+    }
+    void matchesBruteForce()
+    {
+        QFETCH(qlonglong, rows);
+        QFETCH(int, dim);
+        QFETCH(bool, simd);
+        QFETCH(int, threads);
+        const auto data = randomRows(rows, dim, 1);
+        CosineIndex index(data, rows, dim);
+        index.setSimd(simd);
+        index.setThreads(threads);
+        const auto queries = randomRows(3, dim, 2);
+        for (int q = 0; q < 3; ++q) {
+            const std::span<const float> query(queries.data() + q * dim, std::size_t(dim));
+            NeighbourQuery options;
+            const auto hits = index.search(query, options);
+            const auto expected =
+                bruteForce(data, rows, dim, query.data(), int(std::min<qlonglong>(10, rows)));
+            QCOMPARE(hits.size(), expected.size());
+            for (std::size_t i = 0; i < hits.size(); ++i) {
+                QCOMPARE(hits[i].row, expected[i].row);
+                QVERIFY(std::abs(hits[i].score - expected[i].score) < 1e-5);
+            }
+        }
+    }
+
+    void selfIsBestAndZeroRowsScoreZero()
+    {
+        auto data = randomRows(100, 16, 3);
+        std::fill(data.begin() + 16 * 7, data.begin() + 16 * 8, 0.0f);
+        CosineIndex index(data, 100, 16);
+        const auto hits = index.search(index.row(42), {});
+        QCOMPARE(hits.front().row, int64_t(42));
+        QVERIFY(std::abs(hits.front().score - 1.0f) < 1e-6);
+        std::vector<float> all(100);
+        index.scores(index.row(42), all);
+        QCOMPARE(all[7], 0.0f);
+        NeighbourQuery noSelf;
+        noSelf.excludeRow = 42;
+        QVERIFY(index.search(index.row(42), noSelf).front().row != 42);
+    }
+
+    void diversityRules()
+    {
+        // 60 rows in 6 videos of 10; every row of video 0 is nearly the query.
+        const int dim = 8;
+        auto data = randomRows(60, dim, 4);
+        std::vector<float> query(dim, 1.0f);
+        std::vector<std::int32_t> videos(60);
+        for (int r = 0; r < 60; ++r) {
+            videos[std::size_t(r)] = r / 10;
+            if (r < 10)
+                for (int i = 0; i < dim; ++i)
+                    data[std::size_t(r) * dim + i] = 1.0f + 0.01f * float(r + i % 3);
+        }
+        CosineIndex index(data, 60, dim);
+        NeighbourQuery plain;
+        plain.k = 5;
+        for (const auto& hit : index.search(query, plain))
+            QVERIFY(hit.row < 10);
+        NeighbourQuery diverse = plain;
+        diverse.groups = videos;
+        diverse.onePerGroup = true;
+        const auto hits = index.search(query, diverse);
+        QCOMPARE(int(hits.size()), 5);
+        std::vector<int> seen;
+        for (const auto& hit : hits)
+            seen.push_back(videos[std::size_t(hit.row)]);
+        std::sort(seen.begin(), seen.end());
+        QVERIFY(std::adjacent_find(seen.begin(), seen.end()) == seen.end());
+        QCOMPARE(seen.front(), 0);
+        diverse.excludeGroup = 0; // the query's own video
+        diverse.k = 10;
+        const auto others = index.search(query, diverse);
+        QCOMPARE(int(others.size()), 5); // only 5 other videos exist
+        for (const auto& hit : others)
+            QVERIFY(videos[std::size_t(hit.row)] != 0);
+        for (std::size_t i = 1; i < others.size(); ++i)
+            QVERIFY(others[i - 1].score >= others[i].score);
+    }
+
+    void refusesBadShapes()
+    {
+        const std::vector<float> data(10);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, CosineIndex(data, 3, 3));
+        CosineIndex index(data, 5, 2);
+        const std::vector<float> query(3);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, index.search(query, {}));
+        const std::vector<std::int32_t> groups(4);
+        NeighbourQuery options;
+        options.groups = groups;
+        const std::vector<float> ok(2, 1.0f);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, index.search(ok, options));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestCosineIndex)
+#include "tst_cosineindex.moc"
