@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/synth/groundtruthrecorder.h"
 
+#include "core/synth/objectgeometry.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -36,24 +38,16 @@ const HandTruth* findHand(const FrameTruth& f, HandSide side)
     return nullptr;
 }
 
-/// The set of regions (handle, knob, ...) an object has when fully visible.
+/// The kinds of region (handle, knob, lid, ...) an object shows closed or open.
 std::vector<std::string> regionParts(const SceneObject& o)
 {
-    switch (o.category) {
-    case ObjectCategory::Drawer:
-    case ObjectCategory::Fridge:
-    case ObjectCategory::Microwave:
-    case ObjectCategory::Knife:
-    case ObjectCategory::Spoon:
-        return {"handle"};
-    case ObjectCategory::Cupboard:
-        return {"knob"};
-    case ObjectCategory::Jar:
-    case ObjectCategory::Bottle:
-        return {"lid", "rim"};
-    default:
-        return {"body"};
+    std::vector<std::string> parts;
+    for (const double openness : {0.0, 1.0}) {
+        ObjectPose pose{o.home};
+        pose.openness = openness;
+        addRegionParts(objectShape(o, pose), parts);
     }
+    return parts;
 }
 
 } // namespace

@@ -167,28 +167,73 @@ void doorInterior(const SceneObject& o, DoorStyle style, double l, double t, dou
     }
 }
 
+DoorStyle doorStyle(ObjectCategory category) noexcept
+{
+    if (category == ObjectCategory::Fridge)
+        return DoorStyle::Fridge;
+    if (category == ObjectCategory::Microwave)
+        return DoorStyle::Microwave;
+    return DoorStyle::Cupboard;
+}
+
+/// The door's opening (closed door rectangle): all of a cupboard or fridge, a microwave's
+/// front left of its control panel.
+Box doorOpening(const SceneObject& o, const ObjectPose& p)
+{
+    Box r{p.center.x - o.size.x / 2, p.center.y - o.size.y / 2, p.center.x + o.size.x / 2,
+          p.center.y + o.size.y / 2};
+    if (o.category == ObjectCategory::Microwave)
+        r = {r.left + 3, r.top + 3, r.right - o.size.x * 0.24, r.bottom - 3};
+    return r;
+}
+
+DoorQuad doorQuadOf(const SceneObject& o, const ObjectPose& p)
+{
+    const Box r = doorOpening(o, p);
+    return doorQuad(r.left, r.top, r.right, r.bottom, o.side, p.openness);
+}
+
+/// Where a door's knob (v0 == v1) or vertical handle (v0 .. v1) sits, in door coordinates.
+struct DoorGrip {
+    double u, v0, v1;
+};
+
+DoorGrip doorGrip(const SceneObject& o)
+{
+    switch (doorStyle(o.category)) {
+    case DoorStyle::Fridge:
+        return {0.92, 0.28, 0.58};
+    case DoorStyle::Microwave:
+        return {0.9, 0.2, 0.8};
+    case DoorStyle::Cupboard:
+        break;
+    }
+    // Upper cupboards have the knob low, lower ones high: where a hand reaches.
+    const double v = o.home.y < 150 ? 0.8 : 0.2;
+    return {0.88, v, v};
+}
+
 void hingedShape(const SceneObject& o, const ObjectPose& p, DoorStyle style, Shape& shape)
 {
     ShapeBuilder s(shape);
-    double l = p.center.x - o.size.x / 2;
-    double r = p.center.x + o.size.x / 2;
-    const double t = p.center.y - o.size.y / 2;
-    const double b = p.center.y + o.size.y / 2;
     if (style == DoorStyle::Microwave) {
         // The cabinet with its control panel on the right; the door covers the rest.
+        const double l = p.center.x - o.size.x / 2;
+        const double r = p.center.x + o.size.x / 2;
+        const double t = p.center.y - o.size.y / 2;
+        const double b = p.center.y + o.size.y / 2;
         s.fill(roundedRect(l, t, r, b, 3), o.color);
         const double panel = r - o.size.x * 0.24;
         s.fill(roundedRect(panel + 3, t + 5, r - 4, b - 5, 1.5), o.color.scaled(0.82));
         for (int i = 0; i < 4; ++i)
             s.fill(roundedRect(panel + 7, t + 9 + i * 8, r - 8, t + 14 + i * 8, 1),
                    o.accent.scaled(0.6 + 0.1 * i));
-        l += 3;
-        r = panel;
     }
-    const double inset = style == DoorStyle::Microwave ? 3 : 0;
+    const Box opening = doorOpening(o, p);
     if (p.openness > 0.002)
-        doorInterior(o, style, l + 1, t + 1 + inset, r - 1, b - 1 - inset, s);
-    const DoorQuad q = doorQuad(l, t + inset, r, b - inset, o.side, p.openness);
+        doorInterior(o, style, opening.left + 1, opening.top + 1, opening.right - 1,
+                     opening.bottom - 1, s);
+    const DoorQuad q = doorQuadOf(o, p);
     const double sinT = std::sin(kDoorMaxAngle * p.openness);
     const Color face = q.frontVisible ? o.color.scaled(1 - 0.25 * sinT)
                                       : o.color.mixed(Color{235, 235, 235}, 0.25).scaled(0.85);
@@ -209,51 +254,22 @@ void hingedShape(const SceneObject& o, const ObjectPose& p, DoorStyle style, Sha
     if (!q.frontVisible)
         return;
     if (style == DoorStyle::Cupboard) {
-        // Upper cupboards have the knob low, lower ones high: where a hand reaches.
-        const double v = o.home.y < 150 ? 0.8 : 0.2;
+        const DoorGrip g = doorGrip(o);
         const double radius = 3.6 * (1 + 0.2 * sinT);
-        s.fill(ellipsePoints(q.at(0.88, v), radius, radius, 0, 16), kMetal, Part::Knob, true);
-        s.line({q.at(0.88, v), q.at(0.88, v)}, kMetal.scaled(1.25), 1.5, Part::Knob, true);
+        s.fill(ellipsePoints(q.at(g.u, g.v0), radius, radius, 0, 16), kMetal, Part::Knob, true);
+        s.line({q.at(g.u, g.v0), q.at(g.u, g.v0)}, kMetal.scaled(1.25), 1.5, Part::Knob, true);
     } else {
-        const double u = style == DoorStyle::Fridge ? 0.92 : 0.9;
-        const double v0 = style == DoorStyle::Fridge ? 0.28 : 0.2;
-        const double v1 = style == DoorStyle::Fridge ? 0.58 : 0.8;
-        s.line({q.at(u, v0), q.at(u, v1)}, style == DoorStyle::Fridge ? kMetal : o.accent,
+        const DoorGrip g = doorGrip(o);
+        s.line({q.at(g.u, g.v0), q.at(g.u, g.v1)}, style == DoorStyle::Fridge ? kMetal : o.accent,
                style == DoorStyle::Fridge ? 5.0 : 4.5, Part::Handle, true);
     }
-}
-
-DoorStyle doorStyle(ObjectCategory category) noexcept
-{
-    if (category == ObjectCategory::Fridge)
-        return DoorStyle::Fridge;
-    if (category == ObjectCategory::Microwave)
-        return DoorStyle::Microwave;
-    return DoorStyle::Cupboard;
 }
 
 /// The knob or handle point of a hinged door (the hand's hold).
 Vec2 doorHold(const SceneObject& o, const ObjectPose& p)
 {
-    double l = p.center.x - o.size.x / 2;
-    double r = p.center.x + o.size.x / 2;
-    double inset = 0;
-    if (o.category == ObjectCategory::Microwave) {
-        l += 3;
-        r -= o.size.x * 0.24;
-        inset = 3;
-    }
-    const DoorQuad q = doorQuad(l, p.center.y - o.size.y / 2 + inset, r,
-                                p.center.y + o.size.y / 2 - inset, o.side, p.openness);
-    switch (doorStyle(o.category)) {
-    case DoorStyle::Cupboard:
-        return q.at(0.88, o.home.y < 150 ? 0.8 : 0.2);
-    case DoorStyle::Fridge:
-        return q.at(0.92, 0.43);
-    case DoorStyle::Microwave:
-        return q.at(0.9, 0.5);
-    }
-    return p.center;
+    const DoorGrip g = doorGrip(o);
+    return doorQuadOf(o, p).at(g.u, (g.v0 + g.v1) / 2);
 }
 
 Vec2 drawerHold(const SceneObject& o, const ObjectPose& p)

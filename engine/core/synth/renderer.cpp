@@ -173,8 +173,7 @@ void light(cv::Mat& canvas, Rng& rng)
 } // namespace
 
 Renderer::Renderer(const Scene& scene, int width, int height)
-    : m_scene(scene)
-    , m_width(width)
+    : m_width(width)
     , m_height(height)
     , m_sx(width / kViewWidth)
     , m_sy(height / kViewHeight)
@@ -190,15 +189,28 @@ Renderer::Renderer(const Scene& scene, int width, int height)
     paintCounter(k, m_background, m_sx, m_sy, rng);
     Painter painter(m_background, {0, 0}, m_sx, m_sy, cv::LINE_AA);
     painter.draw(k.decor);
+    m_decor = k.decor;
     light(m_background, rng);
+}
+
+cv::Point Renderer::pixelShift(const SceneFrame& frame) const
+{
+    const int x = int(std::lround(frame.camera.x * m_sx));
+    const int y = int(std::lround(frame.camera.y * m_sy));
+    return {std::clamp(x, 0, m_background.cols - m_width),
+            std::clamp(y, 0, m_background.rows - m_height)};
 }
 
 void Renderer::render(const SceneFrame& frame, cv::Mat& out) const
 {
     out.create(m_height, m_width, CV_8UC3);
-    const cv::Matx23d shift(1, 0, -frame.camera.x * m_sx, 0, 1, -frame.camera.y * m_sy);
-    cv::warpAffine(m_background, out, shift, out.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    Painter painter(out, frame.camera, m_sx, m_sy, cv::LINE_AA);
+    // The view snaps to whole output pixels: a plain copy of the background instead of a
+    // resampling, and objects drawn with the same snapped camera line up with it exactly.
+    // The truth keeps the exact camera; they differ by at most half a pixel.
+    const cv::Point shift = pixelShift(frame);
+    m_background(cv::Rect(shift.x, shift.y, m_width, m_height)).copyTo(out);
+    const Vec2 camera{shift.x / m_sx, shift.y / m_sy};
+    Painter painter(out, camera, m_sx, m_sy, cv::LINE_AA);
     for (const int id : frame.drawOrder)
         painter.draw(frame.objects[std::size_t(id)].shape);
     for (const HandFrame& hand : frame.hands)
@@ -211,8 +223,15 @@ void Renderer::roiMask(const SceneFrame& frame, int objectId, cv::Mat& out) cons
 {
     out.create(m_height, m_width, CV_8UC1);
     out.setTo(0);
-    // Hard edges: a mask holds exact labels, not blends.
-    Painter painter(out, frame.camera, m_sx, m_sy, cv::LINE_8);
+    // Hard edges: a mask holds exact labels, not blends. Same snapped camera as render().
+    const cv::Point shift = pixelShift(frame);
+    Painter painter(out, {shift.x / m_sx, shift.y / m_sy}, m_sx, m_sy, cv::LINE_8);
+    // The handles and knobs of the closed decor fronts are regions too (annotators mark every
+    // place a hand would use), but belong to no object's mask.
+    if (objectId < 0)
+        for (const Primitive& p : m_decor)
+            if (p.region)
+                painter.draw(p, cv::Scalar(255));
     for (const int id : frame.drawOrder) {
         const bool wanted = objectId < 0 || objectId == id;
         for (const Primitive& p : frame.objects[std::size_t(id)].shape)

@@ -4,6 +4,7 @@
 #include "core/synth/scene.h"
 
 #include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
 
 namespace hp::core {
 
@@ -22,21 +23,25 @@ public:
     void render(const SceneFrame& frame, cv::Mat& out) const;
 
     /// The ROI mask of `frame` in the EPIC-ROI value convention (reference 6.1): 255 on the
-    /// visible interaction regions (handles, knobs, lids, rims, held vegetables) of object
-    /// `objectId` (every object when -1), 128 on hands and arms, 0 elsewhere. Later objects
-    /// and hands hide earlier ones. `out` becomes CV_8UC1, width x height.
+    /// visible interaction regions (handles, knobs, lids, rims, vegetables) of object
+    /// `objectId`, or with -1 of every object and of the closed decor fronts; 128 on hands and
+    /// arms; 0 elsewhere. Later objects and hands hide earlier ones. `out` becomes CV_8UC1,
+    /// width x height.
     void roiMask(const SceneFrame& frame, int objectId, cv::Mat& out) const;
 
     int width() const noexcept { return m_width; }
     int height() const noexcept { return m_height; }
 
 private:
-    const Scene& m_scene;
+    /// Top-left corner of the view in background pixels (the camera rounded to pixels).
+    cv::Point pixelShift(const SceneFrame& frame) const;
+
     int m_width;
     int m_height;
     double m_sx;
     double m_sy;
     cv::Mat m_background; ///< the whole world at output scale
+    Shape m_decor;        ///< the kitchen's decor (world units), for its ROI regions
 };
 
 } // namespace hp::core

@@ -56,6 +56,15 @@ Box objectBounds(const Shape& shape)
                        [](const Primitive& p) { return p.part != Part::Arm && !p.detached; });
 }
 
+void addRegionParts(const Shape& shape, std::vector<std::string>& names)
+{
+    for (const Primitive& p : shape) {
+        const std::string_view name = partName(p.part);
+        if (p.region && std::find(names.begin(), names.end(), name) == names.end())
+            names.emplace_back(name);
+    }
+}
+
 std::vector<Vec2> ellipsePoints(Vec2 center, double rx, double ry, double angle, int segments)
 {
     std::vector<Vec2> points;

@@ -4,6 +4,7 @@
 #include "core/geom/box.h"
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -58,6 +59,10 @@ Box shapeBounds(const Shape& shape, Pred include);
 /// Bounds of the parts that make an object's or hand's box (everything but arms and
 /// detached parts).
 Box objectBounds(const Shape& shape);
+
+/// Appends to `names` the part names ("handle", "lid", ...) of the regions of `shape` not
+/// already in it, in drawing order.
+void addRegionParts(const Shape& shape, std::vector<std::string>& names);
 
 /// Points of an ellipse (centre, radii, rotation in radians), `segments` of them.
 std::vector<Vec2> ellipsePoints(Vec2 center, double rx, double ry, double angle = 0,

@@ -130,12 +130,7 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
         region.box = positiveBounds(mask, region.pixels);
         if (region.pixels == 0)
             continue;
-        for (const Primitive& p : frame.objects[std::size_t(o.id)].shape) {
-            const std::string part(partName(p.part));
-            if (p.region &&
-                std::find(region.parts.begin(), region.parts.end(), part) == region.parts.end())
-                region.parts.push_back(part);
-        }
+        addRegionParts(frame.objects[std::size_t(o.id)].shape, region.parts);
         region.mask = str("roi/", name, "_o", o.id, ".png");
         writePng(gtDir / region.mask, mask);
         ++masks;
@@ -176,6 +171,8 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
     options.fpsNumerator = config.fps.numerator;
     options.fpsDenominator = config.fps.denominator;
     options.threads = 1; // videos run in parallel already
+    // Flat synthetic pictures compress well even so; the encoder is most of the cost.
+    options.preset = "ultrafast";
     VideoWriter writer(outDir / s.video, config.width, config.height, options);
 
     std::vector<FrameDetections> detections;
