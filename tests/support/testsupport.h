@@ -15,7 +15,8 @@
 namespace hp::test {
 
 /// ../shared/data (or $HP_SHARED_DATA): the real benchmark annotations.
-inline std::filesystem::path sharedDataDir() {
+inline std::filesystem::path sharedDataDir()
+{
     const QByteArray env = qgetenv("HP_SHARED_DATA");
     return env.isEmpty() ? std::filesystem::path(HP_SHARED_DATA_DIR)
                          : std::filesystem::path(env.toStdString());
@@ -38,7 +39,8 @@ struct ProcessResult {
 
 /// Runs the built `handprobe` executable with `args` (headless) and waits up to `timeoutMs`.
 inline ProcessResult runHandprobe(const QStringList& args, int timeoutMs = 120000,
-                                  const QString& workingDir = {}) {
+                                  const QString& workingDir = {})
+{
     QProcess process;
     process.setProgram(QStringLiteral(HP_EXECUTABLE));
     process.setArguments(args);
@@ -58,7 +60,8 @@ inline ProcessResult runHandprobe(const QStringList& args, int timeoutMs = 12000
     return result;
 }
 
-inline std::filesystem::path path(const QTemporaryDir& dir, const char* name) {
+inline std::filesystem::path path(const QTemporaryDir& dir, const char* name)
+{
     return std::filesystem::path(dir.path().toStdString()) / name;
 }
 

@@ -46,9 +46,10 @@ struct VideoOpenOptions {
     /// threads, one per core).
     int decoderThreads = 0;
     /// Decoder threads for random access (frame()). One by default: frame threads must refill
-    /// their pipeline after every seek, which costs about 45% more CPU per seek and gave a
-    /// worse p95 latency on a busy machine (bench_video). A second decoder is opened for this
-    /// when the two counts differ.
+    /// their pipeline after every seek, which costs 5-45% more CPU per seek (bench_video);
+    /// their wall-clock p95 was better or worse depending on the machine's load. 0 (FFmpeg's
+    /// choice) can cut latency on long GOPs when cores are idle. A second decoder is opened
+    /// for this when the two counts differ.
     int seekDecoderThreads = 1;
     /// Frames the decoded-frame cache holds (YUV as decoded, about 1.5 bytes a pixel: 11 MiB
     /// at 456x256, 200 MiB at 1920x1080). Filled by frame(), not readNext(). A random access
