@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // bench_tracks [--videos N] [--frames F] [--seed S] [--python-videos K] [--python EXE]
 //              [--no-python] [--repeat R]
+// bench_tracks --truth WORLD
 //
 // Object-track mining speed (`handprobe mine --kind objects --no-crops`: linking with the
 // Hungarian solver, box smoothing, hand association, sampling, segments) on a synthetic set
@@ -14,9 +15,16 @@
 // entries, samples), which must agree between the two (exit status 1 otherwise). The Python
 // side runs on the first K videos (default: all) so a quick run stays quick; rates are per
 // frame either way. Peak memory is printed per video count to show it stays flat.
+//
+// --truth WORLD mines every video of a `handprobe synth` world (its HOA pickles) with the
+// reference quirks and with them fixed, and prints precision, recall (one-to-one matching at
+// spatio-temporal IoU 0.5, core/tracks/truthmatch.h) and the mean length ratio against the
+// generator's true tracks.
+#include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/sampling.h"
+#include "core/tracks/truthmatch.h"
 
 #include "detectionsynth.h"
 
@@ -83,6 +91,44 @@ double jsonNumber(const std::string& text, const std::string& key)
     return at == std::string::npos ? -1 : std::atof(text.c_str() + at + key.size() + 3);
 }
 
+/// The --truth report over a synth world folder.
+int truthReport(const fs::path& world)
+{
+    struct Mode {
+        const char* name;
+        core::Quirks quirks;
+        core::TruthMatching total;
+    };
+    Mode modes[] = {{"reference quirks", core::Quirks::reference(), {}},
+                    {"--fix-quirks", core::Quirks::fixed(), {}}};
+    long long frames = 0;
+    std::vector<fs::path> truths;
+    for (const fs::directory_entry& e : fs::directory_iterator(world / "ground_truth"))
+        if (e.is_regular_file() && e.path().extension() == ".json")
+            truths.push_back(e.path());
+    std::sort(truths.begin(), truths.end());
+    for (const fs::path& truthFile : truths) {
+        const std::string video = truthFile.stem().string();
+        const fs::path pickle = world / "hand-objects" / video.substr(0, 3) / (video + ".pkl");
+        const std::vector<core::FrameDetections> detections = core::readHoaPickle(pickle);
+        const std::vector<core::TruthTrack> truth = core::readTruthTracks(truthFile);
+        frames += long(detections.size());
+        for (Mode& m : modes) {
+            core::ObjectTrackerOptions o;
+            o.quirks = m.quirks;
+            m.total +=
+                core::matchTracksToTruth(core::linkObjectTracks(detections, o), detections, truth);
+        }
+    }
+    std::printf("synth world %s: %zu videos, %lld frames\n", world.c_str(), truths.size(), frames);
+    for (const Mode& m : modes)
+        std::printf("%-17s mined %5lld  true %5lld  matched %5zu  precision %.3f  recall %.3f  "
+                    "length ratio %.3f\n",
+                    m.name, m.total.minedTracks, m.total.truthTracks, m.total.matches.size(),
+                    m.total.precision(), m.total.recall(), m.total.meanLengthRatio());
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -114,44 +160,50 @@ int main(int argc, char** argv)
             runPython = false;
         else if (a == "--repeat")
             repeat = std::max(1, std::atoi(next()));
+        else if (a == "--truth")
+            return truthReport(next());
         else {
             std::fprintf(stderr, "usage: bench_tracks [--videos N] [--frames F] [--seed S] "
                                  "[--python-videos K] [--python EXE] [--no-python] "
-                                 "[--repeat R]\n");
+                                 "[--repeat R] | --truth WORLD\n");
             return 2;
         }
     }
     if (pythonVideos < 0 || pythonVideos > videos)
         pythonVideos = videos;
 
-    // Alternate EPIC's two common frame rates (sample rate 6 and 5).
-    std::vector<bench::SynthVideo> set;
-    for (int v = 0; v < videos; ++v) {
+    // Alternate EPIC's two common frame rates (sample rate 6 and 5). Videos are generated
+    // one at a time and dropped after mining, so peak memory shows what mining needs.
+    auto makeVideo = [&](int v) {
         bench::DetectionSynthOptions o;
         o.frames = frames;
         o.fps = v % 3 == 2 ? 50.0 : 59.94;
         o.seed = seed * 1000003 + std::uint64_t(v);
-        set.push_back({"B" + std::to_string(v), o.fps, 456, 256, bench::synthesizeDetections(o)});
-    }
-    const long rssAfterInput = peakRssKiB();
+        return bench::SynthVideo{"B" + std::to_string(v), o.fps, 456, 256,
+                                 bench::synthesizeDetections(o)};
+    };
 
-    // C++: best of `repeat` passes over the whole set; peak memory sampled as videos go.
+    // C++: the CPU time of mining only (not generating), best of `repeat` passes.
     double best = 1e300, bestWall = 1e300;
     Work cpp, cppSubset;
     std::vector<long> rssAt;
     for (int r = 0; r < repeat; ++r) {
         Work w, subset;
-        const auto t0 = Clock::now();
-        const double c0 = cpuSeconds();
+        double cpu = 0, wall = 0;
         for (int v = 0; v < videos; ++v) {
-            mineVideo(set[std::size_t(v)].frames, set[std::size_t(v)].fps, w);
+            const bench::SynthVideo video = makeVideo(v);
+            const auto t0 = Clock::now();
+            const double c0 = cpuSeconds();
+            mineVideo(video.frames, video.fps, w);
+            cpu += cpuSeconds() - c0;
+            wall += std::chrono::duration<double>(Clock::now() - t0).count();
             if (v + 1 == pythonVideos)
                 subset = w;
             if (r == 0 && (v + 1 == 1 || v + 1 == videos / 2 || v + 1 == videos))
                 rssAt.push_back(peakRssKiB());
         }
-        best = std::min(best, cpuSeconds() - c0);
-        bestWall = std::min(bestWall, std::chrono::duration<double>(Clock::now() - t0).count());
+        best = std::min(best, cpu);
+        bestWall = std::min(bestWall, wall);
         cpp = w;
         cppSubset = subset;
     }
@@ -161,9 +213,8 @@ int main(int argc, char** argv)
     std::printf("C++      %12.0f frames/CPU-s  (%.3f CPU s, %.3f s wall, best of %d)  tracks %lld  "
                 "entries %lld  samples %lld\n",
                 cppRate, best, bestWall, repeat, cpp.tracks, cpp.entries, cpp.samples);
-    std::printf("peak RSS: %ld KiB with the input generated; %ld / %ld / %ld KiB after 1 / %d / "
-                "%d videos mined\n",
-                rssAfterInput, rssAt.empty() ? 0 : rssAt[0], rssAt.size() > 1 ? rssAt[1] : 0,
+    std::printf("peak RSS: %ld / %ld / %ld KiB after 1 / %d / %d videos mined\n",
+                rssAt.empty() ? 0 : rssAt[0], rssAt.size() > 1 ? rssAt[1] : 0,
                 rssAt.size() > 2 ? rssAt[2] : 0, videos / 2, videos);
     if (!runPython)
         return 0;
@@ -177,8 +228,10 @@ int main(int argc, char** argv)
             std::fprintf(stderr, "%s: cannot write\n", input.c_str());
             return 1;
         }
-        bench::writeReferenceInput(
-            f, std::vector<bench::SynthVideo>(set.begin(), set.begin() + pythonVideos));
+        std::fputs("{\"videos\": [", f);
+        for (int v = 0; v < pythonVideos; ++v)
+            bench::writeReferenceVideo(f, makeVideo(v), v == 0);
+        std::fputs("]}\n", f);
         std::fclose(f);
     }
     const std::string command =

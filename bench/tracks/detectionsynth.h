@@ -134,36 +134,40 @@ struct SynthVideo {
     std::vector<core::FrameDetections> frames;
 };
 
-/// Writes `videos` in the JSON form of reference_tracks.py; numbers with 17 digits so Python
-/// reads exactly the doubles C++ holds.
-inline void writeReferenceInput(std::FILE* out, const std::vector<SynthVideo>& videos)
+/// Writes one video of the JSON form of reference_tracks.py (`first`: no separating comma);
+/// numbers with 17 digits so Python reads exactly the doubles C++ holds.
+inline void writeReferenceVideo(std::FILE* out, const SynthVideo& video, bool first)
 {
-    std::fputs("{\"videos\": [", out);
-    for (std::size_t v = 0; v < videos.size(); ++v) {
-        const SynthVideo& video = videos[v];
-        std::fprintf(
-            out, "%s{\"id\": \"%s\", \"fps\": %.17g, \"width\": %d, \"height\": %d, \"frames\": [",
-            v ? ", " : "", video.id.c_str(), video.fps, video.width, video.height);
-        for (std::size_t f = 0; f < video.frames.size(); ++f) {
-            const core::FrameDetections& frame = video.frames[f];
-            std::fputs(f ? ", {\"hands\": [" : "{\"hands\": [", out);
-            for (std::size_t h = 0; h < frame.hands.size(); ++h) {
-                const core::HandDetection& d = frame.hands[h];
-                std::fprintf(out, "%s[%.17g, %.17g, %.17g, %.17g, %.17g, %d, %.17g, %.17g, %d]",
-                             h ? ", " : "", d.box.left, d.box.top, d.box.right, d.box.bottom,
-                             double(d.score), int(d.state), d.objectOffset.x, d.objectOffset.y,
-                             int(d.side));
-            }
-            std::fputs("], \"objects\": [", out);
-            for (std::size_t k = 0; k < frame.objects.size(); ++k) {
-                const core::ObjectDetection& d = frame.objects[k];
-                std::fprintf(out, "%s[%.17g, %.17g, %.17g, %.17g, %.17g]", k ? ", " : "",
-                             d.box.left, d.box.top, d.box.right, d.box.bottom, double(d.score));
-            }
-            std::fputs("]}", out);
+    std::fprintf(out,
+                 "%s{\"id\": \"%s\", \"fps\": %.17g, \"width\": %d, \"height\": %d, \"frames\": [",
+                 first ? "" : ", ", video.id.c_str(), video.fps, video.width, video.height);
+    for (std::size_t f = 0; f < video.frames.size(); ++f) {
+        const core::FrameDetections& frame = video.frames[f];
+        std::fputs(f ? ", {\"hands\": [" : "{\"hands\": [", out);
+        for (std::size_t h = 0; h < frame.hands.size(); ++h) {
+            const core::HandDetection& d = frame.hands[h];
+            std::fprintf(out, "%s[%.17g, %.17g, %.17g, %.17g, %.17g, %d, %.17g, %.17g, %d]",
+                         h ? ", " : "", d.box.left, d.box.top, d.box.right, d.box.bottom,
+                         double(d.score), int(d.state), d.objectOffset.x, d.objectOffset.y,
+                         int(d.side));
+        }
+        std::fputs("], \"objects\": [", out);
+        for (std::size_t k = 0; k < frame.objects.size(); ++k) {
+            const core::ObjectDetection& d = frame.objects[k];
+            std::fprintf(out, "%s[%.17g, %.17g, %.17g, %.17g, %.17g]", k ? ", " : "", d.box.left,
+                         d.box.top, d.box.right, d.box.bottom, double(d.score));
         }
         std::fputs("]}", out);
     }
+    std::fputs("]}", out);
+}
+
+/// Writes `videos` as the whole input document of reference_tracks.py.
+inline void writeReferenceInput(std::FILE* out, const std::vector<SynthVideo>& videos)
+{
+    std::fputs("{\"videos\": [", out);
+    for (std::size_t v = 0; v < videos.size(); ++v)
+        writeReferenceVideo(out, videos[v], v == 0);
     std::fputs("]}\n", out);
 }
 

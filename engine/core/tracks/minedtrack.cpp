@@ -22,9 +22,13 @@ MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetecti
 {
     const std::size_t n = track.entries.size();
     std::vector<Box> objectBoxes(n);
+    double scoreSum = 0;
     for (std::size_t e = 0; e < n; ++e) {
         const TrackEntry& entry = track.entries[e];
-        objectBoxes[e] = frames[std::size_t(entry.frame)].objects[std::size_t(entry.object)].box;
+        const ObjectDetection& object =
+            frames[std::size_t(entry.frame)].objects[std::size_t(entry.object)];
+        objectBoxes[e] = object.box;
+        scoreSum += object.score;
     }
     const std::vector<Box> objectCrops = smoothAndDilate(objectBoxes, quirks);
 
@@ -39,6 +43,7 @@ MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetecti
 
     MinedObjectTrack mined;
     mined.sampleRate = sampleRate;
+    mined.meanScore = n ? scoreSum / double(n) : 0.0;
     const std::vector<int> positions = samplePositions(int(n), sampleRate);
     mined.samples.reserve(positions.size());
     std::size_t handAt = 0; // position in the compacted hand sequence

@@ -34,6 +34,7 @@ struct MinedObjectTrack {
     int sampleRate = 6;
     std::vector<ObjectTrackSample> samples;
     std::vector<SampleRange> segments; ///< over `samples`; a dropped tail is not covered
+    double meanScore = 0;              ///< mean raw object score over every entry
     /// Positions k of `samples` with a hand (the reference's `hand_valid_indices`).
     std::vector<int> handSamples() const;
 };
