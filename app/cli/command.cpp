@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <ostream>
 #include <set>
+#include <sstream>
 
 namespace hp::app {
 
@@ -162,6 +163,34 @@ int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std:
         err << "handprobe " << command->path << ": error: " << what << "\n";
         return 1;
     }
+}
+
+nlohmann::json runSubcommand(const std::vector<std::string>& argv, CommandContext& ctx)
+{
+    std::vector<std::string> words;
+    for (const std::string& a : argv) {
+        if (core::startsWith(a, "-"))
+            break;
+        words.push_back(a);
+    }
+    std::size_t consumed = 0;
+    const Command* command = CommandRegistry::instance().find(words, consumed);
+    const std::string line = "handprobe " + core::join(argv, " ");
+    if (!command || !command->jsonOutput)
+        throw core::Error(line + ": not a command with --json output");
+    std::vector<std::string> rest(argv.begin() + std::ptrdiff_t(consumed), argv.end());
+    rest.push_back("--json");
+    const Args args = commandOptions(*command).parse(rest);
+    std::ostringstream out;
+    std::ostringstream err;
+    CommandContext sub{out, err, ctx.feedback, true, ctx.quiet};
+    const int code = command->run(args, sub);
+    if (code != 0) {
+        std::string why = err.str();
+        why = why.substr(0, why.find('\n'));
+        throw core::Error(line + ": " + (why.empty() ? "failed" : why));
+    }
+    return nlohmann::json::parse(out.str());
 }
 
 } // namespace hp::app

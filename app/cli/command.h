@@ -59,6 +59,12 @@ struct CommandRegistration {
 /// Runs `handprobe <argv...>` headless and returns the process exit code.
 int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std::ostream& err);
 
+/// Runs another command in this process with `--json` and returns its parsed JSON result, so
+/// pipelines (the demo, batch scripts) reuse commands instead of copying them. Progress and
+/// cancellation go through `ctx.feedback`. Throws core::Error with the command's stderr when
+/// it exits non-zero.
+nlohmann::json runSubcommand(const std::vector<std::string>& argv, CommandContext& ctx);
+
 /// The top-level help text (`handprobe --help`).
 std::string topLevelHelp();
 

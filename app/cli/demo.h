@@ -19,11 +19,14 @@ class Project;
 
 namespace hp::app {
 
+struct CommandContext;
+
 /// What each stage of `handprobe demo` works on and reports into.
 struct DemoContext {
     std::filesystem::path outDir; ///< the demo folder (project file, synthetic data, outputs)
     db::Project& project;
-    core::Feedback& feedback;
+    core::Feedback& feedback; ///< this stage's share of the demo's progress
+    CommandContext& cli;      ///< for runSubcommand(): stages reuse the headless commands
     std::uint64_t seed = 0;
     bool fast = false; ///< --fast: the smallest settings that still run each stage
     /// Lines of the printed summary, in order: {label, value}.

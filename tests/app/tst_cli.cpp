@@ -117,6 +117,36 @@ private Q_SLOTS:
         QCOMPARE(r.err.trimmed().count(QLatin1Char('\n')), 0);
         QVERIFY2(r.err.contains(QStringLiteral("damaged")), qPrintable(r.err));
     }
+
+    /// The whole demo pipeline in its smallest form: every registered stage runs, and the
+    /// project it leaves holds what stage 200 imported.
+    void demoBuildsAProject()
+    {
+        QTemporaryDir dir;
+        const QString out = dir.filePath(QStringLiteral("demo"));
+        const auto r = runHandprobe({"demo", "--fast", "--json", "--out", out}, 900000);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const QJsonObject summary = QJsonDocument::fromJson(r.out.toUtf8()).object();
+        QVERIFY2(summary.contains(QStringLiteral("import")), qPrintable(r.out));
+        const QString project = summary[QStringLiteral("project")].toString();
+        QCOMPARE(project, out + QStringLiteral("/demo.handprobe"));
+
+        const auto info = runHandprobe({"project", "info", "--json", project});
+        QCOMPARE(info.exitCode, 0);
+        const QJsonObject stats = QJsonDocument::fromJson(info.out.toUtf8()).object();
+        QVERIFY2(stats[QStringLiteral("videos")].toInt() >= 1, qPrintable(info.out));
+        QVERIFY2(stats[QStringLiteral("frames")].toInt() >= 100, qPrintable(info.out));
+    }
+
+    void demoRefusesAForeignFolder()
+    {
+        QTemporaryDir dir;
+        hp::core::writeFileAtomic(dir.filePath(QStringLiteral("thesis.tex")).toStdString(), "x");
+        const auto r = runHandprobe({"demo", "--fast", "--out", dir.path()});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains(dir.path()), qPrintable(r.err));
+        QVERIFY(QFile::exists(dir.filePath(QStringLiteral("thesis.tex"))));
+    }
 };
 
 QTEST_GUILESS_MAIN(TestCli)

@@ -49,7 +49,7 @@ int runDemo(const Args& args, CommandContext& ctx)
     const fs::path dir = fs::absolute(args.value("out"));
     prepareFolder(dir);
     db::Project project = db::Project::create(dir / "demo.handprobe", "HandProbe demo");
-    DemoContext demo{dir, project, ctx.feedback};
+    DemoContext demo{dir, project, ctx.feedback, ctx, 0, false, {}, {}};
     demo.seed = std::uint64_t(args.intValue("seed"));
     demo.fast = args.has("fast");
 
@@ -63,7 +63,7 @@ int runDemo(const Args& args, CommandContext& ctx)
                              core::str("[", i + 1, "/", stages.size(), "] ", stage.name));
         const auto t0 = std::chrono::steady_clock::now();
         core::SubFeedback sub(ctx.feedback, 0.0, 1.0, stage.name);
-        DemoContext stageContext{demo.outDir, project, sub, demo.seed, demo.fast, {}, {}};
+        DemoContext stageContext{demo.outDir, project, sub, ctx, demo.seed, demo.fast, {}, {}};
         stage.run(stageContext);
         demo.summary.insert(demo.summary.end(), stageContext.summary.begin(),
                             stageContext.summary.end());

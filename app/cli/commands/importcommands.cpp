@@ -4,6 +4,7 @@
 // what is already in is skipped, a rejected unit leaves the project as it was, and the
 // summary lists what was added, skipped and rejected, and why. Any rejection exits 1.
 #include "app/cli/command.h"
+#include "app/cli/demo.h"
 #include "app/cli/consolefeedback.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
@@ -757,6 +758,30 @@ const CommandRegistration roiCommand{{
     importEpicRoi,
     true,
 }};
+
+// ---- demo stage 200 -----------------------------------------------------------------------
+
+/// Imports the synthetic world of stage 100 with the same commands a user runs.
+void importDemoData(DemoContext& demo)
+{
+    const fs::path synth = demo.outDir / "synth";
+    const std::string project = demo.project.file().string();
+    const json videos =
+        runSubcommand({"import", "videos", "--project", project, (synth / "videos").string()},
+                      demo.cli);
+    const json detections =
+        runSubcommand({"import", "detections", "--format", "epic-hoa", "--project", project,
+                       (synth / "hand-objects").string()},
+                      demo.cli);
+    const json& totals = detections["totals"];
+    demo.summary.emplace_back(
+        "imported", core::str(videos["added"].size(), " videos, ", totals.value("frames", 0),
+                              " frames of detections (", totals.value("hands", 0), " hands, ",
+                              totals.value("objects", 0), " objects)"));
+    demo.json["import"] = {{"videos", videos["totals"]}, {"detections", totals}};
+}
+
+const DemoStageRegistration demoStage{{200, "import data", importDemoData}};
 
 } // namespace
 } // namespace hp::app

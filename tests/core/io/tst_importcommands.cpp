@@ -44,18 +44,19 @@ void makeFrameFolder(const fs::path& dir, int frames)
     }
 }
 
+/// Detections whose coordinates are exact in float32, so they survive the protobuf round trip.
 std::vector<core::FrameDetections> hoaFrames(const std::string& video, int frames)
 {
     std::vector<core::FrameDetections> out;
     for (int k = 1; k <= frames; ++k) {
         core::FrameDetections f{video, k, {}, {}};
         if (k % 2)
-            f.hands.push_back({{0.1, 0.2, 0.3, 0.4},
-                               0.9f,
+            f.hands.push_back({{0.125, 0.25, 0.375, 0.5},
+                               0.875f,
                                core::HandState::PortableObject,
-                               {0.05, 0.0},
+                               {0.0625, 0.0},
                                core::HandSide::Right});
-        f.objects.push_back({{0.2, 0.2, 0.5, 0.5}, 0.5f});
+        f.objects.push_back({{0.25, 0.25, 0.5, 0.5}, 0.5f});
         out.push_back(f);
     }
     return out;
@@ -207,9 +208,11 @@ private Q_SLOTS:
         } else if (variant == 5) {
             core::writeFileAtomic(file, test::readFixture("exploit_os_system_p4.pkl"));
         } else if (variant == 6) {
+            // Six frames (the count matches the video) whose second has a cut-off varint.
             core::PyValue::Items items;
-            items.push_back(core::PyValue::bytes(core::encodeDetections(frames[0])));
-            items.push_back(core::PyValue::bytes("\x10\x80"));
+            for (const core::FrameDetections& f : frames)
+                items.push_back(core::PyValue::bytes(core::encodeDetections(f)));
+            items[1] = core::PyValue::bytes("\x10\x80");
             core::writeFileAtomic(file, core::writePickle(core::PyValue::list(items)));
         }
         const auto r = run({"import", "detections", "--format", "epic-hoa", q(root.parent_path())});
