@@ -11,8 +11,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace hp::core;
     NdArray array;
     try {
-        array = parseNpy({reinterpret_cast<const std::byte*>(data), size},
-                         std::uint64_t(64) << 20);
+        array = parseNpy({reinterpret_cast<const std::byte*>(data), size}, std::uint64_t(64) << 20);
     } catch (const Error&) {
         return 0;
     }

@@ -4,13 +4,13 @@
 # the other (the machine's cores are shared). Seeds: fuzz/corpus/, the synthetic fixtures in
 # tests/data/io and the ACP pickles of ../shared/data when present. The growing corpora and
 # any crash files stay in $HP_FUZZ_DIR (default build-fuzz/) for the next run.
-#   fuzz/run.sh [SECONDS] [pickle|hoa|npy ...]
+#   fuzz/run.sh [SECONDS] [pickle|hoa|npy|xz|csv|png|coco ...]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(pickle hoa npy)
+[ ${#targets[@]} -gt 0 ] || targets=(pickle hoa npy xz csv png coco)
 build=${HP_FUZZ_DIR:-$here/build-fuzz}
 shared=${HP_SHARED_DATA:-$here/../shared/data}
 
@@ -32,6 +32,14 @@ seed() { # seed NAME FILES...: copy seed files into the working corpus
 seed pickle "$here"/tests/data/io/*.pkl "$shared"/acp-demo/*.pkl
 seed hoa "$here"/fuzz/corpus/hoa/*
 seed npy "$here"/tests/data/io/*.npy
+seed xz "$here"/tests/data/io/*.xz
+seed csv "$here"/fuzz/corpus/csv/*
+seed coco "$here"/fuzz/corpus/coco/*
+seed png $(ls "$shared"/epic-roi/roi-data/GT20_cat4/*.png 2>/dev/null | head -n 20)
+# Real CSVs are larger than -max_len: seed with their first lines.
+for f in "$shared"/epic-kitchens/*.csv "$shared"/gao/labels_test.csv; do
+    [ -f "$f" ] && head -n 30 "$f" >"$build/corpus/csv/head_$(basename "$f")" || true
+done
 
 status=0
 for t in "${targets[@]}"; do
