@@ -4,6 +4,7 @@
 #include "core/base/error.h"
 #include "core/base/text.h"
 #include "core/io/csv.h"
+#include "core/io/epic.h"
 #include "core/labels/pythonjson.h"
 
 #include <algorithm>
@@ -62,23 +63,39 @@ std::array<std::int64_t, 4> epicStatesCropBox(const std::array<double, 4>& box, 
             clampTo(std::floor(cx + half), width - 1), clampTo(std::floor(cy + half), height - 1)};
 }
 
-std::string epicStatesJson(std::span<const std::pair<std::string, nlohmann::ordered_json>> entries)
+EpicStatesCropName parseEpicStatesCropName(std::string_view file)
 {
-    std::unordered_set<std::string> seen;
+    EpicStatesCropName out;
+    const auto parts = split(file, '_');
+    if (parts.size() >= 3 && parseEpicVideoId(parts[1] + "_" + parts[2]))
+        out.video = parts[1] + "_" + parts[2];
+    const std::size_t cut = file.rfind('_');
+    const std::size_t dot = file.rfind('.');
+    if (cut != std::string_view::npos && dot != std::string_view::npos && dot > cut + 1) {
+        const std::string_view digits = file.substr(cut + 1, dot - cut - 1);
+        if (std::all_of(digits.begin(), digits.end(),
+                        [](char c) { return c >= '0' && c <= '9'; }) &&
+            digits.size() < 10) {
+            out.track = std::string(file.substr(0, cut));
+            out.index = parseInt(digits, "crop index");
+        }
+    }
+    return out;
+}
+
+std::string epicStatesJson(std::span<const std::pair<std::string, std::string>> entries)
+{
+    std::unordered_set<std::string_view> seen;
     std::string out = "{";
-    bool first = true;
     for (const auto& [file, entry] : entries) {
         if (!seen.insert(file).second)
             throw InvalidArgument("epic-states.json",
                                   str("crop file '", printable(file), "' listed twice"));
-        if (!first)
+        if (out.size() > 1)
             out += ", ";
-        first = false;
-        // A one-key object dumps as {"file": entry}; strip the braces to splice it in.
-        nlohmann::ordered_json one;
-        one[file] = entry;
-        const std::string text = pythonJsonDumps(one);
-        out.append(text, 1, text.size() - 2);
+        out += pythonJsonDumps(file);
+        out += ": ";
+        out += entry;
     }
     out += "}";
     return out;

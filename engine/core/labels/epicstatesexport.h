@@ -45,9 +45,19 @@ nlohmann::ordered_json epicStatesEntry(std::optional<std::int64_t> nounClass, st
 std::array<std::int64_t, 4> epicStatesCropBox(const std::array<double, 4>& box, int width,
                                               int height);
 
-/// epic-states.json: an object keyed by crop file, in the order of `entries`, each value the
-/// stored entry, serialised as Python's json.dumps (pythonJsonDumps()). Throws InvalidArgument
-/// when a file is listed twice.
-std::string epicStatesJson(std::span<const std::pair<std::string, nlohmann::ordered_json>> entries);
+/// What an EPIC-STATES crop name says: "00023481_P07_09_17041_17521_0_-2_4.jpg" is crop 4 of
+/// the track "00023481_P07_09_17041_17521_0_-2" of video P07_09 (the released crops of one
+/// track share the name up to the last "_"; their frames increase with the index).
+struct EpicStatesCropName {
+    std::string video; ///< "P07_09", empty when the name has no EPIC video id
+    std::string track; ///< the name without "_<index>.jpg", empty when it has no index
+    std::optional<std::int64_t> index;
+};
+EpicStatesCropName parseEpicStatesCropName(std::string_view file);
+
+/// epic-states.json: an object keyed by crop file, in the order of `entries`, each value an
+/// entry already serialised as Python's json.dumps writes it (pythonJsonDumps(), or the text
+/// stored at import), spliced in verbatim. Throws InvalidArgument when a file is listed twice.
+std::string epicStatesJson(std::span<const std::pair<std::string, std::string>> entries);
 
 } // namespace hp::core

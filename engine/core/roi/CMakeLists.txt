@@ -6,4 +6,4 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 hp_add_core_module(roi
     SOURCES roiregion.cpp roiraster.cpp greypng.cpp roicoco.cpp roiediting.cpp
     PUBLIC_LIBS hp_core_geom hp_core_base opencv_core
-    PRIVATE_LIBS PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)
+    PRIVATE_LIBS hp_core_io PkgConfig::LIBDEFLATE nlohmann_json::nlohmann_json)

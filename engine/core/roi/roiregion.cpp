@@ -3,6 +3,7 @@
 
 #include "core/base/error.h"
 #include "core/base/text.h"
+#include "core/io/epic.h"
 
 #include <algorithm>
 #include <cmath>
@@ -65,6 +66,20 @@ std::uint32_t roiCategoryColor(int category, bool hand) noexcept
     default:
         return 0x909090;
     }
+}
+
+std::optional<RoiFrameName> parseRoiFrameName(std::string_view name)
+{
+    if (endsWith(name, ".png"))
+        name.remove_suffix(4);
+    const std::size_t marker = name.find("_frame_");
+    if (marker == std::string_view::npos || !parseEpicVideoId(name.substr(0, marker)))
+        return std::nullopt;
+    const std::string_view digits = name.substr(marker + 7);
+    if (digits.empty() || digits.size() > 12 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return std::nullopt;
+    return RoiFrameName{std::string(name.substr(0, marker)), parseInt(digits, "frame number")};
 }
 
 std::size_t minimumPoints(RoiShape shape) noexcept

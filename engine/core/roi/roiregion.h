@@ -78,6 +78,14 @@ struct RoiRegion {
 /// Fewest points a shape needs: 3 for outlines, 1 for lines (a single click is a dot).
 std::size_t minimumPoints(RoiShape shape) noexcept;
 
+/// The video and frame of an EPIC-ROI frame name ("P01_11_frame_0000003280", an optional
+/// ".png" ignored); nullopt when the name is not of that form.
+struct RoiFrameName {
+    std::string video;
+    std::int64_t frame = 0;
+};
+std::optional<RoiFrameName> parseRoiFrameName(std::string_view name);
+
 /// Checks a region before it is stored or rasterised; throws InvalidArgument("<what>",
 /// reason) for non-finite or huge coordinates, too few or too many points, a width outside
 /// (0, kRoiMaxWidth], a category outside 0..4, a hand region with a category, an eraser that is

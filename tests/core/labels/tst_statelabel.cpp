@@ -149,8 +149,9 @@ private Q_SLOTS:
         const std::array<std::int64_t, 4> box = {1189, 499, 1803, 1079};
         const std::array<std::int64_t, 4> epic[] = {{696, 1240, 220, 512}};
         const auto entry = core::epicStatesEntry(28, "bottle", "P07", "P07_09", 17041, epic, box);
-        const std::string json = core::epicStatesJson(
-            std::vector<std::pair<std::string, ordered_json>>{{"a.jpg", entry}});
+        const std::string json =
+            core::epicStatesJson(std::vector<std::pair<std::string, std::string>>{
+                {"a.jpg", core::pythonJsonDumps(entry)}});
         QCOMPARE(QString::fromStdString(json),
                  QStringLiteral(R"({"a.jpg": {"noun_class": 28, "noun": "bottle", )"
                                 R"("participant_id": "P07", "video_id": "P07_09", "frame": 17041, )"
@@ -158,8 +159,8 @@ private Q_SLOTS:
                                 R"("bb_epicstates": [1189, 499, 1803, 1079]}})"));
         QVERIFY_THROWS_EXCEPTION(
             core::InvalidArgument,
-            core::epicStatesJson(std::vector<std::pair<std::string, ordered_json>>{
-                {"a.jpg", entry}, {"a.jpg", entry}}));
+            core::epicStatesJson(std::vector<std::pair<std::string, std::string>>{
+                {"a.jpg", "{}"}, {"a.jpg", "{}"}}));
     }
 
     /// The crop box rule gives the released bb_epicstates of the 1920x1080 single-box entries,
@@ -171,9 +172,9 @@ private Q_SLOTS:
         const std::string text = core::readFile(dir / "epic-states.json");
         const ordered_json all = ordered_json::parse(text);
         int checked = 0, matched = 0;
-        std::vector<std::pair<std::string, ordered_json>> entries;
+        std::vector<std::pair<std::string, std::string>> entries;
         for (const auto& [file, e] : all.items()) {
-            entries.emplace_back(file, e);
+            entries.emplace_back(file, core::pythonJsonDumps(e));
             const std::string boxes = e["bounding_boxes"].get<std::string>();
             if (std::count(boxes.begin(), boxes.end(), '(') != 1)
                 continue;
