@@ -5,6 +5,9 @@
 
 #include <sqlite3.h>
 
+#include <unistd.h>
+
+#include <cctype>
 #include <chrono>
 #include <thread>
 #include <utility>
@@ -14,10 +17,57 @@ namespace {
 
 constexpr int kBusyTimeoutMs = 10000;
 
+/// SQLite's message, and for faults of the file itself (disk full, read-only, I/O error) the
+/// file and what it means, so the user learns which project and what to do about it.
+std::string describe(sqlite3* db, int code, const char* message)
+{
+    std::string text = message ? message : sqlite3_errstr(code);
+    const char* advice = nullptr;
+    switch (code & 0xff) {
+    case SQLITE_FULL:
+        advice = "the disk is full (or a file size limit was hit); the failed change was not "
+                 "written, free space and retry";
+        break;
+    case SQLITE_READONLY:
+    case SQLITE_PERM:
+        advice = "the project file or its folder is read-only; nothing was written";
+        break;
+    case SQLITE_IOERR:
+        // A short write (ENOSPC on some file systems, EFBIG past a size limit) is IOERR_WRITE.
+        advice = code == SQLITE_IOERR_WRITE
+                     ? "writing failed (the disk may be full, or a file size limit was hit); the "
+                       "failed change was not written, free space and retry"
+                     : "the operating system reported an I/O error; the failed change was not "
+                       "written";
+        break;
+    default:
+        return text;
+    }
+    const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
+    return (file && *file ? std::string(file) + ": " : std::string()) + advice + " (" + text + ")";
+}
+
+/// `path` as an SQLite file: URI (RFC 3986 percent-encoding of everything but unreserved
+/// characters and '/').
+std::string fileUri(const std::filesystem::path& path)
+{
+    std::string uri = "file:";
+    for (const unsigned char c : path.string()) {
+        if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~') {
+            uri += char(c);
+        } else {
+            constexpr char kHex[] = "0123456789ABCDEF";
+            uri += '%';
+            uri += kHex[c >> 4];
+            uri += kHex[c & 15];
+        }
+    }
+    return uri;
+}
+
 [[noreturn]] void fail(sqlite3* db, int code, std::string_view sql)
 {
-    const char* msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(code);
-    throw Error(code, msg ? msg : sqlite3_errstr(code), std::string(sql));
+    throw Error(code, describe(db, code, db ? sqlite3_errmsg(db) : nullptr), std::string(sql));
 }
 
 } // namespace
@@ -193,8 +243,16 @@ Connection Connection::open(const std::filesystem::path& path, Mode mode)
         flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
         break;
     }
+    // Read-only media (a write-protected file or folder) cannot hold the -shm file that WAL
+    // readers need; open them as immutable instead: no locks, no WAL, nobody can write there.
+    std::string name = path.string();
+    if (mode == Mode::ReadOnly &&
+        (::access(path.c_str(), W_OK) != 0 || ::access(path.parent_path().c_str(), W_OK) != 0)) {
+        name = fileUri(std::filesystem::absolute(path)) + "?immutable=1";
+        flags |= SQLITE_OPEN_URI;
+    }
     sqlite3* db = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+    const int rc = sqlite3_open_v2(name.c_str(), &db, flags, nullptr);
     if (rc != SQLITE_OK) {
         const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
         sqlite3_close(db);
@@ -243,7 +301,7 @@ void Connection::exec(std::string_view sql)
     char* errmsg = nullptr;
     const int rc = sqlite3_exec(m_db, copy.c_str(), nullptr, nullptr, &errmsg);
     if (rc != SQLITE_OK) {
-        const std::string msg = errmsg ? errmsg : sqlite3_errstr(rc);
+        const std::string msg = describe(m_db, rc, errmsg);
         sqlite3_free(errmsg);
         throw Error(rc, msg, copy);
     }

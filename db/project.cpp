@@ -10,6 +10,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -94,6 +95,12 @@ Project Project::open(const fs::path& file, bool readOnly)
         throw core::FileError(file, "is a folder, expected a .handprobe project file");
     checkSqliteHeader(file);
     const fs::path absolute = fs::absolute(file);
+    // SQLite would quietly fall back to reading, then fail later on its WAL files with "unable
+    // to open database file"; say what is wrong instead. The folder must be writable too: the
+    // -wal and -shm files live beside the project.
+    if (!readOnly && !isWritable(absolute))
+        throw core::FileError(file, "is read-only (no write permission on the file or its "
+                                    "folder); make it writable, or copy the project elsewhere");
     try {
         Connection connection = Connection::open(absolute, readOnly ? Connection::Mode::ReadOnly
                                                                     : Connection::Mode::ReadWrite);
@@ -120,6 +127,13 @@ Project Project::open(const fs::path& file, bool readOnly)
         throw core::FileError(file,
                               std::string("project file is damaged or unreadable: ") + e.what());
     }
+}
+
+bool Project::isWritable(const fs::path& file)
+{
+    const fs::path absolute = fs::absolute(file);
+    return ::access(absolute.c_str(), W_OK) == 0 &&
+           ::access(absolute.parent_path().c_str(), W_OK) == 0;
 }
 
 Connection Project::connect() const

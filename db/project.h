@@ -48,7 +48,10 @@ public:
     /// Opens an existing project: checks that it is an SQLite file written by HandProbe,
     /// runs `PRAGMA integrity_check`, and migrates an older schema forward (not when
     /// `readOnly`). Throws core::FileError with one clear line when any check fails.
+    /// A read-only file or folder is refused with "is read-only" unless `readOnly`.
     static Project open(const std::filesystem::path& file, bool readOnly = false);
+    /// Whether this process may write `file` and create its -wal/-shm files beside it.
+    static bool isWritable(const std::filesystem::path& file);
 
     Project(Project&&) noexcept = default;
     Project& operator=(Project&&) noexcept = default;

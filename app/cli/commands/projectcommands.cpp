@@ -47,7 +47,10 @@ int createProject(const Args& args, CommandContext& ctx)
 
 int showInfo(const Args& args, CommandContext& ctx)
 {
-    db::Project project = db::Project::open(args.positionals().at(0), /*readOnly=*/false);
+    // Opened for writing so an older schema is migrated first; a write-protected project is
+    // shown as it is.
+    const std::filesystem::path file = args.positionals().at(0);
+    db::Project project = db::Project::open(file, /*readOnly=*/!db::Project::isWritable(file));
     const db::ProjectInfo i = project.info();
     if (ctx.json) {
         ctx.printJson(infoJson(project, i));
