@@ -2,6 +2,7 @@
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
+#include "core/base/shard.h"
 #include "core/base/text.h"
 
 #include "testsupport.h"
@@ -176,6 +177,77 @@ private Q_SLOTS:
         QVERIFY(meter.rate() > 50 && meter.rate() < 400);
         QVERIFY(meter.etaSeconds() > 0 && meter.etaSeconds() < 2);
         QVERIFY(meter.describe("frames").find("frames/s") != std::string::npos);
+    }
+
+    /// N shards cover every item exactly once, stay balanced on EPIC-style ids, and depend on
+    /// the key alone.
+    void shardsPartitionTheItems_data()
+    {
+        QTest::addColumn<int>("count");
+        QTest::newRow("one") << 1;
+        QTest::newRow("two") << 2;
+        QTest::newRow("four") << 4;
+        QTest::newRow("seven") << 7;
+        QTest::newRow("more shards than items") << 1000;
+    }
+    void shardsPartitionTheItems()
+    {
+        QFETCH(int, count);
+        std::vector<std::string> ids;
+        for (int p = 1; p <= 37; ++p)
+            for (int v = 1; v <= 20; ++v)
+                ids.push_back(str("P", p < 10 ? "0" : "", p, "_", v < 10 ? "0" : "", v));
+        std::vector<int> perShard(std::size_t(count), 0);
+        for (const std::string& id : ids) {
+            int owners = 0;
+            for (int k = 1; k <= count; ++k) {
+                if (Shard{k, count}.contains(id)) {
+                    ++owners;
+                    ++perShard[std::size_t(k - 1)];
+                }
+            }
+            QCOMPARE(owners, 1);
+        }
+        if (count <= 7) {
+            const double mean = double(ids.size()) / count;
+            for (const int n : perShard)
+                QVERIFY2(std::abs(n - mean) < 0.2 * mean, qPrintable(QString::number(n)));
+        }
+    }
+
+    void shardTextParses_data()
+    {
+        QTest::addColumn<QString>("text");
+        QTest::addColumn<int>("index");
+        QTest::addColumn<int>("count");
+        QTest::newRow("first") << "1/4" << 1 << 4;
+        QTest::newRow("last") << "4/4" << 4 << 4;
+        QTest::newRow("whole") << "1/1" << 1 << 1;
+        QTest::newRow("zero-based") << "0/4" << 0 << 0;
+        QTest::newRow("past the end") << "5/4" << 0 << 0;
+        QTest::newRow("no slash") << "3" << 0 << 0;
+        QTest::newRow("no shards") << "1/0" << 0 << 0;
+        QTest::newRow("not numbers") << "a/b" << 0 << 0;
+        QTest::newRow("absurd") << "1/1000000000000" << 0 << 0;
+    }
+    void shardTextParses()
+    {
+        QFETCH(QString, text);
+        QFETCH(int, index);
+        QFETCH(int, count);
+        if (count == 0) {
+            try {
+                parseShard(text.toStdString());
+                QFAIL("accepted");
+            } catch (const InvalidArgument& e) {
+                QVERIFY2(QString::fromUtf8(e.what()).contains(text), e.what());
+            }
+            return;
+        }
+        const Shard shard = parseShard(text.toStdString());
+        QCOMPARE(shard.index, index);
+        QCOMPARE(shard.count, count);
+        QCOMPARE(QString::fromStdString(shard.text()), text);
     }
 };
 
