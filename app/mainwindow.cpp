@@ -11,6 +11,9 @@
 #include "widgets/log/logmodel.h"
 #include "widgets/models/projectbrowsermodel.h"
 #include "widgets/overview/projectoverview.h"
+#include "widgets/views/embeddingview.h"
+#include "widgets/views/heatmapview.h"
+#include "widgets/views/trainingview.h"
 
 #include <QAction>
 #include <QActionGroup>
@@ -59,6 +62,13 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
     buildDocks();
     addView(QStringLiteral("overview"), tr("&Overview"), QStringLiteral("Ctrl+1"),
             new ui::ProjectOverview(*m_session, this));
+
+    addView(QStringLiteral("training"), tr("T&raining"), QStringLiteral("Ctrl+6"),
+            new ui::TrainingView(*m_session, this));
+    addView(QStringLiteral("heatmap"), tr("&Heatmaps"), QStringLiteral("Ctrl+7"),
+            new ui::HeatmapView(*m_session, this));
+    addView(QStringLiteral("embedding"), tr("&Embedding map"), QStringLiteral("Ctrl+8"),
+            new ui::EmbeddingView(*m_session, this));
 
     statusBar()->addPermanentWidget(m_statusProject);
     connect(m_session, &ui::ProjectSession::projectOpened, this, &MainWindow::onProjectOpened);

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "widgets/heatmaps/colormap.h"
+
+#include <QImage>
+
+namespace hp::ui {
+
+struct HeatmapImage;
+
+/// How a heatmap is drawn over a frame.
+struct OverlayStyle {
+    Colormap colormap = Colormap::Viridis;
+    double opacity = 0.6;   ///< alpha of drawn pixels, [0, 1]
+    double threshold = 0.0; ///< values below it (after normalising) are not drawn
+    double minimum = 0.0;   ///< value mapped to the first colour
+    double maximum = 1.0;   ///< value mapped to the last colour
+};
+
+/// The heatmap as an image of its own size: each pixel's value is normalised to
+/// t = (v - minimum) / (maximum - minimum) (clamped to [0, 1]), coloured with the style's
+/// map and given alpha = opacity, except pixels with t < threshold or a NaN value, which are
+/// fully transparent. Format ARGB32_Premultiplied. An empty heatmap gives a null QImage; a
+/// degenerate range (maximum <= minimum) maps every value >= minimum to t = 1.
+/// Pure function, thread-safe (it may run in a job).
+QImage renderHeatmap(const HeatmapImage& heat, const OverlayStyle& style);
+
+/// Smallest and largest finite value (0, 1 when there is none).
+std::pair<double, double> heatmapRange(const HeatmapImage& heat);
+
+} // namespace hp::ui
