@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# bench_gui_research: event-loop stalls of the training, heatmap and embedding views while a
+# compute job keeps both cores busy; t-SNE/PCA map times. Run by hand, never in ctest.
+add_executable(bench_gui_research bench_gui_research.cpp)
+set_target_properties(bench_gui_research PROPERTIES AUTOMOC ON)
+target_link_libraries(bench_gui_research PRIVATE handprobe::widgets handprobe::db handprobe::core
+    Qt6::Widgets)
