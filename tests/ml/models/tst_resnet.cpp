@@ -25,7 +25,7 @@ class TestResNet : public QObject {
 private Q_SLOTS:
     void initTestCase()
     {
-        torch::set_num_threads(2);
+        torch::set_num_threads(1); // tests run side by side on 2 cores
         if (!QFileInfo::exists(QStringLiteral("/usr/bin/python3"))) {
             m_skip = QStringLiteral("/usr/bin/python3 not installed");
             return;

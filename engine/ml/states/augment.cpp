@@ -1,0 +1,450 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ml/states/augment.h"
+
+#include "core/base/error.h"
+#include "core/imaging/pillowresample.h"
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace hp::ml {
+namespace {
+
+constexpr float kGrayR = 0.2989f;
+constexpr float kGrayG = 0.587f;
+constexpr float kGrayB = 0.114f;
+constexpr std::array<float, 3> kMean{0.485f, 0.456f, 0.406f};
+constexpr std::array<float, 3> kStd{0.229f, 0.224f, 0.225f};
+
+inline float clamp01(float v) noexcept
+{
+    return std::min(1.0f, std::max(0.0f, v));
+}
+
+/// out = clamp(f·x + (1-f)·y): torchvision's _blend.
+inline float blend(float x, float y, float f) noexcept
+{
+    return clamp01(f * x + (1.0f - f) * y);
+}
+
+void grayPlane(const RgbImage& image, std::vector<float>& gray)
+{
+    const std::size_t n = image.planeSize();
+    gray.resize(n);
+    const float* r = image.plane(0);
+    const float* g = image.plane(1);
+    const float* b = image.plane(2);
+    for (std::size_t i = 0; i < n; ++i)
+        gray[i] = kGrayR * r[i] + kGrayG * g[i] + kGrayB * b[i];
+}
+
+/// Reflection index of x in [0, n): -1 -> 1, n -> n-2 (ReflectionPad2d), n >= 2.
+inline int reflect(int x, int n) noexcept
+{
+    if (x < 0)
+        x = -x;
+    if (x >= n)
+        x = 2 * n - 2 - x;
+    return x;
+}
+
+/// torch's cubic convolution weights for fraction t (A = -0.75), taps at -1, 0, 1, 2.
+std::array<float, 4> cubicWeights(float t) noexcept
+{
+    constexpr float a = -0.75f;
+    auto near = [](float x) { return ((a + 2) * x - (a + 3)) * x * x + 1; };
+    auto far = [](float x) { return ((a * x - 5 * a) * x + 8 * a) * x - 4 * a; };
+    return {far(t + 1), near(t), near(1 - t), far(2 - t)};
+}
+
+} // namespace
+
+RgbImage toRgbImage(const cv::Mat& rgb8)
+{
+    if (rgb8.type() != CV_8UC3)
+        throw core::InvalidArgument("image", "expected an 8-bit RGB image");
+    RgbImage out(rgb8.cols, rgb8.rows);
+    float* r = out.plane(0);
+    float* g = out.plane(1);
+    float* b = out.plane(2);
+    constexpr float kScale = 1.0f / 255.0f;
+    for (int y = 0; y < rgb8.rows; ++y) {
+        const std::uint8_t* row = rgb8.ptr<std::uint8_t>(y);
+        const std::size_t base = std::size_t(y) * rgb8.cols;
+        for (int x = 0; x < rgb8.cols; ++x) {
+            r[base + x] = row[3 * x] * kScale;
+            g[base + x] = row[3 * x + 1] * kScale;
+            b[base + x] = row[3 * x + 2] * kScale;
+        }
+    }
+    return out;
+}
+
+cv::Mat toMat8(const RgbImage& image)
+{
+    cv::Mat out(image.height, image.width, CV_8UC3);
+    for (int y = 0; y < image.height; ++y) {
+        std::uint8_t* row = out.ptr<std::uint8_t>(y);
+        for (int x = 0; x < image.width; ++x)
+            for (int c = 0; c < 3; ++c)
+                row[3 * x + c] = std::uint8_t(
+                    std::lround(clamp01(image.plane(c)[std::size_t(y) * image.width + x]) * 255));
+    }
+    return out;
+}
+
+CropBox drawResizedCrop(int width, int height, SampleRng& rng, double scaleLo, double scaleHi,
+                        double ratioLo, double ratioHi)
+{
+    const double area = double(width) * height;
+    const double logLo = std::log(ratioLo);
+    const double logHi = std::log(ratioHi);
+    for (int attempt = 0; attempt < 10; ++attempt) {
+        const double target = area * rng.uniform(scaleLo, scaleHi);
+        const double aspect = std::exp(rng.uniform(logLo, logHi));
+        // Python's round() is half to even; std::nearbyint in the default mode is too.
+        const int w = int(std::nearbyint(std::sqrt(target * aspect)));
+        const int h = int(std::nearbyint(std::sqrt(target / aspect)));
+        if (w > 0 && w <= width && h > 0 && h <= height) {
+            CropBox box;
+            box.height = h;
+            box.width = w;
+            box.top = int(rng.index(height - h + 1));
+            box.left = int(rng.index(width - w + 1));
+            return box;
+        }
+    }
+    const double inRatio = double(width) / height;
+    CropBox box{0, 0, height, width};
+    if (inRatio < ratioLo)
+        box.height = int(std::nearbyint(width / ratioLo));
+    else if (inRatio > ratioHi)
+        box.width = int(std::nearbyint(height * ratioHi));
+    box.top = (height - box.height) / 2;
+    box.left = (width - box.width) / 2;
+    return box;
+}
+
+ColorJitterParams drawColorJitter(SampleRng& rng, const ColorJitterStrength& s)
+{
+    ColorJitterParams p;
+    p.apply = rng.chance(s.probability);
+    // torch.randperm(4): a uniform permutation (Fisher-Yates).
+    for (int i = 3; i > 0; --i)
+        std::swap(p.order[std::size_t(i)], p.order[std::size_t(rng.index(i + 1))]);
+    p.brightness = rng.uniform(std::max(0.0, 1 - s.brightness), 1 + s.brightness);
+    p.contrast = rng.uniform(std::max(0.0, 1 - s.contrast), 1 + s.contrast);
+    p.saturation = rng.uniform(std::max(0.0, 1 - s.saturation), 1 + s.saturation);
+    p.hue = rng.uniform(-s.hue, s.hue);
+    return p;
+}
+
+void adjustBrightness(RgbImage& image, double factor)
+{
+    const float f = float(factor);
+    for (float& v : image.pixels)
+        v = clamp01(v * f);
+}
+
+void adjustContrast(RgbImage& image, double factor)
+{
+    std::vector<float> gray;
+    grayPlane(image, gray);
+    const double sum = std::accumulate(gray.begin(), gray.end(), 0.0);
+    const float mean = gray.empty() ? 0.0f : float(sum / double(gray.size()));
+    const float f = float(factor);
+    for (float& v : image.pixels)
+        v = blend(v, mean, f);
+}
+
+void adjustSaturation(RgbImage& image, double factor)
+{
+    std::vector<float> gray;
+    grayPlane(image, gray);
+    const float f = float(factor);
+    for (int c = 0; c < 3; ++c) {
+        float* p = image.plane(c);
+        for (std::size_t i = 0; i < gray.size(); ++i)
+            p[i] = blend(p[i], gray[i], f);
+    }
+}
+
+void adjustHue(RgbImage& image, double factor)
+{
+    // torchvision functional_tensor _rgb2hsv / _hsv2rgb, per pixel.
+    float* rp = image.plane(0);
+    float* gp = image.plane(1);
+    float* bp = image.plane(2);
+    const float shift = float(factor);
+    for (std::size_t i = 0; i < image.planeSize(); ++i) {
+        const float r = rp[i], g = gp[i], b = bp[i];
+        const float maxc = std::max(r, std::max(g, b));
+        const float minc = std::min(r, std::min(g, b));
+        const bool equal = maxc == minc;
+        const float cr = maxc - minc;
+        const float s = cr / (equal ? 1.0f : maxc);
+        const float divisor = equal ? 1.0f : cr;
+        const float rc = (maxc - r) / divisor;
+        const float gc = (maxc - g) / divisor;
+        const float bc = (maxc - b) / divisor;
+        float h;
+        if (maxc == r)
+            h = bc - gc;
+        else if (maxc == g)
+            h = 2.0f + rc - bc;
+        else
+            h = 4.0f + gc - rc;
+        h = std::fmod(h / 6.0f + 1.0f, 1.0f);
+        h = std::fmod(h + shift, 1.0f);
+        if (h < 0)
+            h += 1.0f;
+        const float v = maxc;
+        const float h6 = h * 6.0f;
+        const float fl = std::floor(h6);
+        const float f = h6 - fl;
+        const int sector = int(fl) % 6;
+        const float p = clamp01(v * (1 - s));
+        const float q = clamp01(v * (1 - s * f));
+        const float t = clamp01(v * (1 - s * (1 - f)));
+        switch (sector) {
+        case 0:
+            rp[i] = v, gp[i] = t, bp[i] = p;
+            break;
+        case 1:
+            rp[i] = q, gp[i] = v, bp[i] = p;
+            break;
+        case 2:
+            rp[i] = p, gp[i] = v, bp[i] = t;
+            break;
+        case 3:
+            rp[i] = p, gp[i] = q, bp[i] = v;
+            break;
+        case 4:
+            rp[i] = t, gp[i] = p, bp[i] = v;
+            break;
+        default:
+            rp[i] = v, gp[i] = p, bp[i] = q;
+            break;
+        }
+    }
+}
+
+void applyColorJitter(RgbImage& image, const ColorJitterParams& params)
+{
+    if (!params.apply)
+        return;
+    for (int op : params.order) {
+        switch (op) {
+        case 0:
+            adjustBrightness(image, params.brightness);
+            break;
+        case 1:
+            adjustContrast(image, params.contrast);
+            break;
+        case 2:
+            adjustSaturation(image, params.saturation);
+            break;
+        default:
+            adjustHue(image, params.hue);
+            break;
+        }
+    }
+}
+
+void toGrayscale(RgbImage& image)
+{
+    std::vector<float> gray;
+    grayPlane(image, gray);
+    for (int c = 0; c < 3; ++c)
+        std::copy(gray.begin(), gray.end(), image.plane(c));
+}
+
+void flipHorizontal(RgbImage& image)
+{
+    for (int c = 0; c < 3; ++c)
+        for (int y = 0; y < image.height; ++y) {
+            float* row = image.plane(c) + std::size_t(y) * image.width;
+            std::reverse(row, row + image.width);
+        }
+}
+
+int blurKernelSize(int imageSize) noexcept
+{
+    return int(0.1 * imageSize) + 1;
+}
+
+void gaussianBlur(RgbImage& image, int kernelSize, double sigma)
+{
+    // The reference's GaussianBlur uses radius = kernel_size // 2 and 2·radius + 1 taps.
+    const int radius = kernelSize / 2;
+    kernelSize = 2 * radius + 1;
+    if (radius < 0 || image.width <= radius || image.height <= radius)
+        throw core::InvalidArgument("blur", "the kernel must be smaller than the image");
+    std::vector<float> weights(static_cast<std::size_t>(kernelSize));
+    double total = 0;
+    for (int k = -radius; k <= radius; ++k) {
+        const double w = std::exp(-double(k) * k / (2 * sigma * sigma));
+        weights[std::size_t(k + radius)] = float(w);
+        total += w;
+    }
+    for (float& w : weights)
+        w = float(w / total);
+    const int W = image.width, H = image.height;
+    // Padded row buffer for the horizontal pass, then a column pass over whole rows.
+    std::vector<float> padded(std::size_t(W + 2 * radius));
+    std::vector<float> tmp(std::size_t(W) * H);
+    for (int c = 0; c < 3; ++c) {
+        float* p = image.plane(c);
+        for (int y = 0; y < H; ++y) {
+            const float* row = p + std::size_t(y) * W;
+            for (int x = -radius; x < W + radius; ++x)
+                padded[std::size_t(x + radius)] = row[reflect(x, W)];
+            float* out = tmp.data() + std::size_t(y) * W;
+            for (int x = 0; x < W; ++x) {
+                float acc = 0;
+                for (int k = 0; k < kernelSize; ++k)
+                    acc += weights[std::size_t(k)] * padded[std::size_t(x + k)];
+                out[x] = acc;
+            }
+        }
+        for (int y = 0; y < H; ++y) {
+            float* out = p + std::size_t(y) * W;
+            std::fill(out, out + W, 0.0f);
+            for (int k = -radius; k <= radius; ++k) {
+                const float w = weights[std::size_t(k + radius)];
+                const float* src = tmp.data() + std::size_t(reflect(y + k, H)) * W;
+                for (int x = 0; x < W; ++x)
+                    out[x] += w * src[x];
+            }
+        }
+    }
+}
+
+void normalizeImageNet(RgbImage& image)
+{
+    for (int c = 0; c < 3; ++c) {
+        float* p = image.plane(c);
+        const float mean = kMean[std::size_t(c)];
+        const float inv = 1.0f / kStd[std::size_t(c)];
+        for (std::size_t i = 0; i < image.planeSize(); ++i)
+            p[i] = (p[i] - mean) * inv;
+    }
+}
+
+void writeNormalized(const RgbImage& image, float* out)
+{
+    for (int c = 0; c < 3; ++c) {
+        const float* p = image.plane(c);
+        const float mean = kMean[std::size_t(c)];
+        const float inv = 1.0f / kStd[std::size_t(c)];
+        float* o = out + std::size_t(c) * image.planeSize();
+        for (std::size_t i = 0; i < image.planeSize(); ++i)
+            o[i] = (p[i] - mean) * inv;
+    }
+}
+
+SimClrParams drawSimClrParams(int width, int height, SampleRng& rng, bool allowFlip)
+{
+    SimClrParams p;
+    p.crop = drawResizedCrop(width, height, rng);
+    p.flip = allowFlip && rng.chance(0.5);
+    p.jitter = drawColorJitter(rng);
+    p.grayscale = rng.chance(0.2);
+    p.sigma = rng.uniform(0.1, 2.0);
+    return p;
+}
+
+void simClrTransform(const cv::Mat& rgb8, const SimClrParams& p, int size, float* out)
+{
+    const cv::Mat region = rgb8(cv::Rect(p.crop.left, p.crop.top, p.crop.width, p.crop.height));
+    RgbImage image =
+        toRgbImage(core::pillowResize(region, cv::Size(size, size), core::PillowFilter::Bilinear));
+    if (p.flip)
+        flipHorizontal(image);
+    applyColorJitter(image, p.jitter);
+    if (p.grayscale)
+        toGrayscale(image);
+    gaussianBlur(image, blurKernelSize(size), p.sigma);
+    writeNormalized(image, out);
+}
+
+TcnParams drawTcnParams(int width, int height, SampleRng& rng)
+{
+    TcnParams p;
+    p.jitter = drawColorJitter(rng);
+    p.crop = drawResizedCrop(width, height, rng);
+    return p;
+}
+
+void tcnTransform(const cv::Mat& rgb8, const TcnParams& p, int size, float* out)
+{
+    RgbImage image = toRgbImage(rgb8);
+    applyColorJitter(image, p.jitter);
+    writeNormalized(resizeBicubic(image, p.crop, size), out);
+}
+
+void plainTransform(const cv::Mat& rgb8, int size, float* out)
+{
+    if (rgb8.cols == size && rgb8.rows == size)
+        return writeNormalized(toRgbImage(rgb8), out);
+    writeNormalized(
+        toRgbImage(core::pillowResize(rgb8, cv::Size(size, size), core::PillowFilter::Bilinear)),
+        out);
+}
+
+RgbImage resizeBicubic(const RgbImage& image, const CropBox& box, int size)
+{
+    // Separable: horizontal taps into a box.height x size buffer, then vertical taps.
+    struct Taps {
+        std::array<int, 4> index;
+        std::array<float, 4> weight;
+    };
+    auto taps = [size](int inSize, int offset) {
+        std::vector<Taps> out(static_cast<std::size_t>(size));
+        const float scale = float(inSize) / float(size);
+        for (int x = 0; x < size; ++x) {
+            const float real = (x + 0.5f) * scale - 0.5f;
+            const float base = std::floor(real);
+            const auto w = cubicWeights(real - base);
+            for (int k = 0; k < 4; ++k) {
+                out[std::size_t(x)].index[std::size_t(k)] =
+                    offset + std::clamp(int(base) - 1 + k, 0, inSize - 1);
+                out[std::size_t(x)].weight[std::size_t(k)] = w[std::size_t(k)];
+            }
+        }
+        return out;
+    };
+    const std::vector<Taps> tx = taps(box.width, box.left);
+    const std::vector<Taps> ty = taps(box.height, box.top);
+    RgbImage out(size, size);
+    std::vector<float> rows(std::size_t(box.height) * size);
+    for (int c = 0; c < 3; ++c) {
+        const float* src = image.plane(c);
+        for (int y = 0; y < box.height; ++y) {
+            const float* row = src + std::size_t(box.top + y) * image.width;
+            for (int x = 0; x < size; ++x) {
+                const Taps& t = tx[std::size_t(x)];
+                rows[std::size_t(y) * size + x] =
+                    t.weight[0] * row[t.index[0]] + t.weight[1] * row[t.index[1]] +
+                    t.weight[2] * row[t.index[2]] + t.weight[3] * row[t.index[3]];
+            }
+        }
+        float* dst = out.plane(c);
+        for (int y = 0; y < size; ++y) {
+            const Taps& t = ty[std::size_t(y)];
+            for (int x = 0; x < size; ++x) {
+                float acc = 0;
+                for (int k = 0; k < 4; ++k)
+                    acc += t.weight[std::size_t(k)] *
+                           rows[std::size_t(t.index[std::size_t(k)] - box.top) * size + x];
+                dst[std::size_t(y) * size + x] = acc;
+            }
+        }
+    }
+    return out;
+}
+
+} // namespace hp::ml

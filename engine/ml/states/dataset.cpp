@@ -1,0 +1,162 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ml/states/dataset.h"
+
+#include "core/base/error.h"
+#include "core/tracks/handmotion.h"
+#include "ml/states/augment.h"
+#include "ml/states/samplers.h"
+
+#include <algorithm>
+
+namespace hp::ml {
+namespace {
+
+constexpr int kMinHandFrames = 4; // hand_objects_full.yaml minlen_hands
+constexpr int kSimClrTcnMinLength = 8;
+constexpr int kTscMaxLength = 100;                      // configs/tsc.yaml maxlen
+constexpr int kTcnMaxLength = 32;                       // configs/tcn.yaml maxlen
+constexpr std::uint64_t kOrderStream = 0x6f72646572ull; // "order"
+
+bool keeps(StatesMethod method, const TrackStrip& s)
+{
+    if (method == StatesMethod::TscOhc)
+        return int(s.handValid.size()) >= kMinHandFrames && !s.handStrip.empty();
+    if (method == StatesMethod::SimClrTcn)
+        return s.length >= kSimClrTcnMinLength;
+    return true;
+}
+
+} // namespace
+
+BatchLayout batchLayout(StatesMethod method) noexcept
+{
+    switch (method) {
+    case StatesMethod::TscOhc:
+        return {4, 1, core::kHandMotionEncodingSize};
+    case StatesMethod::Tcn:
+        return {3, 1, 0};
+    case StatesMethod::SimClrTcn:
+        return {2, 2, 0};
+    default:
+        return {2, 1, 0};
+    }
+}
+
+Batch::Batch(BatchLayout l, int n, int size)
+    : layout(l)
+    , items(n)
+    , rows(n * l.rowsPerItem)
+    , imageSize(size)
+    , images(std::size_t(l.groups) * rows * 3 * size * size)
+    , pose(std::size_t(rows) * l.poseWidth)
+{
+}
+
+StatesDataset::StatesDataset(StatesMethod method, std::vector<TrackStrip> strips, int imageSize,
+                             std::shared_ptr<StripCache> cache)
+    : m_method(method)
+    , m_imageSize(imageSize)
+    , m_cache(std::move(cache))
+{
+    validateStrips(strips);
+    for (auto& s : strips)
+        if (keeps(method, s))
+            m_strips.push_back(std::move(s));
+    std::sort(m_strips.begin(), m_strips.end(),
+              [](const TrackStrip& a, const TrackStrip& b) { return a.name < b.name; });
+    if (method == StatesMethod::SimClr) {
+        for (const auto& s : m_strips) {
+            m_cropStart.push_back(m_items);
+            m_items += s.length;
+        }
+    } else {
+        m_items = std::int64_t(m_strips.size());
+    }
+}
+
+std::vector<std::int64_t> StatesDataset::epochOrder(std::uint64_t seed, int epoch) const
+{
+    SampleRng rng(seed ^ kOrderStream, std::uint64_t(epoch), ~std::uint64_t(0));
+    if (m_method != StatesMethod::Tcn)
+        return shuffledOrder(m_items, rng);
+    std::vector<double> weights;
+    for (const auto& s : m_strips)
+        weights.push_back(s.length);
+    return weightedSample(weights, m_items, rng);
+}
+
+void StatesDataset::build(std::int64_t item, SampleRng& rng, Batch& batch, int slot) const
+{
+    const int size = m_imageSize;
+    if (m_method == StatesMethod::SimClr) {
+        // The strip holding crop `item`, and the crop's position in it.
+        const auto it = std::upper_bound(m_cropStart.begin(), m_cropStart.end(), item) - 1;
+        const TrackStrip& s = m_strips[std::size_t(it - m_cropStart.begin())];
+        const auto strip = m_cache->strip(s.objectStrip, s.length);
+        const cv::Mat crop = stripCrop(*strip, int(item - *it));
+        for (int view = 0; view < 2; ++view)
+            simClrTransform(crop, drawSimClrParams(crop.cols, crop.rows, rng), size,
+                            batch.image(view, slot));
+        return;
+    }
+    const TrackStrip& s = m_strips[std::size_t(item)];
+    const auto strip = m_cache->strip(s.objectStrip, s.length);
+    auto simclrView = [&](int k, int group, int row) {
+        const cv::Mat crop = stripCrop(*strip, k);
+        simClrTransform(crop, drawSimClrParams(crop.cols, crop.rows, rng), size,
+                        batch.image(group, row));
+    };
+    switch (m_method) {
+    case StatesMethod::Tsc: {
+        const FramePair p = drawTscPair(s.length, rng, kTscMaxLength);
+        simclrView(p.first, 0, slot);
+        simclrView(p.second, 1, slot);
+        return;
+    }
+    case StatesMethod::TscOhc: {
+        const FramePair p = drawTscPair(s.length, rng, kTscMaxLength);
+        simclrView(p.first, 0, slot);
+        simclrView(p.second, 1, slot);
+        const FramePair oh = drawOhcPair(s.handValid, s.length, rng);
+        const auto hands = m_cache->strip(s.handStrip, s.length);
+        const cv::Mat object = stripCrop(*strip, oh.first);
+        const cv::Mat hand = stripCrop(*hands, oh.second);
+        // One shared parameter set without flip; only the blur sigma is drawn per crop.
+        SimClrParams shared = drawSimClrParams(object.cols, object.rows, rng, false);
+        simClrTransform(object, shared, size, batch.image(2, slot));
+        shared.sigma = rng.uniform(0.1, 2.0);
+        simClrTransform(hand, shared, size, batch.image(3, slot));
+        float* pose = batch.pose.data() + std::size_t(slot) * core::kHandMotionEncodingSize;
+        const auto motion = core::handPose(s.objects, s.hands, s.handValid, oh.first, oh.second);
+        if (motion) {
+            const auto code = core::encodeHandMotion((*motion)[0]); // the full model: m(ohh)
+            std::copy(code.begin(), code.end(), pose);
+        } else {
+            std::fill(pose, pose + core::kHandMotionEncodingSize, 0.0f); // degenerate box
+        }
+        return;
+    }
+    case StatesMethod::Tcn: {
+        const FrameTriplet t = drawTcnTriplet(s.length, rng, kTcnMaxLength);
+        const int frames[3] = {t.anchor, t.positive, t.negative};
+        for (int g = 0; g < 3; ++g) {
+            const cv::Mat crop = stripCrop(*strip, frames[g]);
+            tcnTransform(crop, drawTcnParams(crop.cols, crop.rows, rng), size,
+                         batch.image(g, slot));
+        }
+        return;
+    }
+    case StatesMethod::SimClrTcn: {
+        const FramePair p = drawSimClrTcnPair(s.length, rng);
+        for (int view = 0; view < 2; ++view) {
+            simclrView(p.first, view, slot);
+            simclrView(p.second, view, slot + batch.items);
+        }
+        return;
+    }
+    case StatesMethod::SimClr:
+        break;
+    }
+}
+
+} // namespace hp::ml
