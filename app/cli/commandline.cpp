@@ -144,9 +144,11 @@ Args CommandLine::parse(const std::vector<std::string>& argv) const
             onlyPositionals = true;
             continue;
         }
-        if (a[1] != '-')
+        // A one-letter option may also be spelled -x (neighbours -k 10).
+        const bool shortForm = a[1] != '-' && a.size() == 2 && find(a.substr(1));
+        if (a[1] != '-' && !shortForm)
             throw UsageError("unknown option '" + a + "' (options are spelled --name)");
-        std::string name = a.substr(2);
+        std::string name = a.substr(shortForm ? 1 : 2);
         std::optional<std::string> inlineValue;
         if (const auto eq = name.find('='); eq != std::string::npos) {
             inlineValue = name.substr(eq + 1);

@@ -36,7 +36,8 @@ private:
 };
 
 /// The options of one command: declares them, parses argv, and writes --help.
-/// Options are GNU style: `--name value`, `--name=value`, flags without values.
+/// Options are GNU style: `--name value`, `--name=value`, flags without values; a one-letter
+/// option may also be spelled `-x` (`neighbours -k 10`).
 class CommandLine {
 public:
     CommandLine(std::string command, std::string summary);
