@@ -1,27 +1,32 @@
 -- Mined tracks: object-of-interaction tracks (TSC/OHC), hand tracks (ACP), ACP frames.
+-- The packed BLOB formats are core/tracks/trackcodec.h; docs/tracks.md describes them.
 
 -- A raw (unsplit) track. Object tracks are numbered in completion order per video, as the
--- reference numbers them; `entries` packs the per-entry data (see core/tracks).
+-- reference numbers them; hand tracks left first, then right, in frame order.
 CREATE TABLE tracks (
     id                INTEGER PRIMARY KEY,
     video_id          INTEGER NOT NULL REFERENCES videos(id) ON DELETE CASCADE,
     kind              TEXT NOT NULL CHECK (kind IN ('object', 'hand')),
     track_index       INTEGER NOT NULL,
-    side              TEXT CHECK (side IS NULL OR side IN ('l', 'r')),
-    start_frame       INTEGER NOT NULL,           -- 0-based HOA index of the first entry
-    end_frame         INTEGER NOT NULL,           -- 0-based HOA index of the last entry
-    entry_count       INTEGER NOT NULL,
-    miss_count        INTEGER NOT NULL DEFAULT 0,
+    side              TEXT CHECK (side IS NULL OR side IN ('l', 'r')), -- hand tracks
+    start_frame       INTEGER NOT NULL,           -- 0-based HOA index of the first frame
+    end_frame         INTEGER NOT NULL,           -- 0-based HOA index of the last frame
+    entry_count       INTEGER NOT NULL,           -- matched frames (object), run frames (hand)
+    miss_count        INTEGER NOT NULL DEFAULT 0, -- the reference's `buffer` (object)
     sample_rate       INTEGER NOT NULL,
     sample_count      INTEGER NOT NULL,
-    hand_sample_count INTEGER NOT NULL DEFAULT 0,
-    mean_score        REAL,
-    entries           BLOB NOT NULL,
+    hand_sample_count INTEGER NOT NULL DEFAULT 0, -- samples with a hand (object)
+    mean_score        REAL,                       -- mean object (or smoothed hand) score
+    entries           BLOB NOT NULL,              -- object: [frame, object] pairs + last box;
+                                                  -- hand: per-frame smoothed box and score
+    samples           BLOB NOT NULL,              -- object: every sample (boxes, hand)
     UNIQUE (video_id, kind, track_index)
 );
 CREATE INDEX tracks_by_video ON tracks(video_id, kind, start_frame);
 
--- A segment of <= 256 samples of a track with its crop strips (relative to the data folder).
+-- A strip of a track: object tracks are cut into segments of <= 256 samples (a short tail is
+-- dropped, reference 2.1), hand tracks into pieces of <= 256 samples. Strip paths are
+-- relative to the project's data folder; NULL when not rendered.
 CREATE TABLE track_segments (
     id            INTEGER PRIMARY KEY,
     track_id      INTEGER NOT NULL REFERENCES tracks(id) ON DELETE CASCADE,
@@ -32,7 +37,6 @@ CREATE TABLE track_segments (
     hand_count    INTEGER NOT NULL,
     object_strip  TEXT,
     hand_strip    TEXT,
-    samples       BLOB NOT NULL,                  -- packed sampled frames, boxes, hands
     UNIQUE (track_id, segment_index)
 );
 
@@ -50,6 +54,7 @@ CREATE TABLE mining_runs (
     kind        TEXT NOT NULL CHECK (kind IN ('objects', 'hands', 'acp-frames')),
     settings    TEXT NOT NULL DEFAULT '{}',
     summary     TEXT NOT NULL DEFAULT '{}',
+    strip_dir   TEXT,                            -- this run's strips, relative to the data folder
     finished_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
     PRIMARY KEY (video_id, kind)
 ) WITHOUT ROWID;

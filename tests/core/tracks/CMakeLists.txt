@@ -8,5 +8,11 @@ foreach(name assignmentsolver handmotion handtracks medianfilter objecttracker
     target_include_directories(tst_${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench/tracks)
 endforeach()
 
+# The `mine` and `export tracks` commands, run as the built executable.
+hp_add_qtest(tst_minecommand SOURCES tst_minecommand.cpp
+    LIBS handprobe::db hp_core_tracks hp_core_io nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_include_directories(tst_minecommand PRIVATE ${PROJECT_SOURCE_DIR}/bench/tracks)
+add_dependencies(tst_minecommand handprobe)
+
 # Track-to-truth matching, with a small world from the synth engine.
 hp_add_qtest(tst_truthmatch SOURCES tst_truthmatch.cpp LIBS hp_core_tracks hp_core_synth hp_core_io)
