@@ -2,6 +2,7 @@
 // bench_tracks [--videos N] [--frames F] [--seed S] [--python-videos K] [--python EXE]
 //              [--no-python] [--repeat R]
 // bench_tracks --truth WORLD
+// bench_tracks --crops WORLD
 //
 // Object-track mining speed (`handprobe mine --kind objects --no-crops`: linking with the
 // Hungarian solver, box smoothing, hand association, sampling, segments) on a synthetic set
@@ -20,11 +21,19 @@
 // reference quirks and with them fixed, and prints precision, recall (one-to-one matching at
 // spatio-temporal IoU 0.5, core/tracks/truthmatch.h) and the mean length ratio against the
 // generator's true tracks.
+//
+// --crops WORLD mines every video of a synth world with crops (`handprobe mine --kind objects`,
+// strips to a temporary folder) and, first, decodes the same video sequentially with nothing
+// else (VideoReader::readNext). It prints crops/s, the decode fps of both passes and their
+// ratio: the crop pass should cost little more than decoding the frames it needs.
+#include "core/base/feedback.h"
 #include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/sampling.h"
 #include "core/tracks/truthmatch.h"
+#include "core/tracks/videominer.h"
+#include "core/video/videoreader.h"
 
 #include "detectionsynth.h"
 
@@ -129,6 +138,66 @@ int truthReport(const fs::path& world)
     return 0;
 }
 
+/// The --crops report over a synth world folder.
+int cropReport(const fs::path& world)
+{
+    std::vector<fs::path> pickles;
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(world / "hand-objects"))
+        if (e.is_regular_file() && e.path().extension() == ".pkl")
+            pickles.push_back(e.path());
+    std::sort(pickles.begin(), pickles.end());
+    const fs::path strips = fs::temp_directory_path() / "handprobe-bench-crops";
+    double decodeSeconds = 0, cropSeconds = 0;
+    long long decodeFrames = 0, cropFrames = 0, crops = 0, stripCount = 0;
+    for (const fs::path& pickle : pickles) {
+        const std::string code = pickle.stem().string();
+        const fs::path video = world / "videos" / code.substr(0, 3) / (code + ".mp4");
+        fs::remove_all(strips);
+        const auto t0 = Clock::now();
+        {
+            const auto reader = core::VideoReader::open(video);
+            cv::Mat frame;
+            while (reader->readNext(frame))
+                ++decodeFrames;
+        }
+        decodeSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+
+        core::VideoMiningInput in;
+        in.code = code;
+        {
+            const auto reader = core::VideoReader::open(video);
+            in.fps = reader->info().fps;
+            in.width = reader->info().width;
+            in.height = reader->info().height;
+            in.videoFrames = reader->info().frameCount;
+        }
+        in.detections = core::readHoaPickle(pickle);
+        in.videoPath = video;
+        in.stripDir = strips;
+        core::MiningSelection selection;
+        selection.hands = selection.acpFrames = false;
+        core::Feedback feedback;
+        const core::VideoMiningResult r = core::mineVideo(std::move(in), selection, {}, feedback);
+        cropSeconds += r.crops.seconds;
+        cropFrames += r.crops.framesDecoded;
+        crops += r.crops.crops;
+        stripCount += r.crops.strips;
+    }
+    fs::remove_all(strips);
+    const double decodeFps = decodeSeconds > 0 ? double(decodeFrames) / decodeSeconds : 0;
+    const double cropFps = cropSeconds > 0 ? double(cropFrames) / cropSeconds : 0;
+    std::printf("synth world %s: %zu videos\n", world.c_str(), pickles.size());
+    std::printf("sequential decode  %8.0f frames/s  (%lld frames, %.2f s wall)\n", decodeFps,
+                decodeFrames, decodeSeconds);
+    std::printf("crop pass          %8.0f frames/s  (%lld frames, %.2f s wall)  %lld crops in "
+                "%lld strips, %.0f crops/s\n",
+                cropFps, cropFrames, cropSeconds, crops, stripCount,
+                cropSeconds > 0 ? double(crops) / cropSeconds : 0);
+    std::printf("crop pass / decode time per frame: %.2fx\n",
+                cropFps > 0 ? decodeFps / cropFps : 0);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -162,10 +231,12 @@ int main(int argc, char** argv)
             repeat = std::max(1, std::atoi(next()));
         else if (a == "--truth")
             return truthReport(next());
+        else if (a == "--crops")
+            return cropReport(next());
         else {
             std::fprintf(stderr, "usage: bench_tracks [--videos N] [--frames F] [--seed S] "
                                  "[--python-videos K] [--python EXE] [--no-python] "
-                                 "[--repeat R] | --truth WORLD\n");
+                                 "[--repeat R] | --truth WORLD | --crops WORLD\n");
             return 2;
         }
     }
