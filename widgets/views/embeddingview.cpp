@@ -73,6 +73,7 @@ EmbeddingView::EmbeddingView(ProjectSession& session, QWidget* parent)
     split->addWidget(m_grid);
     split->setStretchFactor(0, 3);
     split->setStretchFactor(1, 1);
+    split->setSizes({1000, 320}); // the map gets most of the width
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(bar);
     layout->addWidget(split, 1);

@@ -44,7 +44,7 @@ HeatmapView::HeatmapView(ProjectSession&, QWidget* parent)
     m_opacity->setMaximumWidth(120);
     m_opacity->setToolTip(tr("Opacity of the overlay"));
     m_threshold->setRange(0, 100);
-    m_threshold->setValue(0);
+    m_threshold->setValue(5); // near-zero values stay transparent, so the frame shows
     m_threshold->setMaximumWidth(120);
     m_threshold->setToolTip(tr("Values below this share of the range are not drawn"));
     m_value->setMinimumWidth(160);
@@ -53,7 +53,8 @@ HeatmapView::HeatmapView(ProjectSession&, QWidget* parent)
     bar->addWidget(openImage);
     bar->addWidget(openA);
     bar->addWidget(openB);
-    bar->addWidget(m_grasp, 1);
+    m_grasp->setMaximumWidth(280);
+    bar->addWidget(m_grasp);
     bar->addWidget(m_colormap);
     bar->addWidget(m_compare);
     bar->addWidget(new QLabel(tr("Opacity"), this));
@@ -61,6 +62,7 @@ HeatmapView::HeatmapView(ProjectSession&, QWidget* parent)
     bar->addWidget(new QLabel(tr("Threshold"), this));
     bar->addWidget(m_threshold);
     auto* layout = new QVBoxLayout(this);
+    bar->addStretch(1);
     layout->addLayout(bar);
     layout->addWidget(m_canvas, 1);
     layout->addWidget(m_value);

@@ -39,6 +39,8 @@ public:
 
     HeatmapCanvas* canvas() const noexcept { return m_canvas; }
     GraspSelector* graspSelector() const noexcept { return m_grasp; }
+    /// A only / swipe / side by side (index = HeatmapCanvas::Compare).
+    QComboBox* compareBox() const noexcept { return m_compare; }
 
 private:
     void showChannel();

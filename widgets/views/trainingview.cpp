@@ -123,11 +123,13 @@ TrainingView::TrainingView(ProjectSession& session, QWidget* parent)
     lower->addWidget(details);
     lower->setStretchFactor(0, 3);
     lower->setStretchFactor(1, 2);
+    lower->setSizes({900, 500}); // the curves get most of the width
     auto* split = new QSplitter(Qt::Vertical, this);
     split->addWidget(m_table);
     split->addWidget(lower);
     split->setStretchFactor(0, 2);
     split->setStretchFactor(1, 3);
+    split->setSizes({280, 560});
 
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(buttons);
@@ -263,7 +265,9 @@ void TrainingView::refreshDetails()
         return;
     }
     m_progress->setValue(int(job->progress * 1000));
-    m_progress->setFormat(QStringLiteral("%1 — %p%").arg(QString::fromStdString(job->stage)));
+    m_progress->setFormat(job->stage.empty()
+                              ? QStringLiteral("%p%")
+                              : QStringLiteral("%1 — %p%").arg(QString::fromStdString(job->stage)));
     QString detail = tr("#%1 %2: %3")
                          .arg(job->id)
                          .arg(QString::fromStdString(job->title), m_model->status(*job));
