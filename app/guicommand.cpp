@@ -7,6 +7,7 @@
 
 #include <QApplication>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
@@ -73,8 +74,17 @@ int runGui(const Args& args, CommandContext& ctx)
     }
     window.resize(size);
     window.show();
-    // Let layouts, deferred loads and first paints settle before grabbing.
-    for (int i = 0; i < 5; ++i) {
+    // Let layouts, deferred loads and first paints settle before grabbing; views that load in
+    // the background mark themselves with the `hpLoading` property until done (at most 15 s).
+    const auto loading = [&window] {
+        for (const QWidget* w : window.findChildren<QWidget*>())
+            if (w->isVisible() && w->property("hpLoading").toBool())
+                return true;
+        return false;
+    };
+    QElapsedTimer settling;
+    settling.start();
+    for (int i = 0; i < 5 || (loading() && settling.elapsed() < 15000); ++i) {
         QApplication::processEvents();
         QTimer::singleShot(50, &app, &QCoreApplication::quit);
         app.exec();

@@ -11,9 +11,11 @@
 #include "widgets/log/logmodel.h"
 #include "widgets/models/projectbrowsermodel.h"
 #include "widgets/overview/projectoverview.h"
+#include "widgets/views/browserview.h"
 #include "widgets/views/embeddingview.h"
 #include "widgets/views/heatmapview.h"
 #include "widgets/views/trainingview.h"
+#include "widgets/views/tracksview.h"
 
 #include <QAction>
 #include <QActionGroup>
@@ -62,6 +64,15 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
     buildDocks();
     addView(QStringLiteral("overview"), tr("&Overview"), QStringLiteral("Ctrl+1"),
             new ui::ProjectOverview(*m_session, this));
+    auto* browserView = new ui::BrowserView(*m_session, this);
+    addView(QStringLiteral("browser"), tr("&Browser"), QStringLiteral("Ctrl+2"), browserView);
+    auto* tracksView = new ui::TracksView(*m_session, this);
+    addView(QStringLiteral("tracks"), tr("&Tracks"), QStringLiteral("Ctrl+3"), tracksView);
+    connect(tracksView, &ui::TracksView::browseRequested, this,
+            [this, browserView](qint64 video, qint64 frame, qint64 track) {
+                if (browserView->openVideo(video, frame, track))
+                    showView(QStringLiteral("browser"));
+            });
 
     addView(QStringLiteral("training"), tr("T&raining"), QStringLiteral("Ctrl+6"),
             new ui::TrainingView(*m_session, this));
@@ -135,6 +146,15 @@ void MainWindow::buildDocks()
     browser->setUniformRowHeights(true);
     browser->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
     browserDock->setWidget(browser);
+    // A video picked in the project dock opens in the browser view.
+    connect(browser->selectionModel(), &QItemSelectionModel::currentChanged, this,
+            [this](const QModelIndex& index) {
+                const qint64 id = index.data(ui::ProjectBrowserModel::VideoIdRole).toLongLong();
+                auto* view =
+                    qobject_cast<ui::BrowserView*>(m_viewByName.value(QStringLiteral("browser")));
+                if (id && view && view->openVideo(id))
+                    showView(QStringLiteral("browser"));
+            });
     addDockWidget(Qt::LeftDockWidgetArea, browserDock);
 
     auto* jobDock = new QDockWidget(tr("Jobs"), this);

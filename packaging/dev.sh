@@ -59,9 +59,9 @@ run)
     done
     "$build_dir/app/handprobe" demo "$@"
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
-        exec "$build_dir/app/handprobe" gui --project "$out/demo.handprobe"
+        exec "$build_dir/app/handprobe" gui --project "$out/demo.handprobe" --view browser
     fi
-    say "no display: open the GUI later with $build_dir/app/handprobe gui --project $out/demo.handprobe"
+    say "no display: open the GUI later with $build_dir/app/handprobe gui --project $out/demo.handprobe --view browser"
     ;;
 test)
     install_packages

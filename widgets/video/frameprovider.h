@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "core/video/lrucache.h"
+#include "core/video/videoreader.h"
+
+#include <QImage>
+#include <QMetaType>
+#include <QObject>
+#include <QString>
+#include <QThread>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+namespace cv {
+class Mat;
+}
+
+namespace hp::ui {
+
+/// What the GUI knows about an open video: the reader's info and the presentation time of
+/// every frame, so the frame number and time shown are exact (VFR-aware) without touching
+/// the reader from the GUI thread. Cheap to copy (the times are shared, immutable).
+struct VideoMeta {
+    QString path;
+    core::VideoInfo info;
+    /// Seconds from the first frame, one per frame (info.frameCount values).
+    std::shared_ptr<const std::vector<double>> frameTimes;
+
+    /// Time of frame `index` in seconds; 0 outside the video.
+    double timeOf(std::int64_t index) const noexcept;
+};
+
+/// The decode side of the video view: a QObject that lives on its own QThread (see
+/// FrameProviderThread) and owns the VideoReader of one video, so no decoding ever runs on the
+/// GUI thread.
+///
+/// requestFrame() may be called from any thread and never blocks: the latest request wins
+/// (a request not yet started is replaced by a newer one, so scrubbing never queues up work),
+/// and the answer is frameReady(requestId, frameIndex, image) with a deep copy of the pixels
+/// (QImage::Format_RGB32, owned by the receiver). When idle after a request, the thread reads
+/// ahead in the direction of travel into a bounded cache of converted images, so playback is
+/// served from memory; each read-ahead frame is one event, so a new request waits for at most
+/// one frame's decode.
+class FrameProvider : public QObject {
+    Q_OBJECT
+public:
+    struct Options {
+        /// Budget of the converted-image cache (RGB32: 4 bytes a pixel).
+        std::size_t cacheBytes = std::size_t(192) << 20;
+        /// Frames decoded past the last request while idle (capped so they fit half the cache).
+        int framesAhead = 24;
+        /// Decoder threads of the reader (0: FFmpeg's choice).
+        int decoderThreads = 0;
+    };
+
+    FrameProvider();
+    explicit FrameProvider(const Options& options);
+    ~FrameProvider() override;
+
+    /// Asks for frame `frameIndex`, replacing any request not yet started. Thread-safe, never
+    /// blocks. Requests before open() succeeded, or outside the video, answer frameFailed.
+    void requestFrame(quint64 requestId, qint64 frameIndex);
+
+    /// Makes a running open() (the packet scan of a long file on first use) stop soon; it then
+    /// reports openFailed. Thread-safe.
+    void cancelOpen() noexcept { m_cancelOpen.store(true, std::memory_order_relaxed); }
+
+public Q_SLOTS:
+    /// Opens `path` (a video file or EPIC frame folder) on the provider's thread, replacing the
+    /// current video; `indexCacheDir` is the project's `<project>.data/video-index/` (empty:
+    /// no index cache). Answers opened() or openFailed() with the same `openId`.
+    void open(quint64 openId, const QString& path, const QString& indexCacheDir);
+    /// Closes the current video and drops the cache.
+    void close();
+
+Q_SIGNALS:
+    void opened(quint64 openId, const hp::ui::VideoMeta& meta);
+    /// `message` is one line naming the file and the problem.
+    void openFailed(quint64 openId, const QString& message);
+    /// 0..1 while the first open of a file scans its packets.
+    void openProgress(quint64 openId, double fraction);
+    void frameReady(quint64 requestId, qint64 frameIndex, const QImage& image);
+    void frameFailed(quint64 requestId, qint64 frameIndex, const QString& message);
+
+private:
+    struct Request {
+        quint64 id = 0;
+        qint64 frame = 0;
+    };
+    /// Serves the latest pending request (queued from requestFrame()).
+    void serve();
+    /// Decodes one read-ahead frame, then queues itself again while there is more to read.
+    void readAhead();
+    /// Frame `index` converted, from the cache or decoded (and cached). Throws core::Error.
+    QImage image(qint64 index);
+    /// Posts serve() unless one is already queued.
+    void schedule();
+
+    const Options m_options;
+    std::unique_ptr<core::VideoReader> m_reader; ///< provider thread only
+    core::LruCache<QImage> m_cache;              ///< provider thread only
+    std::unique_ptr<cv::Mat> m_scratch;          ///< decode buffer, reused
+    qint64 m_frameCount = 0;                     ///< provider thread only
+    qint64 m_lastServed = -1;
+    int m_direction = 1;
+    qint64 m_aheadNext = 0;
+    int m_aheadLeft = 0;
+    bool m_aheadQueued = false;
+    std::atomic<bool> m_cancelOpen{false};
+
+    std::mutex m_mutex;
+    std::optional<Request> m_pending; ///< guarded by m_mutex
+    bool m_serveQueued = false;       ///< guarded by m_mutex
+};
+
+/// Owns a FrameProvider and the QThread it lives on (GUI-side handle). The destructor asks a
+/// running open to stop, ends the thread and deletes the provider once the thread is done.
+class FrameProviderThread {
+public:
+    explicit FrameProviderThread(const FrameProvider::Options& options = {});
+    FrameProviderThread(const FrameProviderThread&) = delete;
+    FrameProviderThread& operator=(const FrameProviderThread&) = delete;
+    ~FrameProviderThread();
+
+    /// The provider; connect to its signals (queued) and call requestFrame() from any thread.
+    /// Its slots must be invoked queued (QMetaObject::invokeMethod or a queued connection).
+    FrameProvider* provider() const noexcept { return m_provider; }
+
+private:
+    QThread m_thread;
+    FrameProvider* m_provider;
+};
+
+/// BGR CV_8UC3 `bgr` as a new RGB32 QImage owning its pixels (one pass, no shared data).
+QImage toQImage(const cv::Mat& bgr);
+
+} // namespace hp::ui
+
+Q_DECLARE_METATYPE(hp::ui::VideoMeta)
