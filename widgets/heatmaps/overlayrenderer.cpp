@@ -4,6 +4,7 @@
 #include "widgets/heatmaps/heatmapimage.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -14,10 +15,17 @@ QImage renderHeatmap(const HeatmapImage& heat, const OverlayStyle& style)
     if (heat.isNull() || heat.values.size() != std::size_t(heat.width) * std::size_t(heat.height))
         return {};
     QImage out(heat.width, heat.height, QImage::Format_ARGB32_Premultiplied);
-    const auto& table = colormapTable(style.colormap);
+    // The 256 colours premultiplied by the opacity once, so a pixel is an index and a load.
     const int alpha = int(std::lround(255 * std::clamp(style.opacity, 0.0, 1.0)));
+    std::array<QRgb, 256> premultiplied{};
+    for (std::size_t i = 0; i < premultiplied.size(); ++i) {
+        const QRgb c = colormapTable(style.colormap)[i];
+        const auto pre = [alpha](int channel) { return (channel * alpha + 127) / 255; };
+        premultiplied[i] = qRgba(pre(qRed(c)), pre(qGreen(c)), pre(qBlue(c)), alpha);
+    }
     const double span = style.maximum - style.minimum;
-    const double scale = span > 0 ? 1.0 / span : std::numeric_limits<double>::infinity();
+    const bool degenerate = !(span > 0);
+    const double scale = degenerate ? 0.0 : 1.0 / span;
     for (int y = 0; y < heat.height; ++y) {
         auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
         const float* row = heat.values.data() + std::size_t(y) * std::size_t(heat.width);
@@ -28,16 +36,8 @@ QImage renderHeatmap(const HeatmapImage& heat, const OverlayStyle& style)
                 continue;
             }
             const double d = v - style.minimum;
-            const double t =
-                std::clamp(std::isinf(scale) ? (d >= 0 ? 1.0 : 0.0) : d * scale, 0.0, 1.0);
-            if (t < style.threshold) {
-                line[x] = 0;
-                continue;
-            }
-            const QRgb c = table[std::size_t(std::lround(t * 255))];
-            // Premultiplied: each channel scaled by alpha, rounded.
-            const auto pre = [alpha](int channel) { return (channel * alpha + 127) / 255; };
-            line[x] = qRgba(pre(qRed(c)), pre(qGreen(c)), pre(qBlue(c)), alpha);
+            const double t = std::clamp(degenerate ? (d >= 0 ? 1.0 : 0.0) : d * scale, 0.0, 1.0);
+            line[x] = t < style.threshold ? 0 : premultiplied[std::size_t(t * 255 + 0.5)];
         }
     }
     return out;
