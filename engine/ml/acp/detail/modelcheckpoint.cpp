@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ml/acp/detail/modelcheckpoint.h"
+
+#include "core/base/error.h"
+#include "core/base/files.h"
+#include "core/base/text.h"
+
+#include <torch/csrc/jit/serialization/pickle.h>
+
+#include <cstring>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace hp::ml {
+namespace {
+
+constexpr std::int64_t kVersion = 1;
+using Kind = detail::PickleValue::Kind;
+
+std::string_view formatTag(CheckpointKind kind) noexcept
+{
+    return kind == CheckpointKind::Grasp ? "handprobe-grasp" : "handprobe-acp";
+}
+
+const detail::PickleValue& field(const detail::TorchFile& file, std::string_view key, Kind kind)
+{
+    const detail::PickleValue* v = file.root.find(key);
+    if (!v || v->kind != kind)
+        throw core::FileError(
+            file.path, core::str("checkpoint field '", key, "' is missing or has the wrong type"));
+    return *v;
+}
+
+ModelCheckpointInfo infoOf(const detail::TorchFile& file)
+{
+    const detail::PickleValue* format = file.root.isDict() ? file.root.find("format") : nullptr;
+    if (!format || !format->isString()) {
+        if (file.root.isDict() && (file.root.find("conv1.weight") || file.root.find("state_dict")))
+            throw core::FileError(file.path, "is a plain ResNet state dict, not an ACP or "
+                                             "GUN-71 checkpoint");
+        throw core::FileError(file.path, "not an ACP or GUN-71 checkpoint (no format tag)");
+    }
+    ModelCheckpointInfo info;
+    if (format->text == formatTag(CheckpointKind::Acp))
+        info.kind = CheckpointKind::Acp;
+    else if (format->text == formatTag(CheckpointKind::Grasp))
+        info.kind = CheckpointKind::Grasp;
+    else
+        throw core::FileError(file.path, core::str("is a '", core::printable(format->text),
+                                                   "' checkpoint, not an ACP or GUN-71 one"));
+    if (field(file, "version", Kind::Int).integer != kVersion)
+        throw core::FileError(file.path, "checkpoint version is not supported");
+    info.config = field(file, "config", Kind::String).text;
+    info.epoch = int(field(file, "epoch", Kind::Int).integer);
+    info.step = field(file, "step", Kind::Int).integer;
+    info.resumable = file.root.find("optimizer") != nullptr;
+    if (info.epoch < 0 || info.step < 0)
+        throw core::FileError(file.path, "checkpoint epoch or step is negative");
+    return info;
+}
+
+c10::impl::GenericDict tensorDict(const detail::NamedTensors& tensors)
+{
+    c10::impl::GenericDict dict(c10::StringType::get(), c10::TensorType::get());
+    for (const auto& [name, tensor] : tensors)
+        dict.insert(name, tensor.detach().cpu().contiguous());
+    return dict;
+}
+
+} // namespace
+
+std::string_view checkpointKindName(CheckpointKind kind) noexcept
+{
+    return kind == CheckpointKind::Grasp ? "grasp" : "acp";
+}
+
+ModelCheckpointInfo readModelCheckpointInfo(const fs::path& file)
+{
+    return infoOf(detail::readTorchFile(file));
+}
+
+fs::path snapshotPath(const fs::path& out, int epoch)
+{
+    return out.parent_path() /
+           core::str(out.stem().string(), ".epoch-", epoch, out.extension().string());
+}
+
+fs::path resumePath(const fs::path& out)
+{
+    return out.parent_path() / core::str(out.stem().string(), ".resume", out.extension().string());
+}
+
+namespace detail {
+
+std::optional<torch::Tensor> ModelCheckpoint::stateTensor(std::string_view name) const
+{
+    for (const auto& [key, tensor] : state)
+        if (key == name)
+            return tensor;
+    return std::nullopt;
+}
+
+void writeModelCheckpoint(const fs::path& file, const ModelCheckpoint& checkpoint)
+{
+    c10::impl::GenericDict root(c10::StringType::get(), c10::AnyType::get());
+    const ModelCheckpointInfo& info = checkpoint.info;
+    root.insert("format", std::string(formatTag(info.kind)));
+    root.insert("version", kVersion);
+    root.insert("config", info.config);
+    root.insert("epoch", std::int64_t(info.epoch));
+    root.insert("step", info.step);
+    root.insert("model", tensorDict(checkpoint.model));
+    root.insert("state", tensorDict(checkpoint.state));
+    if (!checkpoint.optimizer.empty()) {
+        torch::Tensor bytes =
+            torch::empty({std::int64_t(checkpoint.optimizer.size())}, torch::kUInt8);
+        std::memcpy(bytes.data_ptr(), checkpoint.optimizer.data(), checkpoint.optimizer.size());
+        root.insert("optimizer", bytes);
+    }
+    const std::vector<char> bytes = torch::pickle_save(c10::IValue(root));
+    core::writeFileAtomic(file, std::string_view(bytes.data(), bytes.size()));
+}
+
+ModelCheckpoint readModelCheckpoint(const fs::path& file, CheckpointKind kind)
+{
+    const TorchFile f = readTorchFile(file);
+    ModelCheckpoint out;
+    out.info = infoOf(f);
+    if (out.info.kind != kind)
+        throw core::FileError(file, core::str("is a ", checkpointKindName(out.info.kind),
+                                              " checkpoint; expected a ", checkpointKindName(kind),
+                                              " one"));
+    out.model = namedTensors(f, field(f, "model", Kind::Dict), "model");
+    out.state = namedTensors(f, field(f, "state", Kind::Dict), "state");
+    if (const PickleValue* opt = f.root.find("optimizer")) {
+        const torch::Tensor t = f.tensor(*opt, "optimizer").contiguous().to(torch::kUInt8);
+        out.optimizer.assign(static_cast<const char*>(t.data_ptr()), std::size_t(t.numel()));
+    }
+    return out;
+}
+
+std::string optimizerState(torch::optim::Optimizer& optimizer)
+{
+    torch::serialize::OutputArchive archive;
+    optimizer.save(archive);
+    std::ostringstream out;
+    archive.save_to(out);
+    return out.str();
+}
+
+void loadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& bytes,
+                        const fs::path& source)
+{
+    try {
+        std::istringstream in(bytes);
+        torch::serialize::InputArchive archive;
+        archive.load_from(in);
+        optimizer.load(archive);
+    } catch (const c10::Error& e) {
+        throw core::FileError(source, core::str("optimiser state does not load: ",
+                                                core::printable(e.what_without_backtrace(), 160)));
+    }
+}
+
+torch::Device parseDevice(std::string_view text)
+{
+    const std::string t = core::toLower(core::trim(text));
+    if (t.empty() || t == "cpu")
+        return torch::kCPU;
+    if (t == "cuda" || core::startsWith(t, "cuda:")) {
+        if (!torch::cuda::is_available())
+            throw core::InvalidArgument("--device", "CUDA is not available in this build of "
+                                                    "LibTorch or on this machine");
+        const int index = t == "cuda" ? 0 : int(core::parseInt(t.substr(5), "--device"));
+        if (index < 0 || index >= int(torch::cuda::device_count()))
+            throw core::InvalidArgument("--device", core::str("no CUDA device ", index));
+        return {torch::kCUDA, c10::DeviceIndex(index)};
+    }
+    throw core::InvalidArgument("--device", core::str("unknown device '", core::printable(text),
+                                                      "' (cpu, cuda or cuda:N)"));
+}
+
+} // namespace detail
+} // namespace hp::ml

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "ml/acp/acpcheckpoint.h"
+#include "ml/models/detail/torchfile.h"
+
+#include <torch/torch.h>
+
+#include <optional>
+
+namespace hp::ml::detail {
+
+/// Everything in an ACP or GUN-71 checkpoint. Layout (a dict, as torch.save writes one):
+///   format "handprobe-acp" | "handprobe-grasp", version 1, config (JSON text), epoch, step,
+///   model {name: tensor} (the module's state_dict names), state {name: tensor} (training
+///   state: counters, loss history), optimizer (uint8 tensor of a LibTorch archive; absent in
+///   snapshots).
+struct ModelCheckpoint {
+    ModelCheckpointInfo info;
+    NamedTensors model;
+    NamedTensors state;
+    std::string optimizer;
+
+    /// The tensor `name` of `state`, or nullopt.
+    std::optional<torch::Tensor> stateTensor(std::string_view name) const;
+};
+
+/// Writes atomically (temp file + rename); throws core::FileError.
+void writeModelCheckpoint(const std::filesystem::path& file, const ModelCheckpoint& checkpoint);
+/// Reads a checkpoint of `kind`; throws core::FileError naming the file when it is not one.
+ModelCheckpoint readModelCheckpoint(const std::filesystem::path& file, CheckpointKind kind);
+
+/// The optimiser's state as the bytes of a LibTorch archive, and back (throws
+/// core::FileError naming `source` when the bytes do not fit the optimiser).
+std::string optimizerState(torch::optim::Optimizer& optimizer);
+void loadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& bytes,
+                        const std::filesystem::path& source);
+
+/// "cpu", "cuda", "cuda:1" -> a device; throws core::InvalidArgument("--device", ...) for
+/// anything else and when CUDA is asked for but not available.
+torch::Device parseDevice(std::string_view text);
+
+} // namespace hp::ml::detail

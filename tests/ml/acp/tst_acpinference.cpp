@@ -1,0 +1,298 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Dense ACP inference (reference §5.7, §5.8) on small images with small random or hand-set
+// networks: pasting and painting through the predictor, the slow and fast ROI paths against
+// each other, the progressive passes and the heatmap cache.
+#include "core/base/error.h"
+#include "core/base/feedback.h"
+#include "core/base/files.h"
+#include "ml/acp/acppredictor.h"
+#include "ml/acp/acptraining.h"
+#include "ml/acp/detail/acpnet.h"
+#include "ml/acp/detail/modelcheckpoint.h"
+#include "ml/acp/heatmappredictor.h"
+#include "ml/models/detail/statedict.h"
+
+#include "testsupport.h"
+
+#include <opencv2/imgproc.hpp>
+#include <torch/torch.h>
+
+#include <cmath>
+
+using namespace hp;
+using namespace hp::ml;
+namespace md = hp::ml::detail;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Writes an ACP checkpoint of `net` (ResNet-18 encoder) as trainAcp would.
+void saveNet(md::AcpNet& net, const fs::path& file, bool graspTrained)
+{
+    AcpTrainConfig config;
+    config.backbone = ResNetDepth::ResNet18;
+    std::string json = config.toJson();
+    json.back() = ',';
+    json += graspTrained ? "\"grasp_trained\":true}" : "\"grasp_trained\":false}";
+    md::ModelCheckpoint ckpt;
+    ckpt.info.kind = CheckpointKind::Acp;
+    ckpt.info.config = json;
+    ckpt.info.epoch = 1;
+    ckpt.info.step = 1;
+    ckpt.model = md::moduleState(*net);
+    md::writeModelCheckpoint(file, ckpt);
+}
+
+/// A network whose ROI logits are `roiBias` before the pool and whose grasp logits are the
+/// fixed vector 0.1·c - 1.6 (c = 0..32), whatever the input.
+void makeConstant(md::AcpNet& net, double roiBias)
+{
+    torch::NoGradGuard noGrad;
+    for (auto& item : net->named_parameters()) {
+        const std::string& name = item.key();
+        torch::Tensor& p = item.value();
+        if (name == "decoder.9.weight" || name == "grasp.2.weight")
+            p.zero_();
+        if (name == "decoder.9.bias")
+            p.fill_(roiBias);
+        if (name == "grasp.2.bias")
+            p.copy_(torch::arange(33, torch::kFloat) * 0.1 - 1.6);
+    }
+}
+
+/// A smooth RGB test image (low-frequency colour waves) with no zero red.
+cv::Mat smoothImage(int width, int height)
+{
+    cv::Mat image(height, width, CV_8UC3);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            image.at<cv::Vec3b>(y, x) =
+                cv::Vec3b(cv::saturate_cast<std::uint8_t>(128 + 90 * std::sin(x / 23.0)),
+                          cv::saturate_cast<std::uint8_t>(128 + 90 * std::cos(y / 17.0)),
+                          cv::saturate_cast<std::uint8_t>(128 + 60 * std::sin((x + y) / 31.0)));
+    return image;
+}
+
+float sigmoid(double x)
+{
+    return float(1 / (1 + std::exp(-x)));
+}
+
+} // namespace
+
+class TestAcpInference : public QObject {
+    Q_OBJECT
+    QTemporaryDir m_dir;
+    fs::path m_constant;
+    fs::path m_random;
+
+    fs::path file(const char* name) const { return test::path(m_dir, name); }
+
+private Q_SLOTS:
+    void initTestCase()
+    {
+        torch::set_num_threads(1);
+        torch::manual_seed(1);
+        md::AcpNet constant(ResNetDepth::ResNet18);
+        makeConstant(constant, 20);
+        m_constant = file("constant.pth");
+        saveNet(constant, m_constant, true);
+        torch::manual_seed(2);
+        md::AcpNet random(ResNetDepth::ResNet18);
+        m_random = file("random.pth");
+        saveNet(random, m_random, false);
+    }
+
+    void constantModelPastesUniformly()
+    {
+        AcpPredictor predictor(m_constant, {"cpu", 8, 1});
+        QVERIFY(predictor.graspTrained());
+        QCOMPARE(predictor.batchSize(), 8);
+        const cv::Mat image = smoothImage(200, 120);
+        // Two columns of 40 px squares: x = 0 and 160; pixels 40..159 are not covered.
+        const InferenceGrid grid{{40}, 2, 3};
+        core::Feedback feedback;
+        const RoiResult roi = predictor.predictRoi(image, grid, nullptr, false, feedback);
+        QCOMPARE(roi.patches, std::int64_t(6));
+        // Logit 20 pooled over 5x5 with zero padding is >= 20·9/25 = 7.2: sigmoid > 0.999.
+        for (int y = 0; y < 120; ++y)
+            for (int x = 0; x < 200; ++x) {
+                const float v = roi.heatmap.at<float>(y, x);
+                if (x < 40 || x >= 160)
+                    QVERIFY2(v > 0.999f,
+                             qPrintable(QStringLiteral("%1 at %2,%3").arg(v).arg(x).arg(y)));
+                else
+                    QCOMPARE(v, 0.0f);
+            }
+        // The red rule zeroes pixels whose red value is 0.
+        cv::Mat dark = image.clone();
+        dark(cv::Rect(0, 0, 10, 10)).setTo(cv::Scalar(0, 100, 100));
+        QCOMPARE(predictor.predictRoi(dark, grid, nullptr, true, feedback).heatmap.at<float>(5, 5),
+                 0.0f);
+
+        // Grasp scores painted uniformly over each square: sigmoid(0.1·c - 1.6).
+        const GraspResult grasp = predictor.predictGrasp(image, grid, nullptr, feedback);
+        QCOMPARE(int(grasp.maps.size()), 200 * 120 * 33);
+        const auto at = [&](int x, int y, int c) {
+            return grasp.maps[std::size_t((y * 200 + x) * 33 + c)];
+        };
+        for (const int c : {0, 16, 32}) {
+            QVERIFY(std::abs(at(10, 10, c) - sigmoid(0.1 * c - 1.6)) < 1e-4f);
+            QVERIFY(std::abs(at(190, 100, c) - sigmoid(0.1 * c - 1.6)) < 1e-4f);
+            QCOMPARE(at(100, 60, c), 0.0f);
+        }
+        const AffordanceResult aff = predictor.predictAffordance(image, grid, nullptr, feedback);
+        QVERIFY(std::abs(aff.affordance[std::size_t((10 * 200 + 10) * 33 + 5)] -
+                         aff.roi.heatmap.at<float>(10, 10) * at(10, 10, 5)) < 1e-6f);
+    }
+
+    void handMaskSkipsPatches()
+    {
+        AcpPredictor predictor(m_constant, {"cpu", 16, 1});
+        const cv::Mat image = smoothImage(200, 120);
+        cv::Mat mask(120, 200, CV_8UC1, cv::Scalar(0));
+        mask(cv::Rect(0, 100, 30, 20)).setTo(128);
+        core::Feedback feedback;
+        const InferenceGrid grid{{40}, 5, 3};
+        const RoiResult all = predictor.predictRoi(image, grid, nullptr, false, feedback);
+        const RoiResult kept = predictor.predictRoi(image, grid, &mask, false, feedback);
+        QVERIFY(kept.skipped > 0);
+        QCOMPARE(kept.patches + kept.skipped, all.patches);
+        QVERIFY_THROWS_EXCEPTION(core::InvalidArgument,
+                                 predictor.predictRoi(image, grid, &image, false, feedback));
+    }
+
+    void bilinearPasteMatchesTorch()
+    {
+        // The pasting resize (cv::resize INTER_LINEAR on floats) is torch's bilinear with
+        // align_corners=False, up and down.
+        const torch::Tensor map = torch::rand({1, 1, 64, 64});
+        for (const int size : {30, 50, 80, 97}) {
+            const torch::Tensor want = torch::nn::functional::interpolate(
+                map, torch::nn::functional::InterpolateFuncOptions()
+                         .size(std::vector<std::int64_t>{size, size})
+                         .mode(torch::kBilinear)
+                         .align_corners(false));
+            cv::Mat source(64, 64, CV_32FC1, map.data_ptr<float>());
+            cv::Mat got;
+            cv::resize(source, got, {size, size}, 0, 0, cv::INTER_LINEAR);
+            const torch::Tensor gotT = torch::from_blob(got.data, {1, 1, size, size}).clone();
+            QVERIFY2((gotT - want).abs().max().item<double>() < 1e-5,
+                     qPrintable(QString::number(size)));
+        }
+    }
+
+    void slowAndFastPathsAgree()
+    {
+        // A random network on a smooth image: the fast path cuts its windows from the image
+        // rescaled once instead of resizing each crop, and its window grid is offset from the
+        // linspace one by a few pixels, so a random decoder's fixed pixel pattern lands at
+        // other offsets. The maps therefore agree after the evaluator's smoothing (σ = 25 px at
+        // 1920 wide, §6), which is what the "similar performance" of the reference is about.
+        // Stated tolerance over pixels both paths cover: mean |slow - fast| <= 0.02 raw and a
+        // correlation >= 0.4 of the smoothed maps (measured: 0.012 and 0.50; a random network's
+        // maps vary little, so the correlation is of small differences).
+        AcpPredictor predictor(m_random, {"cpu", 64, 1});
+        const cv::Mat image = smoothImage(320, 180);
+        const InferenceGrid grid{{40, 64}, 24, 14};
+        core::Feedback feedback;
+        const RoiResult slow = predictor.predictRoi(image, grid, nullptr, true, feedback);
+        const RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, true, feedback);
+        QVERIFY(fast.patches > 0.9 * slow.patches);
+        const double sigma = 25.0 * image.cols / 1920;
+        cv::Mat slowSmooth, fastSmooth;
+        cv::GaussianBlur(slow.heatmap, slowSmooth, {0, 0}, sigma);
+        cv::GaussianBlur(fast.heatmap, fastSmooth, {0, 0}, sigma);
+        double sum = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+        int n = 0;
+        for (int y = 0; y < image.rows; ++y)
+            for (int x = 0; x < image.cols; ++x) {
+                if (slow.count.at<float>(y, x) == 0 || fast.count.at<float>(y, x) == 0)
+                    continue;
+                sum += std::abs(slow.heatmap.at<float>(y, x) - fast.heatmap.at<float>(y, x));
+                const double a = slowSmooth.at<float>(y, x), b = fastSmooth.at<float>(y, x);
+                sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b;
+                ++n;
+            }
+        QVERIFY(n > image.rows * image.cols * 0.9);
+        const double mad = sum / n;
+        const double cov = sab / n - sa / n * sb / n;
+        const double corr =
+            cov / std::sqrt((saa / n - sa / n * sa / n) * (sbb / n - sb / n * sb / n));
+        const QString numbers = QStringLiteral("mean |diff| %1, smoothed correlation %2 over %3 px")
+                                    .arg(mad, 0, 'f', 4)
+                                    .arg(corr, 0, 'f', 4)
+                                    .arg(n);
+        qInfo("slow vs fast: %s", qPrintable(numbers));
+        QVERIFY2(mad <= 0.02, qPrintable(numbers));
+        QVERIFY2(corr >= 0.4, qPrintable(numbers));
+    }
+
+    void progressiveResultEqualsTheFullProtocolAndIsCached()
+    {
+        const fs::path cache = file("cache");
+        HeatmapPredictor predictor(m_random, cache, {"cpu", 32, 1});
+        const cv::Mat image = smoothImage(240, 136);
+        HeatmapSettings settings;
+        settings.grid = {{30, 50}, 20, 12};
+        settings.coarsePatches = 20;
+        core::Feedback feedback;
+        std::vector<HeatmapUpdate> updates;
+        const HeatmapResult result =
+            predictor.compute(image, "frame-1", settings, nullptr, feedback,
+                              [&](const HeatmapUpdate& u) { updates.push_back(u); });
+        QCOMPARE(int(updates.size()), 3); // coarse 50 px, rest of 50 px, 30 px
+        QVERIFY(updates[0].patchesDone <= 20);
+        QVERIFY(!updates[0].final && updates.back().final);
+        QVERIFY(updates[0].coverage < updates.back().coverage);
+        QCOMPARE(updates[0].roi.size(), image.size());
+        QVERIFY(!result.fromCache);
+        QVERIFY(predictor.latest() && predictor.latest()->final);
+        const RoiResult full =
+            predictor.predictor().predictRoi(image, settings.grid, nullptr, true, feedback);
+        QVERIFY(cv::norm(result.roi, full.heatmap, cv::NORM_INF) < 1e-5);
+
+        std::vector<HeatmapUpdate> again;
+        const HeatmapResult hit =
+            predictor.compute(image, "frame-1", settings, nullptr, feedback,
+                              [&](const HeatmapUpdate& u) { again.push_back(u); });
+        QVERIFY(hit.fromCache);
+        QCOMPARE(int(again.size()), 1);
+        QVERIFY(cv::norm(hit.roi, result.roi, cv::NORM_INF) < 2.0 / 65535);
+        QVERIFY(!predictor.cached("frame-2", settings, image.cols, image.rows));
+        HeatmapSettings other = settings;
+        other.grid.rows = 11;
+        QVERIFY(!predictor.cached("frame-1", other, image.cols, image.rows));
+        QVERIFY(predictor.cacheKey("frame-1", settings) != predictor.cacheKey("frame-1", other));
+
+        // Grasp maps come back from the cache by repainting the stored patch scores.
+        settings.kind = HeatmapKind::Grasp;
+        const HeatmapResult grasp =
+            predictor.compute(image, "frame-1", settings, nullptr, feedback);
+        const auto cached = predictor.cached("frame-1", settings, image.cols, image.rows);
+        QVERIFY(cached && cached->maps.size() == grasp.maps.size());
+        double worst = 0;
+        for (std::size_t i = 0; i < grasp.maps.size(); ++i)
+            worst = std::max(worst, double(std::abs(grasp.maps[i] - cached->maps[i])));
+        QVERIFY(worst < 1e-5);
+    }
+
+    void cancellationStopsBetweenBatches()
+    {
+        HeatmapPredictor predictor(m_random, {}, {"cpu", 4, 1});
+        core::Feedback feedback;
+        feedback.cancel();
+        QVERIFY_THROWS_EXCEPTION(core::CanceledError, predictor.compute(smoothImage(160, 96), "x",
+                                                                        {}, nullptr, feedback));
+    }
+
+    void refusesOtherFiles()
+    {
+        core::writeFileAtomic(file("junk.pth"), "junk");
+        QVERIFY_THROWS_EXCEPTION(core::FileError, AcpPredictor(file("junk.pth")));
+        QVERIFY_THROWS_EXCEPTION(core::InvalidArgument, AcpPredictor(m_random, {"tpu"}));
+    }
+};
+
+QTEST_GUILESS_MAIN(TestAcpInference)
+#include "tst_acpinference.moc"
