@@ -8,4 +8,4 @@ hp_add_library(hp_widgets ALIAS widgets
     SOURCES ${hp_widgets_sources}
     INCLUDE_DIR ${PROJECT_SOURCE_DIR}
     PUBLIC_LIBS Qt6::Widgets handprobe::core handprobe::ml handprobe::db
-    PRIVATE_LIBS Qt6::Concurrent Qt6::PrintSupport QCustomPlotQt6::QCustomPlotQt6 opencv_imgproc)
+    PRIVATE_LIBS Qt6::Concurrent Qt6::PrintSupport Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 opencv_imgproc)

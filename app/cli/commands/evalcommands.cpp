@@ -1,0 +1,441 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// `handprobe eval roi|gao|states`: the paper's three benchmarks on predictions on disk.
+#include "app/cli/commands/evalcommands.h"
+
+#include "app/cli/consolefeedback.h"
+#include "app/cli/demo.h"
+#include "core/base/error.h"
+#include "core/base/files.h"
+#include "core/base/text.h"
+#include "core/eval/gaobenchmark.h"
+#include "core/eval/roibenchmark.h"
+#include "core/eval/statesbenchmark.h"
+#include "core/imaging/pngreader.h"
+#include "core/roi/greypng.h"
+#include "db/connection.h"
+#include "db/project.h"
+#include "widgets/plots/benchmarkplots.h"
+#include "widgets/plots/evalplot.h"
+
+#include <QApplication>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <optional>
+#include <ostream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace hp::app {
+namespace {
+
+std::vector<StatesEvalMode>& statesModes()
+{
+    static std::vector<StatesEvalMode> modes;
+    return modes;
+}
+
+std::string split(const Args& args)
+{
+    const std::string s = args.value("split");
+    if (s != "val" && s != "test")
+        throw UsageError("--split: expected val or test, got '" + s + "'");
+    return s;
+}
+
+int intOption(const Args& args, const std::string& name, int min)
+{
+    const long long v = args.intValue(name);
+    if (v < min || v > 1000000)
+        throw UsageError(core::str("--", name, ": expected a number >= ", min));
+    return int(v);
+}
+
+/// The absolute form of an input path for the stored run; "" stays "" (an option not given).
+std::string absolutePath(const fs::path& path)
+{
+    return path.empty() ? std::string() : fs::absolute(path).lexically_normal().string();
+}
+
+/// AP in percent with one decimal, as the paper's tables print it.
+std::string percent(double ap)
+{
+    if (!std::isfinite(ap))
+        return "n/a";
+    std::ostringstream out;
+    out << std::fixed << std::setprecision(1) << 100 * ap;
+    return out.str();
+}
+
+/// Appends one run to the project's eval_runs table (the GUI dashboard lists them).
+void storeRun(const std::string& projectFile, std::string_view benchmark, const std::string& s,
+              const nlohmann::json& inputs, const nlohmann::json& result, CommandContext& ctx)
+{
+    db::Project project = db::Project::open(projectFile);
+    std::int64_t id = 0;
+    db::writeTransaction(project.connection(), [&] {
+        project.connection()
+            .prepare("INSERT INTO eval_runs (benchmark, split, inputs, result) VALUES (?, ?, ?, ?)")
+            .bindAll(benchmark, s, inputs.dump(), result.dump())
+            .run();
+        id = project.connection().lastInsertId();
+    });
+    ctx.err << "stored as evaluation run " << id << " in " << project.file().string() << "\n";
+}
+
+/// Renders a benchmark figure offscreen (headless: never needs a display) to PNG or SVG.
+void writePlot(const std::string& path, QSize size, const std::function<void(ui::EvalPlot&)>& fill)
+{
+    std::optional<QApplication> app;
+    if (!QCoreApplication::instance()) {
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+        static int argc = 1;
+        static char name[] = "handprobe";
+        static char* argv[] = {name, nullptr};
+        app.emplace(argc, argv);
+    }
+    ui::EvalPlot plot;
+    fill(plot);
+    QString error;
+    if (!plot.save(QString::fromStdString(path), size, &error))
+        throw core::Error(error.toStdString());
+}
+
+/// Common tail of every eval command: --json or the table, --plot, --project.
+void finish(const Args& args, CommandContext& ctx, std::string_view benchmark, const std::string& s,
+            const nlohmann::json& inputs, const nlohmann::json& result,
+            const std::function<void()>& printTable, const std::function<void(ui::EvalPlot&)>& plot,
+            QSize plotSize)
+{
+    if (ctx.json)
+        ctx.printJson(result);
+    else
+        printTable();
+    if (args.has("plot"))
+        writePlot(args.value("plot"), plotSize, plot);
+    if (args.has("project"))
+        storeRun(args.value("project"), benchmark, s, inputs, result, ctx);
+}
+
+CommandLine& commonOptions(CommandLine& line)
+{
+    return line
+        .option("plot", "OUT",
+                "Also draw the result: OUT.png (raster), OUT.svg or OUT.pdf (vector).")
+        .option("project", "FILE", "Also store the result in this project (eval_runs).");
+}
+
+// ---- eval roi ------------------------------------------------------------------------------
+
+int evalRoi(const Args& args, CommandContext& ctx)
+{
+    core::RoiOptions o;
+    o.gtRoot = args.value("gt");
+    o.framesJson = args.value("frames");
+    o.predictions = args.value("pred");
+    o.split = split(args);
+    o.blurRadius = args.has("blur") ? intOption(args, "blur", 0) : 0;
+    o.maskRcnn = args.value("mask-rcnn");
+    if (args.has("mask-rcnn-weight") && o.maskRcnn.empty())
+        throw UsageError("--mask-rcnn-weight needs --mask-rcnn");
+    o.maskRcnnWeight = args.doubleValue("mask-rcnn-weight");
+    o.allowMissing = args.has("allow-missing");
+    o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
+
+    const core::RoiReport report = core::evaluateRoi(o, ctx.feedback);
+    ctx.feedback.finishLine();
+    if (!report.missing.empty())
+        ctx.err << "warning: " << report.missing.size()
+                << " frame(s) without predictions left out: " << core::join(report.missing, ", ")
+                << "\n";
+    if (args.has("curves"))
+        core::writeFileAtomic(args.value("curves"), core::roiCurvesJson(report).dump(1) + "\n");
+
+    const std::string method = o.predictions.filename().empty()
+                                   ? o.predictions.parent_path().filename().string()
+                                   : o.predictions.filename().string();
+    const nlohmann::json inputs = {
+        {"gt", absolutePath(o.gtRoot)},          {"frames", absolutePath(o.framesJson)},
+        {"pred", absolutePath(o.predictions)},   {"blur", o.blurRadius},
+        {"mask_rcnn", absolutePath(o.maskRcnn)}, {"mask_rcnn_weight", o.maskRcnnWeight},
+        {"allow_missing", o.allowMissing}};
+    finish(
+        args, ctx, "roi", o.split, inputs, core::roiReportJson(report),
+        [&] {
+            // Table 2 of the paper: one row per method, AP (%) per category at 0 % / 1 % slack.
+            ctx.out << "method,split";
+            for (const core::RoiCategory& c : core::kRoiCategories)
+                ctx.out << "," << c.name << " 0%," << c.name << " 1%";
+            ctx.out << "\n" << method << "," << o.split;
+            for (const core::RoiCategory& c : core::kRoiCategories)
+                for (int d : core::kRoiDilations)
+                    ctx.out << "," << percent(report.at(c.id, d).ap);
+            ctx.out << "\n";
+        },
+        [&](ui::EvalPlot& plot) {
+            ui::showRoiReport(plot, report, QString::fromStdString(method));
+        },
+        QSize(1500, 600));
+    return 0;
+}
+
+const CommandRegistration roi{{
+    "eval roi",
+    "EPIC-ROI average precision of region-of-interaction maps.",
+    [] {
+        CommandLine line("eval roi",
+                         "Evaluate predicted regions of interaction on EPIC-ROI (reference.md "
+                         "§6.3): every category (overall, COCO/non-COCO objects and parts) at "
+                         "0 % and 1 % slack, at 384x216 with the reference's Pillow resampling. "
+                         "Prints a CSV row like the paper's Table 2 (AP in %).");
+        line.required("gt", "ROI_DATA",
+                      "Ground truth: the folder with GT{0,20}_cat{1,2,3,4,1234}/.")
+            .required("frames", "JSON", "annotated_frames.json (the split lists).")
+            .required("pred", "DIR", "Predictions final_<frame>.png, 8-bit greyscale, any size.")
+            .required("split", "val|test", "Which frames to evaluate.")
+            .option("blur", "RADIUS",
+                    "Gaussian blur of the predictions with the reference's bradius in 1920x1080 "
+                    "pixels (25): radius/5 after the resize, or at full resolution before the "
+                    "Mask R-CNN combination.")
+            .option("mask-rcnn", "DIR", "Combine with Mask R-CNN predictions (final_<frame>.png).")
+            .option("mask-rcnn-weight", "W", "Weight w of (w*MaskRCNN + X)/(w + 1).", "2")
+            .option("curves", "OUT.json", "Also write the precision-recall points of every curve.")
+            .flag("allow-missing", "Evaluate the frames that have predictions; list the others.")
+            .option("threads", "N",
+                    "Frames decoded in parallel (default: the CPU count, up to 8).");
+        commonOptions(line).epilog(
+            "Example:\n  handprobe eval roi --gt epic-roi/roi-data --frames "
+            "epic-roi/annotated_frames.json --pred out/acp --split test --blur 25 --plot acp.png");
+        return line;
+    },
+    evalRoi,
+    true,
+}};
+
+// ---- eval gao ------------------------------------------------------------------------------
+
+int evalGao(const Args& args, CommandContext& ctx)
+{
+    core::GaoOptions o;
+    o.dataset = args.value("dataset");
+    o.predictions = args.value("pred");
+    o.split = split(args);
+    o.chance = args.has("chance");
+    if (!o.chance && o.predictions.empty())
+        throw UsageError("give --pred DIR, or --chance for the random baseline");
+    o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
+    const core::GaoReport report = core::evaluateGao(o, ctx.feedback);
+    ctx.feedback.finishLine();
+    const std::string method = o.chance ? "chance" : o.predictions.filename().string();
+    const nlohmann::json inputs = {{"dataset", absolutePath(o.dataset)},
+                                   {"pred", absolutePath(o.predictions)},
+                                   {"chance", o.chance}};
+    finish(
+        args, ctx, "gao", o.split, inputs, core::gaoReportJson(report),
+        [&] {
+            ctx.out << "grasp,name,positives,AP,chance AP\n";
+            for (const core::GaoGraspAp& g : report.grasps)
+                ctx.out << "G" << std::setw(2) << std::setfill('0') << g.grasp << std::setfill(' ')
+                        << "," << core::gaoGraspName(g.grasp) << "," << g.positives << ","
+                        << percent(g.ap) << "," << percent(g.chance) << "\n";
+            ctx.out << "mAP,,," << report.objects << " objects," << percent(report.mAP) << "\n";
+        },
+        [&](ui::EvalPlot& plot) {
+            ui::showGaoReport(plot, report, QString::fromStdString(method));
+        },
+        QSize(1000, 560));
+    return 0;
+}
+
+const CommandRegistration gao{{
+    "eval gao",
+    "GAO mAP of grasp-affordance maps (or the chance baseline).",
+    [] {
+        CommandLine line("eval gao",
+                         "Evaluate predicted grasp maps on GAO (reference.md §7.2): per-object "
+                         "mean scores at 256x128, AP per grasp over the split's objects, mAP over "
+                         "the grasps that occur (7). Reads the benchmark in its original form "
+                         "(<split>/<stem>_proc.xz).");
+        line.required("dataset", "GAO_ROOT", "annotated_frames.json and val/, test/.")
+            .option("pred", "DIR", "Predictions final_<stem>.npy, float32 H x W x 33.")
+            .required("split", "val|test", "Which frames to evaluate.")
+            .flag("chance", "Report the chance baseline (AP = positive rate) instead.")
+            .option("threads", "N", "Frames in parallel (default: the CPU count, up to 4).");
+        commonOptions(line).epilog(
+            "Example:\n  handprobe eval gao --dataset gao --split test --chance --json");
+        return line;
+    },
+    evalGao,
+    true,
+}};
+
+// ---- eval states ---------------------------------------------------------------------------
+
+const StatesEvalModeRegistration scoresMode{{
+    "--scores",
+    [](CommandLine& line) {
+        line.option("scores", "CSV",
+                    "Precomputed scores: a `file` column and one column per state.");
+    },
+    [](const Args& args) { return args.has("scores"); },
+    [](const Args& args, CommandContext&) {
+        StatesEvalResult r;
+        r.report =
+            core::evaluateStatesScores(args.value("labels"), args.value("scores"), split(args));
+        return r;
+    },
+}};
+
+int evalStates(const Args& args, CommandContext& ctx)
+{
+    const StatesEvalMode* mode = nullptr;
+    std::vector<std::string> names;
+    for (const StatesEvalMode& m : statesModes()) {
+        names.push_back(m.name);
+        if (!m.selected(args))
+            continue;
+        if (mode)
+            throw UsageError("give only one of " + core::join(names, ", ") + " and the like");
+        mode = &m;
+    }
+    if (!mode)
+        throw UsageError("say where the scores come from: " + core::join(names, " or "));
+    split(args);
+    const StatesEvalResult result = mode->run(args, ctx);
+    ctx.feedback.finishLine();
+    nlohmann::json json = core::statesReportJson(result.report);
+    json.update(result.extra);
+    nlohmann::json inputs = {{"labels", absolutePath(args.value("labels"))}, {"mode", mode->name}};
+    if (args.has("scores"))
+        inputs["scores"] = absolutePath(args.value("scores"));
+    finish(
+        args, ctx, "states", result.report.split, inputs, json,
+        [&] {
+            ctx.out << "state,positives,negatives,AP\n";
+            for (std::size_t k = 0; k < core::kObjectStateCount; ++k) {
+                const core::StateAp& s = result.report.result.states[k];
+                ctx.out << core::stateName(core::ObjectState(k)) << "," << s.positives << ","
+                        << s.negatives << "," << (s.ap ? percent(*s.ap) : "skipped") << "\n";
+            }
+            ctx.out << "mAP,,," << percent(result.report.result.mAP.value_or(NAN)) << "\n";
+            if (!result.note.empty())
+                ctx.out << result.note << "\n";
+        },
+        [&](ui::EvalPlot& plot) {
+            ui::showStatesReport(plot, result.report, QString::fromStdString(mode->name));
+        },
+        QSize(1000, 500));
+    return 0;
+}
+
+const CommandRegistration states{{
+    "eval states",
+    "EPIC-STATES mAP with opposite-state negatives.",
+    [] {
+        CommandLine line("eval states",
+                         "Evaluate state scores on EPIC-STATES (reference.md §4.3): AP per state "
+                         "with the opposite state's samples as negatives, states without "
+                         "positives or negatives skipped, mAP = unweighted mean.");
+        line.required("labels", "CSV", "epic-states-annotations.csv.")
+            .required("split", "val|test", "Which rows of the CSV to evaluate.");
+        for (const StatesEvalMode& m : statesModes())
+            m.addOptions(line);
+        commonOptions(line).epilog(
+            "Example:\n  handprobe eval states --labels epic-states-annotations.csv --scores "
+            "scores.csv --split test --json");
+        return line;
+    },
+    evalStates,
+    true,
+}};
+
+// ---- demo stage 800 ------------------------------------------------------------------------
+
+/// The GT20 layer of a synthetic mask, which has no slack band: the 0 pixels within the
+/// reference's 20 px of 1920 (scaled to the mask's width) of a positive become 64.
+cv::Mat withSlackBand(const cv::Mat& gt0)
+{
+    const int radius = std::max(1, int(std::lround(20.0 * gt0.cols / 1920)));
+    cv::Mat near;
+    cv::dilate(gt0 == 255, near,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1}));
+    cv::Mat gt20 = gt0.clone();
+    gt20.setTo(64, near & (gt0 == 0));
+    return gt20;
+}
+
+/// Demo stage 800: `eval roi` of stage 700's ACP heatmaps against the synthetic world's ROI
+/// masks, laid out as an EPIC-ROI tree in <demo>/eval/ (all frames form the "test" split).
+/// Synthetic objects have no COCO/non-COCO split, so only "Overall" has positives; the other
+/// categories are written without any and report n/a.
+void demoEvaluate(DemoContext& demo)
+{
+    const fs::path heatmaps = demo.outDir / "heatmaps" / "roi";
+    const fs::path masks = demo.outDir / "synth" / "ground_truth" / "roi";
+    const fs::path out = demo.outDir / "eval";
+    const fs::path gt = out / "roi-data";
+    nlohmann::json names = nlohmann::json::array();
+    if (fs::is_directory(heatmaps))
+        for (const auto& e : fs::directory_iterator(heatmaps)) {
+            const std::string file = e.path().filename().string();
+            if (file.rfind("final_", 0) == 0 && e.path().extension() == ".png" &&
+                fs::exists(masks / file.substr(6)))
+                names.push_back(file.substr(6));
+        }
+    if (names.empty()) {
+        demo.summary.emplace_back("EPIC-ROI evaluation", "skipped (no ROI heatmaps)");
+        return;
+    }
+    std::sort(names.begin(), names.end());
+    for (const nlohmann::json& name : names) {
+        demo.feedback.throwIfCanceled();
+        const cv::Mat gt0 = core::readPng(masks / name.get<std::string>());
+        const cv::Mat gt20 = withSlackBand(gt0);
+        cv::Mat none = gt0.clone();
+        none.setTo(0, gt0 == 255);
+        for (const core::RoiCategory& c : core::kRoiCategories)
+            for (int d : core::kRoiDilations) {
+                // Without positives there is no band either.
+                const cv::Mat& layer = c.id == "1234" ? (d == 0 ? gt0 : gt20) : none;
+                const fs::path dir = gt / core::str("GT", d, "_cat", c.id);
+                fs::create_directories(dir);
+                core::writeFileAtomic(dir / name.get<std::string>(), core::encodeGreyPng(layer));
+            }
+    }
+    core::writeFileAtomic(
+        out / "annotated_frames.json",
+        nlohmann::json{{"val_images", nlohmann::json::array()}, {"test_images", names}}.dump(1) +
+            "\n");
+    const nlohmann::json result = runSubcommand(
+        {"eval", "roi", "--gt", gt.string(), "--frames", (out / "annotated_frames.json").string(),
+         "--pred", heatmaps.string(), "--split", "test", "--blur", "25", "--curves",
+         (out / "roi-curves.json").string(), "--plot", (out / "roi.png").string(), "--project",
+         demo.project.file().string()},
+        demo.cli);
+    const nlohmann::json& ap = result["ap"]["1234"];
+    demo.summary.emplace_back(
+        "EPIC-ROI AP (synthetic)",
+        core::str("ACP ", percent(ap["0"].is_number() ? ap["0"].get<double>() : NAN), " / ",
+                  percent(ap["20"].is_number() ? ap["20"].get<double>() : NAN),
+                  " at 0 % / 1 % slack over ", names.size(), " frames -> ",
+                  (out / "roi.png").string()));
+    demo.summary.emplace_back("evaluation runs", core::str(demo.project.connection().queryInt(
+                                                               "SELECT count(*) FROM eval_runs"),
+                                                           " stored in the project (eval_runs)"));
+    demo.json["evaluate"] = {{"roi", result}, {"plot", (out / "roi.png").string()}};
+}
+
+const DemoStageRegistration evaluateStage{{800, "evaluate", demoEvaluate}};
+
+} // namespace
+
+StatesEvalModeRegistration::StatesEvalModeRegistration(StatesEvalMode mode)
+{
+    statesModes().push_back(std::move(mode));
+}
+
+} // namespace hp::app
