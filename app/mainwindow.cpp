@@ -14,6 +14,8 @@
 #include "widgets/views/browserview.h"
 #include "widgets/views/embeddingview.h"
 #include "widgets/views/heatmapview.h"
+#include "widgets/views/roiview.h"
+#include "widgets/views/statesview.h"
 #include "widgets/views/trainingview.h"
 #include "widgets/views/tracksview.h"
 
@@ -73,6 +75,11 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
                 if (browserView->openVideo(video, frame, track))
                     showView(QStringLiteral("browser"));
             });
+    auto* statesView = new ui::StatesView(*m_session, this);
+    statesView->setAnnotator(m_settings.annotatorName());
+    addView(QStringLiteral("states"), tr("&States"), QStringLiteral("Ctrl+4"), statesView);
+    addView(QStringLiteral("roi"), tr("&ROI"), QStringLiteral("Ctrl+5"),
+            new ui::RoiView(*m_session, this));
 
     addView(QStringLiteral("training"), tr("T&raining"), QStringLiteral("Ctrl+6"),
             new ui::TrainingView(*m_session, this));

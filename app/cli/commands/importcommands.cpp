@@ -4,8 +4,9 @@
 // what is already in is skipped, a rejected unit leaves the project as it was, and the
 // summary lists what was added, skipped and rejected, and why. Any rejection exits 1.
 #include "app/cli/command.h"
-#include "app/cli/demo.h"
+#include "app/cli/commands/importreport.h"
 #include "app/cli/consolefeedback.h"
+#include "app/cli/demo.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -13,11 +14,16 @@
 #include "core/imaging/pngreader.h"
 #include "core/io/epic.h"
 #include "core/io/hoa.h"
+#include "core/labels/epicstatesexport.h"
+#include "core/labels/pythonjson.h"
+#include "core/roi/roiraster.h"
 #include "core/video/videoreader.h"
 #include "db/connection.h"
 #include "db/detectionrepository.h"
+#include "db/labelrepository.h"
 #include "db/narrationrepository.h"
 #include "db/project.h"
+#include "db/roirepository.h"
 #include "db/videorepository.h"
 
 #include <nlohmann/json.hpp>
@@ -35,69 +41,6 @@ using nlohmann::json;
 
 namespace hp::app {
 namespace {
-
-/// What one import did: added, skipped (with why) and rejected (with why) inputs.
-class ImportReport {
-public:
-    explicit ImportReport(std::string what)
-        : m_what(std::move(what))
-    {
-    }
-
-    void added(const std::string& input, json detail = json::object())
-    {
-        detail["input"] = input;
-        m_added.push_back(std::move(detail));
-    }
-    void skipped(const std::string& input, const std::string& reason)
-    {
-        m_skipped.push_back({{"input", input}, {"reason", reason}});
-    }
-    void rejected(CommandContext& ctx, const std::string& input, const std::string& reason)
-    {
-        ctx.feedback.finishLine();
-        ctx.err << "rejected " << input << ": " << reason << "\n";
-        m_rejected.push_back({{"input", input}, {"reason", reason}});
-    }
-    /// Totals shown in the summary line ("frames": 1234).
-    void count(const std::string& key, std::int64_t n)
-    {
-        m_totals[key] = m_totals.value(key, 0) + n;
-    }
-
-    /// Prints the summary; 1 when anything was rejected.
-    int finish(CommandContext& ctx) const
-    {
-        ctx.feedback.finishLine();
-        if (ctx.json) {
-            ctx.printJson({{"import", m_what},
-                           {"added", m_added},
-                           {"skipped", m_skipped},
-                           {"rejected", m_rejected},
-                           {"totals", m_totals}});
-        } else {
-            ctx.out << "import " << m_what << ": " << m_added.size() << " added, "
-                    << m_skipped.size() << " skipped, " << m_rejected.size() << " rejected";
-            for (const auto& [key, value] : m_totals.items())
-                ctx.out << ", " << value.get<std::int64_t>() << " " << key;
-            ctx.out << "\n";
-            for (const json& s : m_skipped)
-                ctx.out << "  skipped " << s["input"].get<std::string>() << ": "
-                        << s["reason"].get<std::string>() << "\n";
-            for (const json& r : m_rejected)
-                ctx.out << "  rejected " << r["input"].get<std::string>() << ": "
-                        << r["reason"].get<std::string>() << "\n";
-        }
-        return m_rejected.empty() ? 0 : 1;
-    }
-
-private:
-    std::string m_what;
-    json m_added = json::array();
-    json m_skipped = json::array();
-    json m_rejected = json::array();
-    json m_totals = json::object();
-};
 
 db::Project openProject(const Args& args)
 {
@@ -397,9 +340,9 @@ int importNarrations(const Args& args, CommandContext& ctx)
 // ---- EPIC-STATES --------------------------------------------------------------------------
 
 /// The crop box [l, t, r, b] of an epic-states.json entry; throws core::Error when malformed.
-std::array<std::int64_t, 4> cropBox(const json& entry)
+std::array<std::int64_t, 4> cropBox(const nlohmann::ordered_json& entry)
 {
-    const json& b = entry.at("bb_epicstates");
+    const nlohmann::ordered_json& b = entry.at("bb_epicstates");
     if (!b.is_array() || b.size() != 4)
         throw core::Error("bb_epicstates is not a list of 4 integers");
     std::array<std::int64_t, 4> box{};
@@ -414,16 +357,6 @@ std::array<std::int64_t, 4> cropBox(const json& entry)
     return box;
 }
 
-/// "P07_09" from a crop name "00023481_P07_09_17041_17521_0_-2_0.jpg", or "".
-std::string videoOfCrop(const std::string& file)
-{
-    const auto parts = core::split(file, '_');
-    if (parts.size() < 3)
-        return {};
-    const std::string code = parts[1] + "_" + parts[2];
-    return core::parseEpicVideoId(code) ? code : std::string();
-}
-
 int importEpicStates(const Args& args, CommandContext& ctx)
 {
     db::Project project = openProject(args);
@@ -432,12 +365,13 @@ int importEpicStates(const Args& args, CommandContext& ctx)
     const std::optional<std::string> jsonPath =
         args.positionals().size() > 1 ? std::optional(args.positionals()[1]) : std::nullopt;
     std::vector<core::EpicStatesRow> rows;
-    json entries = json::object();
+    // Ordered, so each entry is stored exactly as the released file writes it.
+    nlohmann::ordered_json entries = nlohmann::ordered_json::object();
     try {
         rows = core::readEpicStatesCsv(csvPath);
         if (jsonPath) {
             try {
-                entries = json::parse(core::readFile(*jsonPath));
+                entries = nlohmann::ordered_json::parse(core::readFile(*jsonPath));
             } catch (const json::exception& e) {
                 throw core::FileError(*jsonPath, core::str("not valid JSON: ", e.what()));
             }
@@ -452,7 +386,7 @@ int importEpicStates(const Args& args, CommandContext& ctx)
     std::vector<std::string> problems;
     for (const core::EpicStatesRow& r : rows) {
         if (!jsonPath) {
-            if (videoOfCrop(r.file).empty())
+            if (core::parseEpicStatesCropName(r.file).video.empty())
                 problems.push_back(core::str(csvPath, ":", r.line, ": cannot tell the video of '",
                                              core::printable(r.file), "'"));
             continue;
@@ -475,54 +409,20 @@ int importEpicStates(const Args& args, CommandContext& ctx)
         report.rejected(ctx, csvPath, reason);
         return report.finish(ctx);
     }
-    std::int64_t labels = 0, crops = 0, present = 0;
-    db::writeTransaction(project.connection(), [&] {
-        labels = crops = present = 0;
-        db::Connection& c = project.connection();
-        db::Statement findCrop = c.prepare("SELECT id FROM state_crops WHERE file = ?");
-        db::Statement addCrop = c.prepare(
-            "INSERT INTO state_crops(file, category, participant, video_code, frame_number, split, "
-            "box_l, box_t, box_r, box_b, source) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-        db::Statement findLabel =
-            c.prepare("SELECT 1 FROM state_labels WHERE crop_id = ? AND source_row = ?");
-        db::Statement addLabel = c.prepare(
-            "INSERT INTO state_labels(crop_id, states, source_row, annotator) VALUES (?, ?, ?, ?)");
-        for (const core::EpicStatesRow& r : rows) {
-            ctx.feedback.throwIfCanceled();
-            std::int64_t cropId = 0;
-            findCrop.bind(1, r.file);
-            if (findCrop.step()) {
-                cropId = findCrop.columnInt(0);
-            } else if (jsonPath) {
-                const json& e = entries[r.file];
-                const auto box = cropBox(e);
-                addCrop
-                    .bindAll(r.file, r.object, r.pid, e.at("video_id").get<std::string>(),
-                             e.at("frame").get<std::int64_t>(), r.split, box[0], box[1], box[2],
-                             box[3], e.dump())
-                    .run();
-                cropId = c.lastInsertId();
-                ++crops;
-            } else {
-                addCrop
-                    .bindAll(r.file, r.object, r.pid, videoOfCrop(r.file), nullptr, r.split,
-                             nullptr, nullptr, nullptr, nullptr, "{}")
-                    .run();
-                cropId = c.lastInsertId();
-                ++crops;
-            }
-            findCrop.reset();
-            findLabel.bindAll(cropId, r.index);
-            const bool exists = findLabel.step();
-            findLabel.reset();
-            if (exists) {
-                ++present;
-                continue;
-            }
-            addLabel.bindAll(cropId, r.state, r.index, "epic-states").run();
-            ++labels;
-        }
-    });
+    const auto entryOf = [&](const std::string& file) -> std::optional<db::EpicStatesCropEntry> {
+        if (!jsonPath)
+            return std::nullopt;
+        const nlohmann::ordered_json& e = entries.at(file);
+        return db::EpicStatesCropEntry{e.at("video_id").get<std::string>(),
+                                       e.at("frame").get<std::int64_t>(), cropBox(e),
+                                       core::pythonJsonDumps(e)};
+    };
+    db::LabelRepository repo(project.connection());
+    db::EpicStatesImportCounts counts;
+    ctx.feedback.setStage("import epic-states");
+    db::writeTransaction(project.connection(),
+                         [&] { counts = repo.importEpicStates(rows, entryOf, ctx.feedback); });
+    const std::int64_t labels = counts.labels, crops = counts.crops, present = counts.present;
     if (labels)
         report.added(csvPath, {{"labels", labels}, {"crops", crops}});
     if (present)
@@ -617,29 +517,19 @@ int importEpicRoi(const Args& args, CommandContext& ctx)
     }
     const auto splits = roiSplits(root);
     db::Connection& c = project.connection();
+    db::RoiRepository repo(c);
     ctx.feedback.setStage("import epic-roi");
     std::size_t done = 0;
     for (const auto& [name, layers] : frames) {
         ctx.feedback.throwIfCanceled();
         ctx.feedback.setProgress(double(done++), double(frames.size()), "frames");
-        const std::size_t marker = name.find("_frame_");
-        const auto video = marker == std::string::npos
-                               ? std::nullopt
-                               : core::parseEpicVideoId(name.substr(0, marker));
-        std::int64_t frameNumber = 0;
-        try {
-            if (!video)
-                throw core::InvalidArgument(name, "");
-            frameNumber = core::parseInt(name.substr(marker + 7), "frame number");
-        } catch (const core::InvalidArgument&) {
+        const auto parsed = core::parseRoiFrameName(name);
+        if (!parsed) {
             report.rejected(ctx, name, "not an EPIC-ROI frame name (<video>_frame_<number>)");
             continue;
         }
-        db::Statement existing =
-            c.prepare("SELECT f.id, (SELECT COUNT(*) FROM roi_rasters r WHERE r.frame_id = f.id) "
-                      "FROM roi_frames f WHERE f.name = ?");
-        existing.bind(1, name);
-        if (existing.step() && existing.columnInt(1) >= std::int64_t(layers.size())) {
+        const auto existing = repo.frameByName(name);
+        if (existing && repo.rasterLayerCount(existing->id) >= int(layers.size())) {
             report.skipped(name, "already imported");
             continue;
         }
@@ -653,24 +543,17 @@ int importEpicRoi(const Args& args, CommandContext& ctx)
         }
         const auto split = splits.find(name);
         db::writeTransaction(c, [&] {
-            c.prepare(
-                 "INSERT INTO roi_frames(name, video_code, frame_number, width, height, split) "
-                 "VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT(name) DO NOTHING")
-                .bindAll(name, video->video, frameNumber, std::int64_t(size.width),
-                         std::int64_t(size.height),
-                         split == splits.end() ? std::string() : split->second)
-                .run();
-            db::Statement id = c.prepare("SELECT id FROM roi_frames WHERE name = ?");
-            id.bind(1, name);
-            id.step();
-            const std::int64_t frameId = id.columnInt(0);
-            db::Statement add =
-                c.prepare("INSERT OR IGNORE INTO roi_rasters(frame_id, category, slack, png) "
-                          "VALUES (?, ?, ?, ?)");
+            db::RoiFrameRecord frame{0,
+                                     name,
+                                     parsed->video,
+                                     parsed->frame,
+                                     size.width,
+                                     size.height,
+                                     {},
+                                     split == splits.end() ? std::string() : split->second};
+            const std::int64_t frameId = repo.ensureFrame(frame);
             for (std::size_t k = 0; k < layers.size(); ++k)
-                add.bindAll(frameId, layers[k].category, std::int64_t(layers[k].slack),
-                            db::Blob{std::as_bytes(std::span(pngs[k]))})
-                    .run();
+                repo.addRasterLayer(frameId, {layers[k].category, layers[k].slack}, pngs[k]);
         });
         report.added(
             name, {{"layers", layers.size()}, {"size", core::str(size.width, "x", size.height)}});
