@@ -63,6 +63,8 @@ EvalPlot::EvalPlot(QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(m_plot);
+    // The first panel's legend becomes the plot's main legend; every series picks its own.
+    m_plot->setAutoAddPlottableToLegend(false);
     clear();
 }
 
