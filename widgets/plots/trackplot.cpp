@@ -57,7 +57,12 @@ void styleAxes(QCustomPlot* plot, const QString& yLabel)
     plot->legend->setFont(small);
     plot->legend->setRowSpacing(-3);
     plot->legend->setBrush(QColor(255, 255, 255, 210));
-    plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+    // The legend sits right of the axis rect, so it never hides the curves.
+    plot->axisRect()->insetLayout()->take(plot->legend);
+    plot->axisRect()->insetLayout()->simplify();
+    plot->plotLayout()->addElement(0, 1, plot->legend);
+    plot->plotLayout()->setColumnStretchFactor(1, 0.001);
+    plot->legend->setMargins(QMargins(4, 2, 4, 2));
     plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
     plot->axisRect()->setRangeDrag(Qt::Horizontal);
     plot->axisRect()->setRangeZoom(Qt::Horizontal);
@@ -114,8 +119,8 @@ TrackPlot::TrackPlot(QWidget* parent)
     layout->setSpacing(0);
     layout->addWidget(m_size, 1);
     layout->addWidget(m_motion, 1);
-    styleAxes(m_size, tr("box size (px at 456×256)"));
-    styleAxes(m_motion, tr("hand motion h^m"));
+    styleAxes(m_size, tr("box size (px)"));
+    styleAxes(m_motion, tr("h^m"));
     addGraph(m_size, tr("width"), QColor(0x93, 0xc5, 0xfd), Qt::SolidLine, 1);
     addGraph(m_size, tr("height"), QColor(0xfd, 0xba, 0x74), Qt::SolidLine, 1);
     addGraph(m_size, tr("width, median 10"), QColor(0x1d, 0x4e, 0xd8), Qt::SolidLine, 2);

@@ -92,17 +92,24 @@ OverlayLegend::OverlayLegend(QWidget* parent)
     layout->addWidget(m_threshold);
     layout->addWidget(m_thresholdValue);
     layout->addSpacing(8);
+    // The state key may be clipped in a narrow player; it must not set the view's minimum width.
+    auto* key = new QWidget(this);
+    key->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+    auto* keyLayout = new QHBoxLayout(key);
+    keyLayout->setContentsMargins(0, 0, 0, 0);
+    keyLayout->setSpacing(10);
     for (auto state :
          {core::HandState::NoContact, core::HandState::SelfContact, core::HandState::AnotherPerson,
           core::HandState::PortableObject, core::HandState::StationaryObject}) {
-        auto* chip = new QLabel(this);
+        auto* chip = new QLabel(key);
         chip->setPixmap(swatch(contactColor(state), 10).pixmap(10, 10));
-        auto* text = new QLabel(contactLabel(state), this);
+        auto* text = new QLabel(contactLabel(state), key);
         text->setStyleSheet(QStringLiteral("color: palette(dark);"));
-        layout->addWidget(chip);
-        layout->addWidget(text);
+        keyLayout->addWidget(chip);
+        keyLayout->addWidget(text);
     }
-    layout->addStretch(1);
+    keyLayout->addStretch(1);
+    layout->addWidget(key, 1);
 
     setOptions(OverlayOptions{});
     for (QCheckBox* box : {m_hands, m_objects, m_links, m_tracks})

@@ -69,6 +69,8 @@ TracksView::TracksView(ProjectSession& session, QWidget* parent)
     m_search->setObjectName(QStringLiteral("trackSearch"));
     m_search->setPlaceholderText(tr("Search video or #track"));
     m_search->setClearButtonEnabled(true);
+    m_search->setMinimumWidth(
+        m_search->fontMetrics().horizontalAdvance(m_search->placeholderText()) + 40);
     filters->addWidget(m_videoFilter);
     filters->addWidget(m_minLength);
     filters->addWidget(m_handsOnly);
@@ -276,9 +278,13 @@ bool TracksView::selectTrack(qint64 trackId)
         return false;
     QModelIndex index = m_proxy->mapFromSource(m_model->index(sourceRow, 0));
     if (!index.isValid()) {
+        // The widgets first (their signals may not fire when unchanged), then the proxy.
         m_search->clear();
         m_handsOnly->setChecked(false);
         m_minLength->setValue(0);
+        m_proxy->setSearchText({});
+        m_proxy->setHandsOnly(false);
+        m_proxy->setMinLength(0);
         m_proxy->setVideoFilter(0);
         m_videoFilter->setCurrentIndex(0);
         refreshCount();
