@@ -1,0 +1,586 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// bench_gui [--out DIR] [--json FILE] [--quick]
+//
+// The video browser under load, in a real event loop (offscreen unless a display is set):
+//   * scrubbing: the mouse drags across the whole timeline of a 456x256 59.94 fps video and
+//     of a 1080p one (60 mouse moves a second, 4 s per sweep, forwards then back); for every
+//     frame that reaches the screen, the time from its request to its paint (p50, p95, max);
+//   * playback at 1x and 4x: frames shown per second and request-to-paint latency;
+//   * opening a project with 100 videos and 50k object tracks: time until the browser shows
+//     its first frame and the track table holds every row;
+// and, through all of it, a timer probe that measures event-loop stalls (the longest gap
+// between 5 ms timer ticks beyond the 5 ms, and how many exceeded 50 ms).
+// Videos (TestPattern frames, x264, GOP 250 like `handprobe synth`) and the project are made
+// once in DIR (default /tmp/handprobe-bench-gui). Prints one table; exit 1 when a displayed
+// frame is not the one requested at rest (frame identity check).
+#include "core/io/hoa.h"
+#include "core/tracks/minedtrack.h"
+#include "core/video/testpattern.h"
+#include "core/video/videowriter.h"
+#include "db/connection.h"
+#include "db/detectionrepository.h"
+#include "db/project.h"
+#include "db/trackrepository.h"
+#include "db/videorepository.h"
+#include "widgets/common/projectsession.h"
+#include "widgets/jobs/jobrunner.h"
+#include "widgets/log/logmodel.h"
+#include "widgets/timeline/timelinelanes.h"
+#include "widgets/timeline/timelineview.h"
+#include "widgets/tracks/tracktablemodel.h"
+#include "widgets/video/playbackcontroller.h"
+#include "widgets/video/videoannotations.h"
+#include "widgets/video/videoplayer.h"
+#include "widgets/video/videoview.h"
+#include "widgets/views/browserview.h"
+#include "widgets/views/tracksview.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QMouseEvent>
+#include <QTimer>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace hp;
+
+namespace {
+
+struct VideoSpec {
+    const char* name;
+    int width;
+    int height;
+    int frames;
+};
+
+/// Measures event-loop stalls: a 5 ms timer whose late ticks are the stalls.
+class StallProbe {
+public:
+    StallProbe()
+    {
+        m_timer.setTimerType(Qt::PreciseTimer);
+        m_timer.setInterval(5);
+        QObject::connect(&m_timer, &QTimer::timeout, [this] {
+            const double gap = double(m_clock.nsecsElapsed()) / 1e6;
+            m_clock.restart();
+            const double stall = gap - 5;
+            m_max = std::max(m_max, stall);
+            if (stall > 50)
+                ++m_over50;
+        });
+    }
+    void start()
+    {
+        m_max = 0;
+        m_over50 = 0;
+        m_clock.start();
+        m_timer.start();
+    }
+    void stop() { m_timer.stop(); }
+    double maxStall() const { return m_max; }
+    int over50() const { return m_over50; }
+
+private:
+    QTimer m_timer;
+    QElapsedTimer m_clock;
+    double m_max = 0;
+    int m_over50 = 0;
+};
+
+struct Stats {
+    std::string name;
+    int samples = 0;
+    double p50 = 0, p95 = 0, max = 0;
+    double rate = 0; ///< frames shown per second (playback)
+    double maxStall = 0;
+    int stallsOver50 = 0;
+    double seconds = 0;
+};
+
+double percentile(std::vector<double> v, double p)
+{
+    if (v.empty())
+        return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t i = std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5));
+    return v[i];
+}
+
+Stats summarise(std::string name, const std::vector<double>& latencies, const StallProbe& probe)
+{
+    Stats s;
+    s.name = std::move(name);
+    s.samples = int(latencies.size());
+    s.p50 = percentile(latencies, 0.5);
+    s.p95 = percentile(latencies, 0.95);
+    s.max = latencies.empty() ? 0 : *std::max_element(latencies.begin(), latencies.end());
+    s.maxStall = probe.maxStall();
+    s.stallsOver50 = probe.over50();
+    return s;
+}
+
+/// Runs the event loop for `ms`.
+void spin(int ms)
+{
+    QElapsedTimer t;
+    t.start();
+    while (t.elapsed() < ms)
+        QApplication::processEvents(QEventLoop::AllEvents, 5);
+}
+
+bool waitFor(const std::function<bool()>& done, int ms)
+{
+    QElapsedTimer t;
+    t.start();
+    while (!done()) {
+        if (t.elapsed() > ms)
+            return false;
+        QApplication::processEvents(QEventLoop::AllEvents, 5);
+    }
+    return true;
+}
+
+fs::path ensureVideo(const fs::path& dir, const VideoSpec& spec)
+{
+    const fs::path file = dir / (std::string(spec.name) + ".mp4");
+    if (fs::exists(file))
+        return file;
+    std::fprintf(stderr, "writing %s (%d frames)...\n", file.c_str(), spec.frames);
+    core::VideoWriterOptions options;
+    options.fpsNumerator = 60000;
+    options.fpsDenominator = 1001;
+    options.preset = "ultrafast";
+    core::VideoWriter writer(file, spec.width, spec.height, options);
+    const core::TestPattern pattern(spec.width, spec.height);
+    for (int i = 0; i < spec.frames; ++i)
+        writer.write(pattern.frame(i));
+    writer.finish();
+    return file;
+}
+
+std::int64_t patternNumber(const QImage& image)
+{
+    const cv::Mat bgra(image.height(), image.width(), CV_8UC4, const_cast<uchar*>(image.bits()),
+                       std::size_t(image.bytesPerLine()));
+    cv::Mat bgr;
+    cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
+    return core::TestPattern(image.width(), image.height()).readNumber(bgr);
+}
+
+/// Drags across the player's timeline from the first to the last frame and back, `sweepMs`
+/// each way, one mouse move every 16 ms; returns the request-to-paint latencies.
+Stats scrub(ui::VideoPlayer& player, const std::string& name, int sweepMs, bool& identityOk)
+{
+    ui::TimelineView* timeline = player.timeline();
+    std::vector<double> latencies;
+    const auto connection = QObject::connect(&player, &ui::VideoPlayer::frameDisplayed,
+                                             [&](qint64, double ms) { latencies.push_back(ms); });
+    const int y = int(timeline->rowRect(0, 0).center().y());
+    const double x0 = timeline->xOf(0) + 1;
+    const double x1 = timeline->xOf(double(player.meta().info.frameCount)) - 1;
+    StallProbe probe;
+    probe.start();
+    QElapsedTimer clock;
+    clock.start();
+    const auto send = [&](QEvent::Type type, double x) {
+        QMouseEvent event(type, QPointF(x, y), timeline->mapToGlobal(QPointF(x, y)), Qt::LeftButton,
+                          type == QEvent::MouseButtonRelease ? Qt::NoButton : Qt::LeftButton,
+                          Qt::NoModifier);
+        QApplication::sendEvent(timeline, &event);
+    };
+    send(QEvent::MouseButtonPress, x0);
+    for (int leg = 0; leg < 2; ++leg) {
+        const qint64 legStart = clock.elapsed();
+        for (;;) {
+            const double t = double(clock.elapsed() - legStart) / sweepMs;
+            if (t >= 1)
+                break;
+            send(QEvent::MouseMove, leg == 0 ? x0 + (x1 - x0) * t : x1 - (x1 - x0) * t);
+            spin(16);
+        }
+    }
+    send(QEvent::MouseButtonRelease, x0);
+    // The last request settles; the frame shown must be exactly the one asked for.
+    const qint64 target = player.controller()->position();
+    waitFor([&] { return player.displayedFrame() == target; }, 5000);
+    spin(50);
+    probe.stop();
+    if (player.displayedFrame() != target ||
+        patternNumber(player.view()->image()) != target % 65536) {
+        std::fprintf(stderr, "%s: shows frame %lld (pattern %lld), expected %lld\n", name.c_str(),
+                     (long long)player.displayedFrame(),
+                     (long long)patternNumber(player.view()->image()), (long long)target);
+        identityOk = false;
+    }
+    QObject::disconnect(connection);
+    Stats s = summarise(name, latencies, probe);
+    s.seconds = double(clock.elapsed()) / 1000;
+    return s;
+}
+
+Stats play(ui::VideoPlayer& player, const std::string& name, double speed, int ms)
+{
+    std::vector<double> latencies;
+    const auto connection = QObject::connect(&player, &ui::VideoPlayer::frameDisplayed,
+                                             [&](qint64, double l) { latencies.push_back(l); });
+    player.controller()->seek(0);
+    waitFor([&] { return player.displayedFrame() == 0; }, 5000);
+    latencies.clear();
+    StallProbe probe;
+    probe.start();
+    player.controller()->setSpeed(speed);
+    QElapsedTimer clock;
+    clock.start();
+    player.controller()->play();
+    spin(ms);
+    player.controller()->pause();
+    probe.stop();
+    QObject::disconnect(connection);
+    Stats s = summarise(name, latencies, probe);
+    s.seconds = double(clock.elapsed()) / 1000;
+    s.rate = double(latencies.size()) / s.seconds;
+    player.controller()->setSpeed(1);
+    return s;
+}
+
+Stats openVideo(ui::VideoPlayer& player, const fs::path& file, const std::string& name)
+{
+    ui::VideoSource source;
+    source.code = QString::fromStdString(name);
+    source.path = QString::fromStdString(file.string());
+    StallProbe probe;
+    probe.start();
+    QElapsedTimer clock;
+    clock.start();
+    player.openVideo(source, 0);
+    waitFor([&] { return player.displayedFrame() == 0; }, 60000);
+    probe.stop();
+    Stats s = summarise("open " + name, {double(clock.nsecsElapsed()) / 1e6}, probe);
+    s.seconds = double(clock.elapsed()) / 1000;
+    return s;
+}
+
+/// A project of `videos` videos (all pointing at `video`) with `tracks` object tracks in all,
+/// and detections for the first video. Made once.
+fs::path ensureProject(const fs::path& dir, const fs::path& video, int frames, int videos,
+                       int tracks)
+{
+    const fs::path file = dir / "load.handprobe";
+    if (fs::exists(file))
+        return file;
+    std::fprintf(stderr, "making %s (%d videos, %d tracks)...\n", file.c_str(), videos, tracks);
+    db::Project project = db::Project::create(file, "bench");
+    db::Connection& c = project.connection();
+    std::mt19937 rng(7);
+    db::writeTransaction(c, [&] {
+        db::VideoRepository repo(c);
+        for (int v = 0; v < videos; ++v) {
+            db::VideoRecord r;
+            r.code = "P" + std::to_string(v / 10 + 10) + "_" + std::to_string(v % 10 + 10);
+            r.participant = "P" + std::to_string(v / 10 + 10);
+            r.path = video.string();
+            r.sourceKind = "file";
+            r.fps = 60000.0 / 1001;
+            r.frameCount = frames;
+            r.width = 456;
+            r.height = 256;
+            repo.add(r);
+        }
+        // Detections of video 1: a hand and two objects per frame.
+        db::DetectionSource source;
+        source.videoId = 1;
+        source.format = "epic-hoa";
+        source.path = "bench";
+        source.frameCount = frames;
+        std::vector<db::DetectionFrameRow> rows;
+        for (int f = 0; f < frames; ++f) {
+            core::FrameDetections d;
+            d.frameNumber = f + 1;
+            const double x = 0.1 + 0.3 * (f % 200) / 200.0;
+            d.hands.push_back({{x, 0.4, x + 0.2, 0.8},
+                               0.9f,
+                               core::HandState::PortableObject,
+                               {0.2, 0.0},
+                               core::HandSide::Left});
+            d.objects.push_back({{x + 0.15, 0.45, x + 0.35, 0.75}, 0.8f});
+            d.objects.push_back({{0.7, 0.1, 0.9, 0.3}, 0.5f});
+            rows.push_back({f, 1, 2, core::encodeDetections(d)});
+        }
+        source.handCount = frames;
+        source.objectCount = 2 * frames;
+        db::DetectionRepository(c).addVideo(source, rows);
+
+        // Object tracks: random spans over the video, a sample every 6 entries, no strips.
+        const int perVideo = tracks / videos;
+        for (int v = 0; v < videos; ++v) {
+            std::vector<core::MinedObjectTrack> mined(static_cast<std::size_t>(perVideo));
+            for (int t = 0; t < perVideo; ++t) {
+                core::MinedObjectTrack& m = mined[std::size_t(t)];
+                const int length = 33 + int(rng() % 400);
+                const int start = int(rng() % std::uint32_t(std::max(1, frames - length)));
+                m.track.index = t;
+                for (int e = 0; e < length; ++e)
+                    m.track.entries.push_back({start + e, 0});
+                for (int e = 0; e < length; e += 6) {
+                    core::ObjectTrackSample sample;
+                    sample.entry = e;
+                    sample.frame = start + e;
+                    sample.object = {{0.4, 0.4, 0.6, 0.7}, 0.8f};
+                    sample.objectCrop = {0.35, 0.3, 0.65, 0.8};
+                    if (rng() % 2) {
+                        sample.handIndex = 0;
+                        sample.hand = core::HandDetection{{0.2, 0.4, 0.4, 0.8},
+                                                          0.9f,
+                                                          core::HandState::PortableObject,
+                                                          {0.3, 0.0},
+                                                          core::HandSide::Left};
+                        sample.handCrop = core::Box{0.15, 0.35, 0.45, 0.85};
+                    }
+                    m.samples.push_back(sample);
+                }
+                m.meanScore = 0.3 + 0.6 * double(rng() % 1000) / 1000.0;
+            }
+            db::MiningRunRecord run;
+            run.videoId = v + 1;
+            run.kind = "objects";
+            db::TrackRepository(c).replaceObjectTracks(
+                v + 1, mined, std::vector<std::vector<core::SegmentStrips>>(mined.size()), "", run);
+        }
+    });
+    return file;
+}
+
+/// Paint times of the timeline of an hour at 59.94 fps (both hands changing state every few
+/// frames, a track every 150 frames, a narration every 6 s) at three zooms.
+std::vector<Stats> timelinePaint()
+{
+    constexpr int kFrames = 60 * 60 * 60;
+    auto a = std::make_shared<ui::VideoAnnotations>();
+    std::mt19937 rng(3);
+    for (int f = 0; f < kFrames; ++f) {
+        core::FrameDetections d;
+        for (auto side : {core::HandSide::Left, core::HandSide::Right})
+            d.hands.push_back({{0.1, 0.1, 0.2, 0.2},
+                               0.9f,
+                               core::HandState((f / (side == core::HandSide::Left ? 7 : 11)) % 5),
+                               {},
+                               side});
+        a->detections.add(f, d);
+    }
+    for (int t = 0; t * 150 + 300 < kFrames; ++t) {
+        ui::TrackSpan span;
+        span.trackIndex = t;
+        span.startFrame = t * 150;
+        span.endFrame = t * 150 + 60 + int(rng() % 240);
+        a->tracks.push_back(span);
+    }
+    for (int n = 0; n * 360 + 200 < kFrames; ++n)
+        a->narrations.push_back({n * 360, n * 360 + 200, QStringLiteral("open"),
+                                 QStringLiteral("drawer"), QStringLiteral("open drawer")});
+    a->finish();
+    QElapsedTimer build;
+    build.start();
+    ui::TimelineLanes lanes = ui::buildLanes(*a, kFrames, 0.2);
+    const double buildMs = double(build.nsecsElapsed()) / 1e6;
+    ui::TimelineView view;
+    view.resize(1400, view.sizeHint().height());
+    view.setLanes(std::move(lanes), 60000.0 / 1001, a);
+    QImage image(view.size(), QImage::Format_RGB32);
+    std::vector<Stats> out;
+    const std::pair<const char*, double> zooms[] = {{"timeline 1 h: whole hour", kFrames},
+                                                    {"timeline 1 h: one minute", 3600},
+                                                    {"timeline 1 h: 60 frames", 60}};
+    for (const auto& [name, frames] : zooms) {
+        view.setVisibleRange(kFrames / 2.0, frames);
+        std::vector<double> ms;
+        for (int i = 0; i < 40; ++i) {
+            view.setPosition(qint64(kFrames / 2 + i));
+            QElapsedTimer t;
+            t.start();
+            view.render(&image);
+            ms.push_back(double(t.nsecsElapsed()) / 1e6);
+        }
+        Stats s = summarise(name, ms, StallProbe());
+        s.samples = view.lastPaintedSpans();
+        out.push_back(s);
+    }
+    std::printf("timeline lanes of an hour built in %.1f ms\n", buildMs);
+    return out;
+}
+
+struct LoadResult {
+    Stats stats;
+    double browserMs = 0; ///< project set -> first frame painted in the browser
+    double tableMs = 0;   ///< project set -> every track row in the table
+    int rows = 0;
+};
+
+LoadResult openProject(const fs::path& file, int expectedTracks)
+{
+    ui::JobRunner jobs;
+    ui::LogModel log;
+    ui::ProjectSession session(&jobs, &log);
+    QWidget window;
+    window.resize(1400, 900);
+    auto* browser = new ui::BrowserView(session, &window);
+    auto* tracks = new ui::TracksView(session, &window);
+    browser->setGeometry(0, 0, 1400, 900);
+    tracks->setGeometry(0, 0, 1400, 900);
+    tracks->hide();
+    window.show();
+    spin(200);
+
+    LoadResult result;
+    StallProbe probe;
+    probe.start();
+    QElapsedTimer clock;
+    clock.start();
+    session.setProject(std::make_unique<db::Project>(db::Project::open(file)));
+    const auto connection =
+        QObject::connect(browser->player(), &ui::VideoPlayer::frameDisplayed, [&](qint64, double) {
+            if (result.browserMs == 0)
+                result.browserMs = double(clock.nsecsElapsed()) / 1e6;
+        });
+    waitFor(
+        [&] {
+            if (result.tableMs == 0 && tracks->model()->rowCount() >= expectedTracks)
+                result.tableMs = double(clock.nsecsElapsed()) / 1e6;
+            return result.tableMs > 0 && result.browserMs > 0;
+        },
+        30000);
+    result.rows = tracks->model()->rowCount();
+    // Then use it: show the table, sort it by length, filter it, pick a track.
+    tracks->show();
+    browser->hide();
+    spin(50);
+    tracks->proxy()->sort(ui::TrackTableModel::LengthColumn, Qt::DescendingOrder);
+    tracks->proxy()->setHandsOnly(true);
+    spin(50);
+    tracks->proxy()->setHandsOnly(false);
+    tracks->selectTrack(tracks->model()->trackAt(0).trackId);
+    spin(1500);
+    probe.stop();
+    QObject::disconnect(connection);
+    result.stats = summarise("open project", {result.browserMs, result.tableMs}, probe);
+    result.stats.seconds = double(clock.elapsed()) / 1000;
+    session.closeProject();
+    return result;
+}
+
+void printRow(const Stats& s)
+{
+    std::printf("%-28s %7d %9.1f %9.1f %9.1f %9.1f %10.1f %6d\n", s.name.c_str(), s.samples, s.p50,
+                s.p95, s.max, s.rate, s.maxStall, s.stallsOver50);
+}
+
+QJsonObject toJson(const Stats& s)
+{
+    return {{"name", QString::fromStdString(s.name)},
+            {"samples", s.samples},
+            {"p50_ms", s.p50},
+            {"p95_ms", s.p95},
+            {"max_ms", s.max},
+            {"fps", s.rate},
+            {"max_stall_ms", s.maxStall},
+            {"stalls_over_50ms", s.stallsOver50},
+            {"seconds", s.seconds}};
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    fs::path dir = "/tmp/handprobe-bench-gui";
+    std::string json;
+    bool quick = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--out" && i + 1 < argc)
+            dir = argv[++i];
+        else if (a == "--json" && i + 1 < argc)
+            json = argv[++i];
+        else if (a == "--quick")
+            quick = true;
+        else {
+            std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick]\n");
+            return 2;
+        }
+    }
+    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY") &&
+        !std::getenv("QT_QPA_PLATFORM"))
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    fs::create_directories(dir);
+
+    const VideoSpec small{"epic456", 456, 256, quick ? 1200 : 3600};
+    const VideoSpec hd{"hd1080", 1920, 1080, quick ? 300 : 900};
+    const fs::path smallFile = ensureVideo(dir, small);
+    const fs::path hdFile = ensureVideo(dir, hd);
+    const int videos = 100;
+    const int tracks = quick ? 10000 : 50000;
+    const fs::path projectFile =
+        ensureProject(dir / (quick ? "quick" : "full"), smallFile, small.frames, videos, tracks);
+
+    std::vector<Stats> rows;
+    bool identityOk = true;
+    {
+        QWidget window;
+        window.resize(1400, 900);
+        auto* player = new ui::VideoPlayer(true, &window);
+        player->setGeometry(0, 0, 1400, 900);
+        window.show();
+        spin(100);
+        for (const auto& [spec, file] : {std::pair{small, smallFile}, std::pair{hd, hdFile}}) {
+            rows.push_back(openVideo(*player, file, spec.name));
+            rows.push_back(
+                scrub(*player, std::string("scrub ") + spec.name, quick ? 2000 : 4000, identityOk));
+            rows.push_back(
+                play(*player, std::string("play 1x ") + spec.name, 1, quick ? 1500 : 4000));
+            rows.push_back(
+                play(*player, std::string("play 4x ") + spec.name, 4, quick ? 1000 : 2000));
+        }
+    }
+    const LoadResult load = openProject(projectFile, tracks);
+    rows.push_back(load.stats);
+    for (const Stats& s : timelinePaint())
+        rows.push_back(s);
+
+    std::printf("%-28s %7s %9s %9s %9s %9s %10s %6s\n", "case", "frames", "p50 ms", "p95 ms",
+                "max ms", "fps", "stall ms", ">50ms");
+    std::printf("(frames: frames painted; for the timeline rows, spans drawn per paint)\n");
+    for (const Stats& s : rows)
+        printRow(s);
+    std::printf("project with %d videos, %d tracks: browser first frame %.0f ms, table (%d rows) "
+                "%.0f ms\n",
+                videos, tracks, load.browserMs, load.rows, load.tableMs);
+    if (!json.empty()) {
+        QJsonArray array;
+        for (const Stats& s : rows)
+            array.append(toJson(s));
+        QJsonObject root{{"cases", array},
+                         {"project", QJsonObject{{"videos", videos},
+                                                 {"tracks", tracks},
+                                                 {"browser_first_frame_ms", load.browserMs},
+                                                 {"table_ms", load.tableMs},
+                                                 {"rows", load.rows}}},
+                         {"identity_ok", identityOk}};
+        QFile out(QString::fromStdString(json));
+        if (out.open(QIODevice::WriteOnly))
+            out.write(QJsonDocument(root).toJson());
+    }
+    return identityOk ? 0 : 1;
+}
