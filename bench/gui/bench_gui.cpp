@@ -283,6 +283,7 @@ fs::path ensureProject(const fs::path& dir, const fs::path& video, int frames, i
     if (fs::exists(file))
         return file;
     std::fprintf(stderr, "making %s (%d videos, %d tracks)...\n", file.c_str(), videos, tracks);
+    fs::create_directories(dir);
     db::Project project = db::Project::create(file, "bench");
     db::Connection& c = project.connection();
     std::mt19937 rng(7);
