@@ -1,0 +1,1004 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// State-sensitive features: `handprobe train states`, `embed`, `neighbours`, the linear-probe
+// mode of `eval states`, and demo stages 400 (train) and 500 (embed and probe).
+#include "app/cli/command.h"
+#include "app/cli/commands/evalcommands.h"
+#include "app/cli/consolefeedback.h"
+#include "app/cli/demo.h"
+#include "core/base/error.h"
+#include "core/base/feedback.h"
+#include "core/base/files.h"
+#include "core/base/text.h"
+#include "core/io/csv.h"
+#include "core/io/epic.h"
+#include "core/io/npy.h"
+#include "core/neighbours/cosineindex.h"
+#include "db/jobrepository.h"
+#include "db/project.h"
+#include "db/trackrepository.h"
+#include "db/videorepository.h"
+#include "ml/states/checkpoint.h"
+#include "ml/states/embedder.h"
+#include "ml/states/linearprobe.h"
+#include "ml/states/statecrops.h"
+#include "ml/states/strips.h"
+#include "ml/states/trainer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace hp::app {
+namespace {
+
+// ---- project data -------------------------------------------------------------------------
+
+/// The disjoint participant split of the track datasets (reference §2.1).
+std::string_view trackSplit(std::string_view participant)
+{
+    static const std::vector<std::string_view> validation{"P14", "P07", "P04"};
+    static const std::vector<std::string_view> test{"P10", "P31", "P02", "P28", "P30", "P12",
+                                                    "P24", "P15", "P19", "P20", "P16"};
+    if (std::find(validation.begin(), validation.end(), participant) != validation.end())
+        return "validation";
+    if (std::find(test.begin(), test.end(), participant) != test.end())
+        return "test";
+    return "train"; // the train list, and participants the split does not name
+}
+
+/// Every object-track segment of the project with its strips and per-sample boxes.
+std::vector<ml::TrackStrip> projectStrips(db::Project& project)
+{
+    db::VideoRepository videos(project.connection());
+    db::TrackRepository tracks(project.connection());
+    const fs::path data = project.dataDir();
+    std::vector<ml::TrackStrip> out;
+    for (const db::VideoRecord& video : videos.list()) {
+        tracks.forEachObjectTrack(video.id, [&](const db::ObjectTrackRecord& record) {
+            const auto& samples = record.track.samples;
+            for (const db::TrackSegmentRecord& segment : record.segments) {
+                if (segment.objectStrip.empty())
+                    continue;
+                ml::TrackStrip s;
+                s.name = segment.name;
+                s.video = video.code;
+                s.participant = video.participant;
+                s.segmentId = segment.id;
+                s.objectStrip = core::resolveInside(data, segment.objectStrip);
+                if (!segment.handStrip.empty())
+                    s.handStrip = core::resolveInside(data, segment.handStrip);
+                s.length = segment.range.count;
+                for (int k = 0; k < segment.range.count; ++k) {
+                    const core::ObjectTrackSample& sample =
+                        samples.at(std::size_t(segment.range.first + k));
+                    s.objects.push_back(sample.object.box);
+                    if (sample.hand) {
+                        s.hands.push_back(sample.hand->box);
+                        s.handValid.push_back(k);
+                    } else {
+                        s.hands.push_back(std::nullopt);
+                    }
+                }
+                out.push_back(std::move(s));
+            }
+        });
+    }
+    std::sort(out.begin(), out.end(),
+              [](const ml::TrackStrip& a, const ml::TrackStrip& b) { return a.name < b.name; });
+    return out;
+}
+
+ml::TrainData splitStrips(std::vector<ml::TrackStrip> strips)
+{
+    ml::TrainData data;
+    for (auto& s : strips) {
+        const std::string_view split = trackSplit(s.participant);
+        if (split == "train")
+            data.train.push_back(std::move(s));
+        else if (split == "validation")
+            data.validation.push_back(std::move(s));
+    }
+    return data;
+}
+
+// ---- train states -------------------------------------------------------------------------
+
+/// Records the run in the project: the job row (progress, loss curve, img/s) and, at the
+/// end, a `models` row for the checkpoint, so the GUI can plot and re-run it.
+class JobRecorder final : public ml::TrainObserver {
+public:
+    JobRecorder(db::Project& project, const ml::TrainConfig& config, const fs::path& out)
+        : m_project(project)
+        , m_jobs(project.connection())
+        , m_config(config)
+    {
+        json j = json::parse(config.toJson());
+        j["out"] = out.string();
+        m_job = m_jobs.create(
+            "train-states",
+            core::str("train ", ml::methodName(config.method), " ", out.filename().string()),
+            j.dump());
+        m_jobs.markRunning(m_job, ::getpid());
+    }
+
+    std::int64_t job() const noexcept { return m_job; }
+
+    void onStep(const ml::TrainStep& s) override
+    {
+        m_jobs.addMetric(m_job, "loss", s.step, s.epoch + double(s.batchInEpoch) / s.batchesInEpoch,
+                         s.loss);
+        const auto now = std::chrono::steady_clock::now();
+        if (now - m_lastProgress > std::chrono::seconds(1)) {
+            m_lastProgress = now;
+            const double total = double(m_config.epochs);
+            const double done = s.epoch + double(s.batchInEpoch) / s.batchesInEpoch;
+            m_jobs.updateProgress(m_job, core::str("epoch ", s.epoch + 1, "/", s.epochs),
+                                  done / total, s.imagesPerSecond, "img/s",
+                                  s.etaSeconds >= 0 ? std::optional<double>(s.etaSeconds)
+                                                    : std::nullopt);
+        }
+    }
+
+    void onEpoch(const ml::EpochSummary& e) override
+    {
+        m_jobs.addMetric(m_job, "epoch_loss", e.epoch + 1, e.epoch + 1, e.trainLoss);
+        m_jobs.addMetric(m_job, "img_per_s", e.epoch + 1, e.epoch + 1, e.imagesPerSecond);
+        if (e.validationLoss)
+            m_jobs.addMetric(m_job, "val/loss", e.epoch + 1, e.epoch + 1, *e.validationLoss);
+    }
+
+    void onCheckpoint(const fs::path& file, int epochs, bool final) override
+    {
+        m_jobs.appendLog(m_job, "info",
+                         core::str("checkpoint ", file.string(), " (", epochs, " epochs)"));
+        if (!final)
+            return;
+        db::writeTransaction(m_project.connection(), [&] {
+            m_project.connection()
+                .prepare("INSERT INTO models (kind, method, name, path, job_id, epoch, config) "
+                         "VALUES ('states', ?, ?, ?, ?, ?, ?)")
+                .bindAll(std::string(ml::methodName(m_config.method)), file.stem().string(),
+                         m_project.storePath(fs::absolute(file)), m_job, epochs, m_config.toJson())
+                .run();
+        });
+    }
+
+    void finish(db::JobStatus status, std::string_view error = {})
+    {
+        m_jobs.finish(m_job, status, error);
+    }
+
+private:
+    db::Project& m_project;
+    db::JobRepository m_jobs;
+    ml::TrainConfig m_config;
+    std::int64_t m_job = 0;
+    std::chrono::steady_clock::time_point m_lastProgress{};
+};
+
+/// Trains and records the job; returns the result or rethrows after marking the job.
+ml::TrainResult trainRecorded(db::Project& project, const ml::TrainConfig& config,
+                              const fs::path& out, bool resume, core::Feedback& feedback)
+{
+    const ml::TrainData data = splitStrips(projectStrips(project));
+    std::optional<fs::path> from;
+    if (resume) {
+        from = ml::latestCheckpoint(out);
+        if (!from)
+            throw core::FileError(out, "--resume: no readable checkpoint of this run");
+    }
+    JobRecorder recorder(project, config, out);
+    try {
+        ml::TrainResult result = ml::trainStates(config, data, out, from, recorder, feedback);
+        recorder.finish(db::JobStatus::Succeeded);
+        return result;
+    } catch (const core::CanceledError&) {
+        recorder.finish(db::JobStatus::Canceled);
+        throw;
+    } catch (const std::exception& e) {
+        recorder.finish(db::JobStatus::Failed, e.what());
+        throw;
+    }
+}
+
+ml::TrainConfig trainConfig(const Args& args)
+{
+    ml::TrainConfig c;
+    c.method = ml::parseStatesMethod(args.value("method"));
+    c.depth = ml::parseResNetDepth(args.value("trunk"), "--trunk");
+    c.epochs = int(args.intValue("epochs"));
+    c.batch = int(args.intValue("batch"));
+    c.imageSize = int(args.intValue("image-size"));
+    c.lr = args.doubleValue("lr");
+    c.seed = std::uint64_t(args.intValue("seed"));
+    c.device = args.value("device");
+    c.threads = int(args.intValue("threads"));
+    c.workers = int(args.intValue("workers"));
+    c.maxBatches = int(args.intValue("max-batches"));
+    c.checkpointEvery = int(args.intValue("checkpoint-every"));
+    c.keepEvery = int(args.intValue("keep-every"));
+    if (args.has("init")) {
+        c.init = fs::absolute(args.value("init")).string();
+        ml::inspectResNetWeights(c.init); // fail before any work, naming the file
+    }
+    c.validate();
+    return c;
+}
+
+int runTrainStates(const Args& args, CommandContext& ctx)
+{
+    const ml::TrainConfig config = trainConfig(args);
+    db::Project project = db::Project::open(args.value("project"));
+    const fs::path out = fs::absolute(args.value("out"));
+    const ml::TrainResult r = trainRecorded(project, config, out, args.has("resume"), ctx.feedback);
+    ctx.feedback.finishLine();
+    const ml::CheckpointInfo info = ml::readCheckpointInfo(out);
+    if (ctx.json) {
+        json epochs = json::array();
+        for (const auto& e : r.history)
+            epochs.push_back({{"epoch", e.epoch + 1},
+                              {"loss", e.trainLoss},
+                              {"val_loss", e.validationLoss ? json(*e.validationLoss) : json()},
+                              {"img_per_s", e.imagesPerSecond},
+                              {"seconds", e.seconds}});
+        ctx.printJson(
+            {{"checkpoint", out.string()},
+             {"method", ml::methodName(config.method)},
+             {"epochs", r.epochs},
+             {"steps", r.steps},
+             {"resumed_from_epoch", r.resumedFromEpoch},
+             {"history", epochs},
+             {"final_loss", info.trainLoss.empty() ? json() : json(info.trainLoss.back())}});
+        return 0;
+    }
+    ctx.out << "trained " << ml::methodName(config.method) << " for " << r.epochs << " epochs ("
+            << r.steps << " steps) -> " << out.string() << "\n";
+    if (!info.trainLoss.empty())
+        ctx.out << "final loss " << info.trainLoss.back() << "\n";
+    return 0;
+}
+
+const CommandRegistration trainStatesCommand{{
+    "train states",
+    "Pretrain state-sensitive features (TSC, TSC+OHC, SimCLR, TCN, SimCLR+TCN).",
+    [] {
+        return CommandLine("train states",
+                           "Pretrain a ResNet trunk on the project's mined object-track strips "
+                           "(reference.md §3) with one of the paper's methods. Tracks of the "
+                           "disjoint split's train participants are trained on, validation "
+                           "participants give a validation loss. Checkpoints alternate between "
+                           "OUT.last-a/.last-b every --checkpoint-every epochs, snapshots "
+                           "OUT.epoch-E every --keep-every epochs, and OUT at the end; the job "
+                           "and its loss curve are stored in the project.")
+            .required("method", "M", "tsc, tsc+ohc, simclr, tcn or simclr+tcn.")
+            .required("project", "FILE", "The project with mined tracks.")
+            .required("out", "CKPT", "The final checkpoint file.")
+            .option("epochs", "N", "Epochs (reference: 200).", "200")
+            .option("batch", "N", "Batch size (reference: 256).", "256")
+            .option("image-size", "PX", "Input size of the network (reference: 128).", "128")
+            .option("lr", "X", "Adam learning rate.", "1e-4")
+            .option("seed", "K", "Seed of the initialisation, sampling and augmentation.", "0")
+            .option("device", "cpu|cuda", "Where to train.", "cpu")
+            .option("threads", "N", "LibTorch threads (0: all cores).", "0")
+            .option("workers", "N", "Loader threads building batches ahead of the step.", "1")
+            .option("init", "FILE",
+                    "A torchvision ResNet state dict (torch.save) for every "
+                    "trunk, e.g. ImageNet weights; default: random init.")
+            .option("trunk", "resnet18|resnet50", "The trunk architecture.", "resnet18")
+            .option("max-batches", "N",
+                    "num_batches: an epoch ends after batch N (0: the "
+                    "method's 512, TCN 1024).",
+                    "0")
+            .option("checkpoint-every", "N",
+                    "Epochs between validation and checkpoint (0: "
+                    "10, TCN 1).",
+                    "0")
+            .option("keep-every", "N", "Epochs between kept snapshots (0: none).", "50")
+            .flag("resume", "Continue from the newest readable checkpoint of OUT.")
+            .epilog("Example:\n  handprobe train states --method tsc+ohc --project "
+                    "kitchen.handprobe --out tsc-ohc.pt --epochs 20 --init resnet18.pth\n");
+    },
+    runTrainStates,
+    true,
+}};
+
+// ---- embeddings files ---------------------------------------------------------------------
+
+/// The sidecar of X.npy: X.index.csv, one row per embedding.
+fs::path indexPath(const fs::path& npy)
+{
+    fs::path p = npy;
+    p.replace_extension(".index.csv");
+    return p;
+}
+
+struct EmbeddingIndexRow {
+    std::string id, track, video, participant;
+    int sample = -1;
+};
+
+void writeEmbeddings(const fs::path& out, const std::vector<float>& values, int dim,
+                     const std::vector<EmbeddingIndexRow>& index)
+{
+    const std::int64_t rows = std::int64_t(index.size());
+    core::writeNpy(out, core::NdArray::from<float>({rows, dim}, values));
+    std::string csv = "row,id,track,video,participant,sample\n";
+    for (std::int64_t r = 0; r < rows; ++r) {
+        const auto& i = index[std::size_t(r)];
+        csv += core::str(r, ",", core::csvQuote(i.id), ",", core::csvQuote(i.track), ",",
+                         core::csvQuote(i.video), ",", core::csvQuote(i.participant), ",",
+                         i.sample >= 0 ? std::to_string(i.sample) : std::string(), "\n");
+    }
+    core::writeFileAtomic(indexPath(out), csv);
+}
+
+struct Embeddings {
+    core::NdArray array;
+    std::int64_t rows = 0;
+    int dim = 0;
+    std::vector<EmbeddingIndexRow> index; ///< empty when the file has no sidecar
+    std::span<const float> values() const { return array.values<float>(); }
+};
+
+Embeddings readEmbeddings(const fs::path& file)
+{
+    Embeddings e;
+    e.array = core::readNpy(file);
+    if (e.array.dtype != core::DType::Float32 || e.array.shape.size() != 2)
+        throw core::FileError(file, "expected a 2-D float32 array, got " + e.array.shapeText());
+    e.rows = e.array.shape[0];
+    e.dim = int(e.array.shape[1]);
+    const fs::path sidecar = indexPath(file);
+    if (fs::exists(sidecar)) {
+        const core::CsvTable t = core::CsvTable::read(sidecar);
+        const std::size_t id = t.column("id"), track = t.column("track"), video = t.column("video"),
+                          participant = t.column("participant"), sample = t.column("sample");
+        for (const core::CsvRow& row : t.rows()) {
+            EmbeddingIndexRow r{row.fields[id], row.fields[track], row.fields[video],
+                                row.fields[participant], -1};
+            if (!row.fields[sample].empty())
+                r.sample = int(core::parseInt(row.fields[sample], "sample"));
+            e.index.push_back(std::move(r));
+        }
+        if (std::int64_t(e.index.size()) != e.rows)
+            throw core::FileError(sidecar, core::str(e.index.size(), " rows for ", e.rows,
+                                                     " embeddings in ", file.string()));
+    }
+    return e;
+}
+
+cv::Mat readRgb(const fs::path& file)
+{
+    const std::string bytes = core::readFile(file, std::uint64_t(256) << 20);
+    const cv::Mat bgr =
+        cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, (void*)bytes.data()), cv::IMREAD_COLOR);
+    if (bgr.empty())
+        throw core::FileError(file, "not a decodable image");
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return rgb;
+}
+
+std::vector<fs::path> imageFiles(const fs::path& dir)
+{
+    if (!fs::is_directory(dir))
+        throw core::FileError(dir, "is not a folder");
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string ext = core::toLower(entry.path().extension().string());
+        if (entry.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png"))
+            files.push_back(entry.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty())
+        throw core::FileError(dir, "holds no .jpg or .png images");
+    return files;
+}
+
+ml::EmbedderOptions embedderOptions(const Args& args)
+{
+    ml::EmbedderOptions o;
+    o.layer = ml::parseEmbeddingLayer(args.value("layer"));
+    o.network = ml::parseEmbeddingNetwork(args.value("network"));
+    o.imageSize = int(args.intValue("image-size"));
+    o.batch = int(args.intValue("batch"));
+    o.device = args.value("device");
+    o.threads = int(args.intValue("threads"));
+    return o;
+}
+
+/// Embeds every crop of the project's strips (object strips, or hand strips with
+/// `hands`), rows in segment-name then crop order.
+std::vector<float> embedProject(ml::Embedder& embedder, db::Project& project, bool hands,
+                                std::vector<EmbeddingIndexRow>& index, core::Feedback& feedback)
+{
+    const std::vector<ml::TrackStrip> strips = projectStrips(project);
+    struct Crop {
+        const ml::TrackStrip* strip;
+        int k;
+    };
+    std::vector<Crop> crops;
+    for (const auto& s : strips) {
+        if (hands && s.handStrip.empty())
+            continue;
+        for (int k = 0; k < s.length; ++k) {
+            crops.push_back({&s, k});
+            index.push_back({core::str(s.name, "/", k), s.name, s.video, s.participant, k});
+        }
+    }
+    ml::StripCache cache(std::size_t(256) << 20);
+    return embedder.embed(
+        std::int64_t(crops.size()),
+        [&](std::int64_t i) {
+            const Crop& c = crops[std::size_t(i)];
+            const auto strip =
+                cache.strip(hands ? c.strip->handStrip : c.strip->objectStrip, c.strip->length);
+            return ml::stripCrop(*strip, c.k).clone();
+        },
+        feedback);
+}
+
+std::vector<float> embedImages(ml::Embedder& embedder, const std::vector<fs::path>& files,
+                               core::Feedback& feedback)
+{
+    return embedder.embed(
+        std::int64_t(files.size()), [&](std::int64_t i) { return readRgb(files[std::size_t(i)]); },
+        feedback);
+}
+
+int runEmbed(const Args& args, CommandContext& ctx)
+{
+    if (args.has("project") == args.has("images"))
+        throw UsageError("give exactly one of --project and --images");
+    ml::Embedder embedder = ml::Embedder::load(args.value("checkpoint"), embedderOptions(args));
+    const fs::path out = fs::absolute(args.value("out"));
+    std::vector<EmbeddingIndexRow> index;
+    std::vector<float> values;
+    ctx.feedback.setStage("embed");
+    if (args.has("project")) {
+        db::Project project = db::Project::open(args.value("project"));
+        const bool hands = args.value("crops") == "hand" ||
+                           (args.value("crops").empty() && args.value("network") == "hand");
+        values = embedProject(embedder, project, hands, index, ctx.feedback);
+    } else {
+        const std::vector<fs::path> files = imageFiles(args.value("images"));
+        for (const auto& f : files)
+            index.push_back({f.filename().string(), "", "", "", -1});
+        values = embedImages(embedder, files, ctx.feedback);
+    }
+    if (index.empty())
+        throw core::Error("nothing to embed: the project has no track strips");
+    writeEmbeddings(out, values, embedder.dim(), index);
+    ctx.feedback.finishLine();
+    if (ctx.json) {
+        ctx.printJson({{"embeddings", out.string()},
+                       {"index", indexPath(out).string()},
+                       {"rows", index.size()},
+                       {"dim", embedder.dim()},
+                       {"model", embedder.describe()}});
+    } else {
+        ctx.out << "embedded " << index.size() << " crops (" << embedder.dim() << "-d, "
+                << embedder.describe() << ") -> " << out.string() << " + "
+                << indexPath(out).filename().string() << "\n";
+    }
+    return 0;
+}
+
+CommandLine& embedderOptionLines(CommandLine& line)
+{
+    return line
+        .option("image-size", "PX",
+                "Network input size (0: the checkpoint's; 128 for a plain "
+                "ResNet).",
+                "0")
+        .option("batch", "N", "Crops per forward pass.", "64")
+        .option("device", "cpu|cuda", "Where to run.", "cpu")
+        .option("threads", "N", "LibTorch threads (0: all cores).", "0");
+}
+
+const CommandRegistration embedCommand{{
+    "embed",
+    "Embed crops with a state-feature checkpoint or a torchvision ResNet.",
+    [] {
+        CommandLine line("embed",
+                         "Embed the crops of the project's track strips (every crop of every "
+                         "object strip, or of every hand strip) or the images of a folder (in "
+                         "sorted name order) with a trained network, and write OUT.npy (rows x "
+                         "dim float32) with the sidecar OUT.index.csv (row, id, track, video, "
+                         "participant, sample). Crops are resized to the input size (unless "
+                         "already at it), scaled to [0,1] and ImageNet-normalised.");
+        line.required("checkpoint", "CKPT",
+                      "A `train states` checkpoint, or a torchvision ResNet state dict "
+                      "(trunk only).")
+            .option("project", "FILE", "Embed the project's strip crops.")
+            .option("images", "DIR", "Embed the .jpg/.png images of DIR.")
+            .option("layer", "trunk|head",
+                    "trunk: the 512-d ResNet output (the linear probe's); head: the "
+                    "FeatureExtractor output (reference §8's neighbours).",
+                    "trunk")
+            .option("network", "object|hand",
+                    "TSC+OHC: the object network φ_o or the hand "
+                    "network φ_h.",
+                    "object")
+            .option("crops", "object|hand",
+                    "Which strips of the project (default: those of "
+                    "--network).")
+            .required("out", "X.npy", "Output embeddings.");
+        embedderOptionLines(line).epilog(
+            "Example:\n  handprobe embed --checkpoint tsc-ohc.pt --project kitchen.handprobe "
+            "--layer head --out crops.npy\n");
+        return line;
+    },
+    runEmbed,
+    true,
+}};
+
+// ---- neighbours ---------------------------------------------------------------------------
+
+/// Row `query` of `e`: a row number, or an id from its index.
+std::int64_t resolveRow(const Embeddings& e, const std::string& query, const fs::path& file)
+{
+    for (std::size_t r = 0; r < e.index.size(); ++r)
+        if (e.index[r].id == query)
+            return std::int64_t(r);
+    try {
+        const std::int64_t row = core::parseInt(query, "--query");
+        if (row >= 0 && row < e.rows)
+            return row;
+    } catch (const core::InvalidArgument&) {
+    }
+    throw core::InvalidArgument("--query",
+                                core::str("'", core::printable(query), "' is neither an id in ",
+                                          indexPath(file).filename().string(),
+                                          " nor a row number below ", e.rows));
+}
+
+int runNeighbours(const Args& args, CommandContext& ctx)
+{
+    const fs::path file = args.value("embeddings");
+    const Embeddings db = readEmbeddings(file);
+    const fs::path queryFile =
+        args.has("query-embeddings") ? fs::path(args.value("query-embeddings")) : file;
+    const Embeddings queries =
+        args.has("query-embeddings") ? readEmbeddings(queryFile) : Embeddings{};
+    const Embeddings& q = args.has("query-embeddings") ? queries : db;
+    if (q.dim != db.dim)
+        throw core::InvalidArgument("--query-embeddings",
+                                    core::str(q.dim, "-d queries for ", db.dim, "-d embeddings"));
+    const std::int64_t queryRow = resolveRow(q, args.value("query"), queryFile);
+    const int k = int(args.intValue("k"));
+    if (k < 1)
+        throw core::InvalidArgument("-k", "must be >= 1");
+
+    core::CosineIndex index(db.values(), db.rows, db.dim);
+    core::NeighbourQuery options;
+    options.k = k;
+    const bool sameFile = !args.has("query-embeddings");
+    if (sameFile)
+        options.excludeRow = queryRow;
+    std::vector<std::int32_t> groups;
+    const bool needGroups = args.has("one-per-video") || args.has("exclude-video");
+    if (needGroups) {
+        if (db.index.empty())
+            throw core::FileError(indexPath(file), "is needed for --one-per-video and "
+                                                   "--exclude-video (the videos of the rows)");
+        std::map<std::string, std::int32_t> ids;
+        for (const auto& row : db.index)
+            groups.push_back(ids.emplace(row.video, std::int32_t(ids.size())).first->second);
+        options.groups = groups;
+        options.onePerGroup = args.has("one-per-video");
+        if (args.has("exclude-video")) {
+            const std::string video =
+                q.index.empty() ? std::string() : q.index[std::size_t(queryRow)].video;
+            const auto it = ids.find(video);
+            options.excludeGroup = it == ids.end() ? -1 : it->second;
+        }
+    }
+    const std::span<const float> query =
+        q.values().subspan(std::size_t(queryRow) * q.dim, std::size_t(q.dim));
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<core::NeighbourHit> hits = index.search(query, options);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    auto describe = [&](const core::NeighbourHit& h) {
+        json j = {{"row", h.row}, {"score", h.score}};
+        if (!db.index.empty()) {
+            const auto& i = db.index[std::size_t(h.row)];
+            j["id"] = i.id;
+            j["track"] = i.track;
+            j["video"] = i.video;
+            j["participant"] = i.participant;
+            if (i.sample >= 0)
+                j["sample"] = i.sample;
+        } else {
+            j["id"] = std::to_string(h.row);
+        }
+        return j;
+    };
+    if (ctx.json) {
+        json list = json::array();
+        for (const auto& h : hits)
+            list.push_back(describe(h));
+        ctx.printJson(list);
+        return 0;
+    }
+    ctx.out << "query row " << queryRow;
+    if (!q.index.empty())
+        ctx.out << " (" << q.index[std::size_t(queryRow)].id << ")";
+    ctx.out << ": " << hits.size() << " neighbours of " << db.rows << " in " << std::setprecision(3)
+            << ms << " ms\n";
+    for (const auto& h : hits) {
+        const json j = describe(h);
+        ctx.out << "  " << std::setw(8) << h.row << "  " << std::fixed << std::setprecision(4)
+                << h.score << "  " << j["id"].get<std::string>() << "\n"
+                << std::defaultfloat;
+    }
+    return 0;
+}
+
+const CommandRegistration neighboursCommand{{
+    "neighbours",
+    "Cosine nearest neighbours of an embedding (object->object, hand->object).",
+    [] {
+        return CommandLine("neighbours",
+                           "Rank the rows of an embeddings file by cosine similarity to a query "
+                           "(reference.md §8), exactly. With --one-per-video at most one result "
+                           "per video; with --exclude-video the query's own video is left out "
+                           "(the paper's figures use both). For hand->object, give the hand "
+                           "embeddings as --query-embeddings.")
+            .required("embeddings", "X.npy", "The database (from `handprobe embed`).")
+            .required("query", "ID", "A row number or an id of the query's index.")
+            .option("query-embeddings", "Q.npy", "Take the query from this file instead.")
+            .option("k", "N", "Neighbours to return (-k or --k).", "10")
+            .flag("one-per-video", "At most one result per video.")
+            .flag("exclude-video", "Leave out the query's video.")
+            .epilog("Example:\n  handprobe neighbours --embeddings crops.npy --query "
+                    "P01_01_01_3_0/4 -k 10 --one-per-video --exclude-video --json\n");
+    },
+    runNeighbours,
+    true,
+}};
+
+// ---- eval states: the linear probe -----------------------------------------------------------
+
+ml::ProbeSplit probeSplit(const std::string& split, const fs::path& csv)
+{
+    if (split == "train")
+        return ml::ProbeSplit::Train;
+    if (split == "validation")
+        return ml::ProbeSplit::Validation;
+    if (split == "test")
+        return ml::ProbeSplit::Test;
+    throw core::FileError(csv, "unknown split '" + core::printable(split) + "'");
+}
+
+core::StateSet stateSet(const std::string& text, const fs::path& csv)
+{
+    core::StateSet set = 0;
+    for (const std::string& name : core::split(text, ',')) {
+        const auto state = core::parseStateName(core::trim(name));
+        if (!state)
+            throw core::FileError(csv, "unknown state '" + core::printable(name) + "'");
+        set |= core::stateBit(*state);
+    }
+    return set;
+}
+
+/// Features of every labelled crop (one row per distinct file) and the probe samples.
+struct ProbeInputs {
+    std::vector<float> features;
+    int dim = 0;
+    std::vector<ml::ProbeSample> samples;
+    std::string model;
+};
+
+ProbeInputs probeInputs(const Args& args, CommandContext& ctx)
+{
+    const fs::path labels = args.value("labels");
+    const std::vector<core::EpicStatesRow> rows = core::readEpicStatesCsv(labels);
+    std::vector<std::string> files;
+    std::map<std::string, std::int64_t> fileRow;
+    for (const auto& r : rows)
+        if (fileRow.emplace(r.file, std::int64_t(files.size())).second)
+            files.push_back(r.file);
+    ProbeInputs in;
+    if (args.has("features")) {
+        const fs::path file = args.value("features");
+        Embeddings e = readEmbeddings(file);
+        if (e.index.empty())
+            throw core::FileError(indexPath(file), "is needed to match the crops to the rows");
+        std::map<std::string, std::int64_t> byId;
+        for (std::size_t r = 0; r < e.index.size(); ++r)
+            byId.emplace(e.index[r].id, std::int64_t(r));
+        in.dim = e.dim;
+        in.features.resize(files.size() * std::size_t(e.dim));
+        const auto values = e.values();
+        for (std::size_t f = 0; f < files.size(); ++f) {
+            const auto it = byId.find(files[f]);
+            if (it == byId.end())
+                throw core::FileError(indexPath(file), "has no row for crop " + files[f]);
+            std::copy_n(values.begin() + it->second * e.dim, e.dim,
+                        in.features.begin() + std::ptrdiff_t(f) * e.dim);
+        }
+        in.model = "features " + file.string();
+    } else {
+        if (!args.has("crops"))
+            throw UsageError("--checkpoint and --random-init need --crops DIR");
+        ml::EmbedderOptions options;
+        options.imageSize = int(args.intValue("image-size"));
+        options.threads = int(args.intValue("threads"));
+        options.device = args.value("device");
+        ml::Embedder embedder =
+            args.has("random-init")
+                ? ml::Embedder::randomTrunk(ml::parseResNetDepth(args.value("trunk"), "--trunk"),
+                                            std::uint64_t(args.intValue("seed")), options)
+                : ml::Embedder::load(args.value("checkpoint"), options);
+        const fs::path dir = args.value("crops");
+        std::vector<fs::path> paths;
+        for (const auto& f : files)
+            paths.push_back(core::resolveInside(dir, f));
+        ctx.feedback.setStage("embed crops");
+        in.features = embedImages(embedder, paths, ctx.feedback);
+        in.dim = embedder.dim();
+        in.model = embedder.describe();
+    }
+    for (const auto& r : rows)
+        in.samples.push_back(
+            {fileRow.at(r.file), r.object, stateSet(r.state, labels), probeSplit(r.split, labels)});
+    return in;
+}
+
+StatesEvalResult runProbeMode(const Args& args, CommandContext& ctx)
+{
+    const ProbeInputs in = probeInputs(args, ctx);
+    ml::ProbeConfig config;
+    config.setting = ml::parseProbeSetting(args.value("setting"));
+    config.percent = args.doubleValue("percent");
+    config.runs = int(args.intValue("runs"));
+    config.epochs = int(args.intValue("probe-epochs"));
+    config.threads = int(args.intValue("threads"));
+    ctx.feedback.setStage("linear probe");
+    const ml::ProbeResult probe =
+        ml::runLinearProbe(in.features, in.dim, in.samples, config, ctx.feedback);
+    const bool test = args.value("split") != "val";
+    StatesEvalResult r;
+    r.report.split = test ? "test" : "val";
+    r.report.samples = test ? probe.testSamples : probe.validationSamples;
+    r.report.result = test ? probe.meanTest : probe.meanValidation;
+    json runs = json::array();
+    for (const auto& run : probe.runs)
+        runs.push_back({{"seed", run.seed},
+                        {"best_epoch", run.bestEpoch},
+                        {"train_examples", run.trainExamples},
+                        {"val_mAP", run.validation.mAP.value_or(NAN)},
+                        {"test_mAP", run.test.mAP.value_or(NAN)}});
+    r.extra = {{"probe",
+                {{"model", in.model},
+                 {"setting", ml::probeSettingName(config.setting)},
+                 {"percent", config.percent},
+                 {"runs", runs},
+                 {"train_samples", probe.trainSamples},
+                 {"val_mAP", probe.meanValidation.mAP.value_or(NAN)}}}};
+    r.note = core::str("linear probe on ", in.model, ": mean of ", config.runs, " runs (",
+                       ml::probeSettingName(config.setting), ", ", config.percent,
+                       " %), best validation epoch each");
+    return r;
+}
+
+const StatesEvalModeRegistration probeMode{{
+    "--checkpoint/--features",
+    [](CommandLine& line) {
+        line.option("checkpoint", "CKPT",
+                    "Linear probe on this trunk (a `train states` "
+                    "checkpoint or a torchvision ResNet state dict).")
+            .option("features", "X.npy",
+                    "Linear probe on precomputed trunk features whose "
+                    "index ids are the crop file names.")
+            .flag("random-init", "Linear probe on a randomly initialised trunk (baseline).")
+            .option("crops", "DIR", "The crop images named in the CSV's file column.")
+            .option("setting", "all|novel", "Objects to train and evaluate on.", "all")
+            .option("percent", "P", "Training data per class: 100 or 12.5.", "100")
+            .option("runs", "N", "Linear-probe seeds 0..N-1, averaged.", "5")
+            .option("probe-epochs", "N", "Epochs per run (reference: 25).", "25")
+            .option("image-size", "PX", "Input size for --checkpoint (0: the checkpoint's).", "0")
+            .option("trunk", "resnet18|resnet50", "Architecture for --random-init.", "resnet18")
+            .option("seed", "K", "Seed for --random-init.", "0")
+            .option("device", "cpu|cuda", "Where to embed.", "cpu")
+            .option("threads", "N", "LibTorch threads (0: all cores).", "0");
+    },
+    [](const Args& args) {
+        return args.has("checkpoint") || args.has("features") || args.has("random-init");
+    },
+    runProbeMode,
+}};
+
+// ---- states crops --------------------------------------------------------------------------
+
+/// The files of the project's videos, by video id.
+std::function<fs::path(const std::string&)> projectVideoPaths(db::Project& project)
+{
+    db::VideoRepository videos(project.connection());
+    auto paths = std::make_shared<std::map<std::string, fs::path>>();
+    for (const auto& v : videos.list())
+        (*paths)[v.code] = project.resolvePath(v.path);
+    return [paths](const std::string& video) {
+        const auto it = paths->find(video);
+        if (it == paths->end())
+            throw core::InvalidArgument("--labels", "video " + video + " is not in the project");
+        return it->second;
+    };
+}
+
+int runStateCrops(const Args& args, CommandContext& ctx)
+{
+    db::Project project = db::Project::open(args.value("project"));
+    const fs::path out = fs::absolute(args.value("out"));
+    const int size = int(args.intValue("size"));
+    if (size < 32 || size > 1024)
+        throw core::InvalidArgument("--size", "must be 32..1024 pixels");
+    ctx.feedback.setStage("crops");
+    const ml::StateCropsSummary s = ml::writeStateCrops(
+        ml::readSynthStateLabels(args.value("labels")), projectVideoPaths(project), out / "crops",
+        out / "labels.csv", size, ctx.feedback);
+    ctx.feedback.finishLine();
+    if (ctx.json) {
+        ctx.printJson({{"crops", s.crops},
+                       {"train", s.train},
+                       {"validation", s.validation},
+                       {"test", s.test},
+                       {"unassigned", s.unassigned},
+                       {"labels", (out / "labels.csv").string()},
+                       {"dir", (out / "crops").string()}});
+    } else {
+        ctx.out << "wrote " << s.crops << " crops (" << s.train << " train, " << s.validation
+                << " validation, " << s.test << " test; " << s.unassigned
+                << " of participants outside the EPIC-STATES split skipped) to "
+                << (out / "crops").string() << " and " << (out / "labels.csv").string() << "\n";
+    }
+    return 0;
+}
+
+const CommandRegistration stateCropsCommand{{
+    "states crops",
+    "Cut EPIC-STATES-style crops from labelled boxes on the project's videos.",
+    [] {
+        return CommandLine("states crops",
+                           "Cut one crop per labelled object box (a square of 1.2 x the box's "
+                           "larger side about its centre, clipped, resized with Lanczos, as "
+                           "EPIC-STATES, reference.md §4.1) from the project's videos and write "
+                           "OUT/crops/*.jpg and OUT/labels.csv in the epic-states-annotations.csv "
+                           "format, split by the EPIC-STATES participant lists, for `eval "
+                           "states`. The labels are a CSV like the synthetic world's "
+                           "ground_truth/states.csv (video_id, participant_id, frame (0-based), "
+                           "object, state, left, top, right, bottom normalised).")
+            .required("labels", "CSV", "The labelled boxes.")
+            .required("project", "FILE", "The project whose videos the boxes are on.")
+            .required("out", "DIR", "Output folder.")
+            .option("size", "PX", "Crop size (EPIC-STATES: 256).", "256")
+            .epilog("Example:\n  handprobe states crops --labels world/ground_truth/states.csv "
+                    "--project kitchen.handprobe --out states --json\n");
+    },
+    runStateCrops,
+    true,
+}};
+
+// ---- demo stages ----------------------------------------------------------------------------
+
+fs::path demoCheckpoint(const DemoContext& demo)
+{
+    return demo.outDir / "states" / "tsc-ohc.pt";
+}
+
+std::string percentText(const json& value)
+{
+    return value.is_number() ? core::str(std::round(value.get<double>() * 1000) / 10, " %")
+                             : std::string("n/a");
+}
+
+/// Stage 400: a short TSC+OHC run on the demo project's strips, with the headless command.
+void demoTrain(DemoContext& demo)
+{
+    const int epochs = demo.fast ? 1 : 6;
+    const json r = runSubcommand({"train",
+                                  "states",
+                                  "--method",
+                                  "tsc+ohc",
+                                  "--project",
+                                  demo.project.file().string(),
+                                  "--out",
+                                  demoCheckpoint(demo).string(),
+                                  "--epochs",
+                                  std::to_string(epochs),
+                                  "--batch",
+                                  demo.fast ? "8" : "32",
+                                  "--image-size",
+                                  demo.fast ? "64" : "96",
+                                  "--lr",
+                                  "3e-4",
+                                  "--seed",
+                                  std::to_string(demo.seed),
+                                  "--checkpoint-every",
+                                  std::to_string(epochs),
+                                  "--keep-every",
+                                  "0"},
+                                 demo.cli);
+    double rate = 0, seconds = 0;
+    for (const auto& e : r["history"]) {
+        rate += e["img_per_s"].get<double>() / double(r["history"].size());
+        seconds += e["seconds"].get<double>();
+    }
+    const auto& history = r["history"];
+    demo.summary.emplace_back(
+        "state features",
+        core::str("TSC+OHC ", r["epochs"].get<int>(), " epochs, ", r["steps"].get<int>(),
+                  " steps, loss ", std::round(history.front()["loss"].get<double>() * 100) / 100,
+                  " -> ", std::round(history.back()["loss"].get<double>() * 100) / 100, ", ",
+                  std::lround(rate), " img/s (", core::formatDuration(seconds), ")"));
+    demo.json["train_states"] = r;
+}
+
+/// Stage 500: EPIC-STATES-style crops of the synthetic world's labelled boxes, the linear
+/// probe on the trained trunk and on the same trunk at random init (test participants), and
+/// the FeatureExtractor embeddings of every strip crop for `handprobe neighbours`.
+void demoProbe(DemoContext& demo)
+{
+    const std::string project = demo.project.file().string();
+    const fs::path states = demo.outDir / "states";
+    const json crops =
+        runSubcommand({"states", "crops", "--labels",
+                       (demo.outDir / "synth" / "ground_truth" / "states.csv").string(),
+                       "--project", project, "--out", states.string()},
+                      demo.cli);
+    json result = {{"crops", crops}};
+    const std::vector<std::string> probe{"eval",           "states",
+                                         "--labels",       (states / "labels.csv").string(),
+                                         "--split",        "test",
+                                         "--crops",        (states / "crops").string(),
+                                         "--runs",         demo.fast ? "1" : "3",
+                                         "--probe-epochs", demo.fast ? "5" : "25",
+                                         "--project",      project};
+    try {
+        std::vector<std::string> trained = probe;
+        trained.insert(trained.end(), {"--checkpoint", demoCheckpoint(demo).string()});
+        std::vector<std::string> random = probe;
+        random.insert(random.end(), {"--random-init", "--seed", std::to_string(demo.seed),
+                                     "--image-size", demo.fast ? "64" : "96"});
+        result["trained"] = runSubcommand(trained, demo.cli);
+        result["random_init"] = runSubcommand(random, demo.cli);
+        demo.summary.emplace_back("state probe mAP",
+                                  core::str(percentText(result["trained"]["mAP"]), " TSC+OHC vs ",
+                                            percentText(result["random_init"]["mAP"]),
+                                            " random init (", crops["crops"].get<int>(),
+                                            " synthetic crops, test participants)"));
+    } catch (const core::Error& e) {
+        // A world too small for all three EPIC-STATES splits: say so, do not fail the demo.
+        demo.summary.emplace_back("state probe mAP", std::string("skipped: ") + e.what());
+        result["skipped"] = e.what();
+    }
+    const fs::path embeddings = states / "crops-head.npy";
+    result["embeddings"] =
+        runSubcommand({"embed", "--checkpoint", demoCheckpoint(demo).string(), "--project", project,
+                       "--layer", "head", "--out", embeddings.string()},
+                      demo.cli);
+    demo.summary.emplace_back("embeddings", core::str(result["embeddings"]["rows"].get<int>(),
+                                                      " strip crops -> ", embeddings.string()));
+    demo.json["probe_states"] = result;
+}
+
+const DemoStageRegistration trainStage{{400, "train state features", demoTrain}};
+const DemoStageRegistration probeStage{{500, "embed and probe states", demoProbe}};
+
+} // namespace
+} // namespace hp::app
