@@ -165,6 +165,15 @@ int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std:
     }
 }
 
+core::Shard shardOption(const Args& args)
+{
+    try {
+        return core::parseShard(args.value("shard"));
+    } catch (const core::InvalidArgument& e) {
+        throw UsageError(e.what());
+    }
+}
+
 nlohmann::json runSubcommand(const std::vector<std::string>& argv, CommandContext& ctx)
 {
     std::vector<std::string> words;

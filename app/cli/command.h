@@ -2,6 +2,7 @@
 #pragma once
 
 #include "app/cli/commandline.h"
+#include "core/base/shard.h"
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -64,6 +65,9 @@ int runCommandLine(const std::vector<std::string>& argv, std::ostream& out, std:
 /// cancellation go through `ctx.feedback`. Throws core::Error with the command's stderr when
 /// it exits non-zero.
 nlohmann::json runSubcommand(const std::vector<std::string>& argv, CommandContext& ctx);
+
+/// The `--shard K/N` option of a batch command; a malformed value is a UsageError (exit 2).
+core::Shard shardOption(const Args& args);
 
 /// The top-level help text (`handprobe --help`).
 std::string topLevelHelp();

@@ -44,8 +44,13 @@ constexpr std::int64_t kMaxFrameGap = 1 << 20;
 // ---------------------------------------------------------------------------------------------
 // Mining a project
 
+constexpr const char* kShardHelp =
+    "Work on part K of N of the videos only (a fixed split by video id): N processes with "
+    "K = 1..N cover every video exactly once.";
+
 struct MineRequest {
     std::vector<std::string> videos; ///< codes; empty: every video
+    core::Shard shard;               ///< --shard K/N: only this part of those videos
     core::MiningSelection selection;
     core::MiningOptions options;
     int threads = 1; ///< videos mined at once
@@ -232,20 +237,25 @@ std::set<std::string> referencedStripDirs(db::Connection& c, std::int64_t videoI
     return out;
 }
 
-std::vector<db::VideoRecord> selectVideos(db::Project& project,
-                                          const std::vector<std::string>& codes)
+/// The videos named by `codes` (all when empty) that belong to `shard`.
+std::vector<db::VideoRecord>
+selectVideos(db::Project& project, const std::vector<std::string>& codes, const core::Shard& shard)
 {
     db::VideoRepository videos(project.connection());
+    std::vector<db::VideoRecord> named;
     if (codes.empty())
-        return videos.list();
-    std::vector<db::VideoRecord> out;
+        named = videos.list();
     for (const std::string& code : codes) {
         std::optional<db::VideoRecord> v = videos.findByCode(code);
         if (!v)
             throw core::InvalidArgument(
                 "--video", core::str(code, ": no such video in ", project.file().string()));
-        out.push_back(std::move(*v));
+        named.push_back(std::move(*v));
     }
+    std::vector<db::VideoRecord> out;
+    for (db::VideoRecord& v : named)
+        if (shard.contains(v.code))
+            out.push_back(std::move(v));
     return out;
 }
 
@@ -392,7 +402,8 @@ MineSummary runMining(db::Project& project, const MineRequest& request, core::Fe
     db::Connection& c = project.connection();
     db::TrackRepository tracks(c);
     db::DetectionRepository detections(c);
-    const std::vector<db::VideoRecord> videos = selectVideos(project, request.videos);
+    const std::vector<db::VideoRecord> videos =
+        selectVideos(project, request.videos, request.shard);
     const bool named = !request.videos.empty();
 
     MineSummary summary;
@@ -500,6 +511,7 @@ MineRequest requestFrom(const Args& args)
 {
     MineRequest r;
     r.videos = args.values("video");
+    r.shard = shardOption(args);
     const std::string kind = args.value("kind");
     if (kind == "objects")
         r.selection = {true, false, false};
@@ -578,6 +590,7 @@ const CommandRegistration mine{{
                   "windows, hand-list indexing, run end) instead of reproducing them.")
             .flag("no-crops", "Do not render crop strips (no video decoding).")
             .option("threads", "N", "Videos mined at once; 0: one per core (at most 8).", "0")
+            .option("shard", "K/N", kShardHelp, "1/1")
             .epilog("Example:\n  handprobe mine --project kitchen.handprobe --kind objects --json");
     },
     runMine,
@@ -664,7 +677,8 @@ int runExportTracks(const Args& args, CommandContext& ctx)
         throw UsageError("--format: only jsonl is supported, not '" + args.value("format") + "'");
     db::Project project = db::Project::open(args.value("project"), /*readOnly=*/true);
     db::TrackRepository tracks(project.connection());
-    const std::vector<db::VideoRecord> videos = selectVideos(project, args.values("video"));
+    const std::vector<db::VideoRecord> videos =
+        selectVideos(project, args.values("video"), shardOption(args));
     const fs::path out = args.value("out");
     core::AtomicFileWriter writer(out);
     long long lines = 0;
@@ -702,7 +716,8 @@ const CommandRegistration exportTracks{{
             .required("project", "FILE", "The project file.")
             .required("out", "FILE", "The JSON-lines file to write (replaced atomically).")
             .option("format", "FORMAT", "Output format: jsonl.", "jsonl")
-            .repeated("video", "ID", "Export only this video; may be repeated.");
+            .repeated("video", "ID", "Export only this video; may be repeated.")
+            .option("shard", "K/N", kShardHelp, "1/1");
     },
     runExportTracks,
     true,

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `handprobe mine` and `handprobe export tracks` on a small project built here: a clip written
 // with VideoWriter, its detections from the synthetic generator of bench/tracks.
+#include "core/base/text.h"
 #include "core/io/hoa.h"
 #include "core/video/testpattern.h"
 #include "core/video/videowriter.h"
@@ -17,7 +18,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <fstream>
+#include <memory>
 
 namespace fs = std::filesystem;
 using namespace hp;
@@ -240,6 +243,71 @@ private Q_SLOTS:
             {"mine", "--project", QString::fromStdString(m_file.string()), "--video", "P99_99"});
         QCOMPARE(r.exitCode, 1);
         QVERIFY2(r.err.contains("P99_99"), qPrintable(r.err));
+    }
+
+    /// Four `mine --shard K/4` processes at once on one project give exactly the unsharded
+    /// result, and four sharded exports together are the whole export.
+    void shardsCoverTheVideosExactlyOnce()
+    {
+        const auto makeProject = [&](const char* name) {
+            const fs::path file = test::path(m_dir, name);
+            db::Project project = db::Project::create(file, name);
+            for (int v = 0; v < 6; ++v) {
+                const std::string code = core::str("P0", 3 + v / 3, "_0", 1 + v % 3);
+                addVideo(project, code, test::path(m_dir, "a.mp4"), kFrames,
+                         detections(kFrames, 20 + v));
+            }
+            return QString::fromStdString(file.string());
+        };
+        const QString whole = makeProject("whole.handprobe");
+        const QString sharded = makeProject("sharded.handprobe");
+        const QStringList options{"--kind", "objects", "--no-crops"};
+        const json all = runJson(QStringList{"mine", "--project", whole} + options);
+        QCOMPARE(all["mined"].get<int>(), 6);
+
+        std::vector<std::unique_ptr<QProcess>> shards;
+        for (int k = 1; k <= 4; ++k) {
+            auto p = std::make_unique<QProcess>();
+            p->start(QStringLiteral(HP_EXECUTABLE),
+                     QStringList{"mine", "--project", sharded, "--shard",
+                                 QStringLiteral("%1/4").arg(k), "--quiet", "--json"} +
+                         options);
+            shards.push_back(std::move(p));
+        }
+        int mined = 0;
+        for (auto& p : shards) {
+            QVERIFY(p->waitForFinished(300000));
+            QVERIFY2(p->exitCode() == 0, p->readAllStandardError().constData());
+            mined += json::parse(p->readAllStandardOutput().toStdString())["mined"].get<int>();
+        }
+        QCOMPARE(mined, 6); // each video once
+
+        const auto exportLines = [&](const QString& project, const QString& shard) {
+            const QString out = m_dir.filePath(
+                QStringLiteral("export-%1.jsonl").arg(QString(shard).replace('/', '-')));
+            runJson({"export", "tracks", "--project", project, "--out", out, "--shard", shard});
+            std::ifstream in(out.toStdString());
+            std::vector<std::string> lines;
+            for (std::string line; std::getline(in, line);)
+                lines.push_back(line);
+            return lines;
+        };
+        const std::vector<std::string> reference = exportLines(whole, "1/1");
+        QVERIFY(!reference.empty());
+        QVERIFY(exportLines(sharded, "1/1") == reference);
+        std::vector<std::string> pieces;
+        for (int k = 1; k <= 4; ++k)
+            for (std::string& line : exportLines(whole, QStringLiteral("%1/4").arg(k)))
+                pieces.push_back(std::move(line));
+        std::vector<std::string> sortedReference = reference;
+        std::sort(pieces.begin(), pieces.end());
+        std::sort(sortedReference.begin(), sortedReference.end());
+        QVERIFY(pieces == sortedReference);
+
+        const test::ProcessResult bad =
+            test::runHandprobe({"mine", "--project", whole, "--shard", "5/4"});
+        QCOMPARE(bad.exitCode, 2);
+        QVERIFY2(bad.err.contains("5/4"), qPrintable(bad.err));
     }
 
 private:
