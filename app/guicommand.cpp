@@ -89,6 +89,10 @@ int runGui(const Args& args, CommandContext& ctx)
         QTimer::singleShot(50, &app, &QCoreApplication::quit);
         app.exec();
     }
+    // A view may have grown the window while it loaded (a wide page briefly counted in the
+    // stack's minimum); the screenshot is taken at the size asked for.
+    window.resize(size);
+    QApplication::processEvents();
     const QString out = QString::fromStdString(args.value("screenshot"));
     const QImage image = window.grab().toImage();
     if (image.isNull() || !image.save(out)) {

@@ -209,7 +209,17 @@ bool MainWindow::showView(const QString& name)
     QWidget* view = m_viewByName.value(name);
     if (!view)
         return false;
+    // A stack is as wide as its widest page; let only the page shown set the window's minimum
+    // size, so a wide view does not force every other view (and small screens) to its width.
+    for (int i = 0; i < m_views->count(); ++i) {
+        QWidget* page = m_views->widget(i);
+        page->setSizePolicy(page == view ? QSizePolicy::Preferred : QSizePolicy::Ignored,
+                            page == view ? QSizePolicy::Preferred : QSizePolicy::Ignored);
+    }
     m_views->setCurrentWidget(view);
+    // Hidden pages do not propagate geometry changes; recompute the stack's size now.
+    m_views->layout()->invalidate();
+    m_views->updateGeometry();
     for (QAction* action : m_viewActions->actions())
         action->setChecked(action->data().toString() == name);
     return true;

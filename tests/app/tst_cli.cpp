@@ -119,7 +119,7 @@ private Q_SLOTS:
     }
 
     /// The whole demo pipeline in its smallest form: every registered stage runs, and the
-    /// project it leaves holds what stage 200 imported.
+    /// project it leaves holds what stage 100 generated and stage 200 imported.
     void demoBuildsAProject()
     {
         QTemporaryDir dir;
@@ -134,8 +134,17 @@ private Q_SLOTS:
         const auto info = runHandprobe({"project", "info", "--json", project});
         QCOMPARE(info.exitCode, 0);
         const QJsonObject stats = QJsonDocument::fromJson(info.out.toUtf8()).object();
-        QVERIFY2(stats[QStringLiteral("videos")].toInt() >= 1, qPrintable(info.out));
         QVERIFY2(stats[QStringLiteral("frames")].toInt() >= 100, qPrintable(info.out));
+        // What the project holds is what the generator says it wrote.
+        QFile manifestFile(out + QStringLiteral("/synth/manifest.json"));
+        QVERIFY(manifestFile.open(QIODevice::ReadOnly));
+        const QJsonObject manifest = QJsonDocument::fromJson(manifestFile.readAll()).object();
+        for (const char* key :
+             {"participants", "videos", "frames", "detection_frames", "detections"}) {
+            const QString k = QString::fromLatin1(key);
+            QVERIFY2(manifest[k].toInt() > 0, key);
+            QCOMPARE(stats[k].toInt(), manifest[k].toInt());
+        }
     }
 
     void demoRefusesAForeignFolder()
