@@ -136,7 +136,9 @@ private Q_SLOTS:
         for (int round = 0; round < 4; ++round) {
             const fs::path project = dir("kill" + std::to_string(round) + ".handprobe");
             makeKillProject(project);
-            const long acked = runAndKill(project, script, int(rng->bounded(20, 400)));
+            // Well inside the script's run time (800 edits take about 0.3-0.7 s), so kills land
+            // mid-stream.
+            const long acked = runAndKill(project, script, int(rng->bounded(5, 120)));
             QVERIFY2(acked > 0, "the script never acknowledged an edit");
             midStream += acked < 2 * kKillCrops;
             db::Project p = db::Project::open(project);
