@@ -3,62 +3,33 @@
 
 #include "core/base/error.h"
 #include "core/base/text.h"
+#include "core/eval/gaobenchmark.h"
 #include "core/io/csv.h"
 
 #include <algorithm>
 #include <set>
 
 namespace hp::ml {
-namespace {
 
-constexpr std::array<std::string_view, kGraspCount> kNames = {
-    "Large Diameter",
-    "Small Diameter",
-    "Medium Wrap",
-    "Adducted Thumb",
-    "Light Tool",
-    "Prismatic 4 Finger",
-    "Prismatic 3 Finger",
-    "Prismatic 2 Finger",
-    "Palmar Pinch",
-    "Power Disk",
-    "Power Sphere",
-    "Precision Disk",
-    "Precision Sphere",
-    "Tripod",
-    "Fixed Hook",
-    "Lateral",
-    "Index Finger Extension",
-    "Extension Type",
-    "Distal",
-    "Writing Tripod",
-    "Tripod Variation",
-    "Parallel Extension",
-    "Adduction Grip",
-    "Tip Pinch",
-    "Lateral Tripod",
-    "Sphere 4-Finger",
-    "Quadpod",
-    "Sphere 3-Finger",
-    "Stick",
-    "Palmar",
-    "Ring",
-    "Ventral",
-    "Inferior Pincer",
-};
-
-} // namespace
+static_assert(kGraspCount == core::kGaoGraspCount);
 
 std::string_view graspName(int index)
 {
     if (index < 0 || index >= kGraspCount)
         throw core::InvalidArgument("grasp", core::str("index ", index, " is not in 0..32"));
-    return kNames[std::size_t(index)];
+    return graspNames()[std::size_t(index)];
 }
 
 const std::array<std::string_view, kGraspCount>& graspNames() noexcept
 {
-    return kNames;
+    // The taxonomy's names are the evaluation's (GAO ids 1..33); index k is id k + 1.
+    static const std::array<std::string_view, kGraspCount> names = [] {
+        std::array<std::string_view, kGraspCount> out;
+        for (int k = 0; k < kGraspCount; ++k)
+            out[std::size_t(k)] = core::gaoGraspName(k + 1);
+        return out;
+    }();
+    return names;
 }
 
 const std::vector<std::string>& gun71Labels()
