@@ -4,6 +4,7 @@
 #include "app/cli/command.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/cli/framelist.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -91,14 +92,6 @@ void writePng(const fs::path& file, const cv::Mat& image)
     if (!cv::imencode(".png", image, bytes))
         throw core::FileError(file, "could not encode the PNG");
     core::writeFileAtomic(file, {reinterpret_cast<const char*>(bytes.data()), bytes.size()});
-}
-
-/// EPIC-ROI's frame names: `<VID>_frame_<1-based number, 10 digits>`.
-std::string epicFrameName(const std::string& video, std::int64_t index)
-{
-    char number[24];
-    std::snprintf(number, sizeof number, "%010lld", static_cast<long long>(index + 1));
-    return video + "_frame_" + number;
 }
 
 // ---- project data --------------------------------------------------------------------------
@@ -595,33 +588,6 @@ struct InferFrame {
     std::int64_t index = -1; ///< --project: the 0-based frame index
     std::string cacheId;
 };
-
-/// "12,40-60,100-200:10" -> sorted unique frame indices.
-std::vector<std::int64_t> parseFrameList(const std::string& text)
-{
-    std::vector<std::int64_t> out;
-    for (const std::string& part : core::split(text, ',')) {
-        const std::string p(core::trim(part));
-        std::int64_t step = 1;
-        std::string range = p;
-        if (const auto colon = p.find(':'); colon != std::string::npos) {
-            step = core::parseInt(p.substr(colon + 1), "--frames");
-            range = p.substr(0, colon);
-        }
-        const auto dash = range.find('-', 1);
-        const std::int64_t a = core::parseInt(range.substr(0, dash), "--frames");
-        const std::int64_t b =
-            dash == std::string::npos ? a : core::parseInt(range.substr(dash + 1), "--frames");
-        if (a < 0 || b < a || step < 1 || (b - a) / step > 1000000)
-            throw core::InvalidArgument("--frames",
-                                        core::str("bad range '", core::printable(p), "'"));
-        for (std::int64_t i = a; i <= b; i += step)
-            out.push_back(i);
-    }
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-}
 
 struct InferRequest {
     ml::HeatmapKind kind = ml::HeatmapKind::Roi;
