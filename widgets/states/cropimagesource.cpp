@@ -21,30 +21,51 @@ QImage CropImageSource::crop(const db::StateCropRecord& crop)
     QImage image(QString::fromStdString(file.string()));
     if (!image.isNull() || !crop.box || !crop.frameNumber)
         return image;
-    const QImage full = frame(crop.videoCode, *crop.frameNumber);
-    if (full.isNull())
+    return cutCrop(frame(crop.videoCode, *crop.frameNumber), crop);
+}
+
+QImage CropImageSource::cutCrop(const QImage& frame, const db::StateCropRecord& crop)
+{
+    if (frame.isNull() || !crop.box)
         return {};
     const auto& b = *crop.box;
-    return full.copy(QRect(QPoint(int(b[0]), int(b[1])), QPoint(int(b[2]), int(b[3]))));
+    // [l, t, r, b) as PIL's crop reads the EPIC-STATES boxes: r - l columns.
+    return frame.copy(QRect(int(b[0]), int(b[1]), int(b[2] - b[0]), int(b[3] - b[1])));
+}
+
+const CropImageSource::VideoSource& CropImageSource::source(const std::string& videoCode)
+{
+    auto it = m_sources.find(videoCode);
+    if (it == m_sources.end()) {
+        VideoSource s;
+        if (const auto video = db::VideoRepository(m_project.connection()).findByCode(videoCode)) {
+            const std::filesystem::path path = m_project.resolvePath(video->path);
+            std::error_code ec;
+            if (video->sourceKind == "frames")
+                s.folder = path;
+            else if (std::filesystem::is_regular_file(path, ec))
+                s.file = path;
+        }
+        it = m_sources.emplace(videoCode, std::move(s)).first;
+    }
+    return it->second;
+}
+
+std::filesystem::path CropImageSource::videoFile(const std::string& videoCode)
+{
+    return source(videoCode).file;
 }
 
 QImage CropImageSource::frame(const std::string& videoCode, std::int64_t frameNumber)
 {
-    auto it = m_folders.find(videoCode);
-    if (it == m_folders.end()) {
-        std::filesystem::path folder;
-        if (const auto video = db::VideoRepository(m_project.connection()).findByCode(videoCode);
-            video && video->sourceKind == "frames")
-            folder = m_project.resolvePath(video->path);
-        it = m_folders.emplace(videoCode, folder).first;
-    }
-    if (it->second.empty() || frameNumber < 1)
+    const std::filesystem::path& folder = source(videoCode).folder;
+    if (folder.empty() || frameNumber < 1)
         return {};
     char name[32];
     for (const char* ext : {"jpg", "png"}) {
         std::snprintf(name, sizeof name, "frame_%010lld.%s", static_cast<long long>(frameNumber),
                       ext);
-        const QString path = QString::fromStdString((it->second / name).string());
+        const QString path = QString::fromStdString((folder / name).string());
         if (QFile::exists(path))
             return QImage(path);
     }

@@ -5,6 +5,7 @@
 #include "db/project.h"
 #include "widgets/states/cropimagesource.h"
 #include "widgets/states/cropqueuemodel.h"
+#include "widgets/states/videocontextloader.h"
 
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <filesystem>
 
 namespace hp::ui {
 namespace {
@@ -77,6 +79,7 @@ StateLabeller::StateLabeller(db::Project& project, AnnotationStore& store, QUndo
     , m_reviewBar(new QWidget(this))
     , m_comment(new QLineEdit(m_reviewBar))
     , m_reviewInfo(new QLabel(m_reviewBar))
+    , m_loader(new VideoContextLoader(this))
 {
     m_list->setModel(m_model);
     m_list->setSelectionMode(QAbstractItemView::ExtendedSelection);
@@ -154,6 +157,15 @@ StateLabeller::StateLabeller(db::Project& project, AnnotationStore& store, QUndo
                     showCurrent();
             });
     connect(&m_store, &AnnotationStore::labelsChanged, m_model, &CropQueueModel::refreshCrops);
+    connect(m_loader, &VideoContextLoader::frameLoaded, this,
+            [this](std::int64_t frameNumber, const QImage& image) {
+                const int row = m_list->currentIndex().row();
+                if (row < 0 || row >= m_model->rowCount() ||
+                    m_model->row(row).crop.id != m_videoCrop)
+                    return;
+                m_videoFrames[frameNumber] = image;
+                showImages(m_model->row(row).crop);
+            });
     m_propagation.setInterval(kPropagationMs);
     connect(&m_propagation, &QTimer::timeout, this, &StateLabeller::propagateStep);
     setFocusPolicy(Qt::StrongFocus);
@@ -412,6 +424,54 @@ void StateLabeller::resizeEvent(QResizeEvent* event)
     showCurrent();
 }
 
+void StateLabeller::showImages(const db::StateCropRecord& crop)
+{
+    const std::int64_t n = crop.frameNumber.value_or(0);
+    std::vector<std::int64_t> numbers{n};
+    for (const int offset : kContextOffsets)
+        numbers.push_back(n + offset);
+    std::vector<QImage> frames;
+    for (const std::int64_t k : numbers)
+        frames.push_back(n ? m_images->frame(crop.videoCode, k) : QImage());
+    QString missing = tr("full frame not available");
+    if (n && frames.front().isNull()) {
+        if (const std::filesystem::path file = m_images->videoFile(crop.videoCode); !file.empty()) {
+            if (m_videoCrop != crop.id) { // decode this crop's frames once, off the GUI thread
+                m_videoCrop = crop.id;
+                m_videoFrames.clear();
+                m_loader->load(
+                    QString::fromStdString(file.string()),
+                    QString::fromStdString((m_project.dataDir() / "video-index").string()),
+                    numbers);
+            }
+            for (std::size_t k = 0; k < numbers.size(); ++k)
+                if (const auto it = m_videoFrames.find(numbers[k]); it != m_videoFrames.end())
+                    frames[k] = it->second;
+            missing = tr("decoding frame %1…").arg(n);
+        }
+    }
+    m_frameImage = frames.front();
+    m_cropImage = m_images->crop(crop);
+    if (m_cropImage.isNull())
+        m_cropImage = CropImageSource::cutCrop(m_frameImage, crop);
+    showImage(m_crop, m_cropImage, text(crop.category) + tr("\n(no image)"));
+    if (!m_frameImage.isNull() && crop.box) {
+        QPainter p(&m_frameImage);
+        p.setPen(QPen(QColor(255, 200, 0), std::max(2, m_frameImage.width() / 300)));
+        const auto& b = *crop.box;
+        p.drawRect(QRect(QPoint(int(b[0]), int(b[1])), QPoint(int(b[2]), int(b[3]))));
+    }
+    showImage(m_frame, m_frameImage, missing);
+    m_contextImages.assign(frames.begin() + 1, frames.end());
+    for (std::size_t k = 0; k < m_context.size(); ++k)
+        showImage(m_context[k], m_contextImages[k], QString::asprintf("%+d", kContextOffsets[k]));
+}
+
+QImage StateLabeller::contextImage(int k) const
+{
+    return k >= 0 && k < int(m_contextImages.size()) ? m_contextImages[std::size_t(k)] : QImage();
+}
+
 void StateLabeller::rebuildButtons(const std::string& category)
 {
     if (category == m_buttonCategory && !category.empty())
@@ -446,6 +506,10 @@ void StateLabeller::showCurrent()
         showImage(m_frame, {}, QString());
         for (QLabel* l : m_context)
             showImage(l, {}, QString());
+        m_cropImage = m_frameImage = QImage();
+        m_contextImages.clear();
+        m_loader->clear();
+        m_videoCrop = 0;
         rebuildButtons({});
         return;
     }
@@ -456,24 +520,7 @@ void StateLabeller::showCurrent()
     for (QPushButton* b : m_buttons)
         b->setChecked(std::find(states.begin(), states.end(),
                                 b->property("state").toString().toStdString()) != states.end());
-    m_cropImage = m_images->crop(r.crop);
-    showImage(m_crop, m_cropImage, text(r.crop.category) + tr("\n(no image)"));
-    m_frameImage =
-        r.crop.frameNumber ? m_images->frame(r.crop.videoCode, *r.crop.frameNumber) : QImage();
-    if (!m_frameImage.isNull() && r.crop.box) {
-        QPainter p(&m_frameImage);
-        p.setPen(QPen(QColor(255, 200, 0), std::max(2, m_frameImage.width() / 300)));
-        const auto& b = *r.crop.box;
-        p.drawRect(QRect(QPoint(int(b[0]), int(b[1])), QPoint(int(b[2]), int(b[3]))));
-    }
-    showImage(m_frame, m_frameImage, tr("full frame not available"));
-    for (std::size_t k = 0; k < m_context.size(); ++k) {
-        const QImage img =
-            r.crop.frameNumber
-                ? m_images->frame(r.crop.videoCode, *r.crop.frameNumber + kContextOffsets[k])
-                : QImage();
-        showImage(m_context[k], img, QString::asprintf("%+d", kContextOffsets[k]));
-    }
+    showImages(r.crop);
     QString info =
         QStringLiteral("<b>%1</b> · %2 · %3 · %4")
             .arg(text(r.crop.file).toHtmlEscaped(), text(r.crop.category), text(r.crop.participant),

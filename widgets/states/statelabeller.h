@@ -7,6 +7,8 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <cstdint>
+#include <map>
 #include <memory>
 
 class QLabel;
@@ -18,12 +20,14 @@ class QUndoStack;
 
 namespace hp::db {
 class Project;
-}
+struct StateCropRecord;
+} // namespace hp::db
 
 namespace hp::ui {
 
 class CropImageSource;
 class CropQueueModel;
+class VideoContextLoader;
 
 /// The EPIC-STATES labelling view: the work queue (a list, or a grid of thumbnails with
 /// multi-select), the selected crop large, its full frame with the box and frames before and
@@ -72,6 +76,11 @@ public:
     void startPropagation();
     void stopPropagation();
 
+    /// What the image panels show for the current crop (null while missing or decoding):
+    /// the crop, and context frame `k` (the offsets -30, -15, +15, +30 frames).
+    const QImage& cropImage() const noexcept { return m_cropImage; }
+    QImage contextImage(int k) const;
+
     /// Handles a key of the keyboard scheme above; true when it was one.
     bool handleKey(int key, Qt::KeyboardModifiers modifiers, const QString& text);
 
@@ -86,6 +95,9 @@ protected:
 
 private:
     void showCurrent();
+    /// The crop, its frame with the box and the context frames of `crop`: from image files
+    /// at once, or from its video file as VideoContextLoader delivers them.
+    void showImages(const db::StateCropRecord& crop);
     void rebuildButtons(const std::string& category);
     void propagateStep();
     std::vector<qint64> selectedCrops() const;
@@ -111,6 +123,10 @@ private:
     QLabel* m_reviewInfo;
     QImage m_cropImage;
     QImage m_frameImage;
+    std::vector<QImage> m_contextImages;
+    VideoContextLoader* m_loader;
+    std::int64_t m_videoCrop = 0;                 ///< the crop whose frames are decoded
+    std::map<std::int64_t, QImage> m_videoFrames; ///< its frames so far, by frame number
     bool m_grid = false;
     bool m_review = false;
     QTimer m_propagation;

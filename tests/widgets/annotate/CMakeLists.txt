@@ -2,7 +2,7 @@
 # EPIC-STATES labelling and EPIC-ROI drawing (widgets/states, widgets/roi, widgets/commands,
 # the states and roi views) and the headless annotation commands.
 foreach(test_name tst_statesview tst_roiview)
-    hp_add_qtest(${test_name} SOURCES ${test_name}.cpp LIBS handprobe::widgets LABELS gui)
+    hp_add_qtest(${test_name} SOURCES ${test_name}.cpp LIBS handprobe::widgets opencv_imgproc LABELS gui)
 endforeach()
 # Runs the built executable (annotate-script, merge, export, import).
 hp_add_qtest(tst_annotatecli SOURCES tst_annotatecli.cpp

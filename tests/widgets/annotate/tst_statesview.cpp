@@ -3,9 +3,12 @@
 // rules, accept-and-next, grid mode, propagation along a track, reviewer mode, undo/redo,
 // and 100 crops labelled with the keyboard alone.
 #include "core/labels/statelabel.h"
+#include "core/video/testpattern.h"
+#include "core/video/videowriter.h"
 #include "db/connection.h"
 #include "db/labelrepository.h"
 #include "db/project.h"
+#include "db/videorepository.h"
 #include "widgets/common/projectsession.h"
 #include "widgets/jobs/jobrunner.h"
 #include "widgets/log/logmodel.h"
@@ -16,6 +19,8 @@
 
 #include "testsupport.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <QElapsedTimer>
 #include <QLineEdit>
 #include <QListView>
@@ -24,6 +29,7 @@
 #include <QUndoStack>
 
 using namespace hp;
+namespace fs = std::filesystem;
 
 class TestStatesView : public QObject {
     Q_OBJECT
@@ -245,6 +251,56 @@ private Q_SLOTS:
         f.key('C');
         QCOMPARE(repo.labelsOf(repo.cropByFile("crop_1000.jpg")->id).back().review,
                  db::ReviewStatus::Pending);
+    }
+
+    void contextFramesComeFromTheVideoFile()
+    {
+        // A crop with no image file, from frame 40 of a video file: the crop is cut from the
+        // decoded frame and the context frames are the right ones (the pattern's number).
+        const core::TestPattern pattern(160, 96);
+        const fs::path video = test::path(m_dir, "context.mp4");
+        {
+            core::VideoWriter writer(video, pattern.width(), pattern.height());
+            for (int i = 0; i < 80; ++i)
+                writer.write(pattern.frame(i));
+            writer.finish();
+        }
+        auto p = project(0);
+        db::writeTransaction(p->connection(), [&] {
+            db::VideoRecord v;
+            v.code = "P01_01";
+            v.participant = "P01";
+            v.path = video.string();
+            v.sourceKind = "file";
+            v.fps = 30;
+            v.frameCount = 80;
+            v.width = pattern.width();
+            v.height = pattern.height();
+            db::VideoRepository(p->connection()).add(v);
+            db::StateCropRecord c;
+            c.file = "no_such_crop.jpg";
+            c.category = "drawer";
+            c.participant = "P01";
+            c.videoCode = "P01_01";
+            c.frameNumber = 40;
+            c.box = std::array<std::int64_t, 4>{10, 50, 60, 90};
+            db::LabelRepository(p->connection()).addCrop(c);
+        });
+        Fixture f(std::move(p));
+        f.view.show();
+        f.labeller().selectRow(0);
+        QTRY_VERIFY_WITH_TIMEOUT(!f.labeller().contextImage(3).isNull(), 20000);
+        QCOMPARE(f.labeller().cropImage().size(), QSize(50, 40));
+        const int expected[] = {10, 25, 55, 70}; // frame numbers from 1, the pattern's from 0
+        for (int k = 0; k < 4; ++k) {
+            const QImage img = f.labeller().contextImage(k).convertToFormat(QImage::Format_RGB32);
+            const cv::Mat bgra(img.height(), img.width(), CV_8UC4,
+                               const_cast<uchar*>(img.constBits()),
+                               std::size_t(img.bytesPerLine()));
+            cv::Mat bgr;
+            cv::cvtColor(bgra, bgr, cv::COLOR_BGRA2BGR);
+            QCOMPARE(pattern.readNumber(bgr), std::int64_t(expected[k] - 1));
+        }
     }
 
     void schemaEditsChangeTheKeysOffered()
