@@ -6,6 +6,7 @@ hp_add_qtest(tst_guiscreenshot SOURCES tst_guiscreenshot.cpp LIBS handprobe::db 
 add_dependencies(tst_guiscreenshot handprobe)
 # The batch exports (crops, heatmaps, embeddings, metrics) on a tiny mined project.
 hp_add_qtest(tst_exportcommands SOURCES tst_exportcommands.cpp
-    LIBS handprobe::db hp_core_io hp_core_video nlohmann_json::nlohmann_json opencv_imgcodecs)
+    LIBS handprobe::db handprobe::widgets hp_core_io hp_core_video nlohmann_json::nlohmann_json
+         opencv_imgcodecs)
 target_include_directories(tst_exportcommands PRIVATE ${PROJECT_SOURCE_DIR}/bench/tracks)
 add_dependencies(tst_exportcommands handprobe)

@@ -14,6 +14,7 @@
 #include "db/roirepository.h"
 #include "db/trackrepository.h"
 #include "db/videorepository.h"
+#include "widgets/heatmaps/colormap.h"
 
 #include "detectionsynth.h"
 #include "testsupport.h"
@@ -135,7 +136,8 @@ QString python(const QString& script)
 
 bool hasNumpy()
 {
-    return python(QStringLiteral("import numpy; print(1)")) == QStringLiteral("1");
+    static const bool has = python(QStringLiteral("import numpy; print(1)")) == QStringLiteral("1");
+    return has;
 }
 
 std::vector<fs::path> filesUnder(const fs::path& dir, const std::string& ext)
@@ -190,25 +192,21 @@ private Q_SLOTS:
         QCOMPARE(r["skipped"].get<long long>(), 0LL);
         QVERIFY(r["failed"].empty());
 
-        // A rerun writes nothing; a deleted file (a kill before its rename) comes back alone.
-        const json again = runJson(
-            {"export", "crops", "--project", q(m_project), "--out", q(out), "--kind", "both"});
-        QCOMPARE(again["exported"].get<long long>(), 0LL);
-        QCOMPARE(again["skipped"].get<long long>(), expected);
+        // A rerun writes nothing (and says so); a deleted file (a kill before its rename)
+        // comes back alone, and a journal line cut by the kill is ignored.
+        const QStringList args{"export", "crops", "--project", q(m_project),
+                               "--out",  q(out),  "--kind",    "both"};
+        const test::ProcessResult text = test::runHandprobe(args);
+        QCOMPARE(text.exitCode, 0);
+        QCOMPARE(text.out,
+                 QStringLiteral("exported 0, skipped %1 already complete, 0 failed -> %2\n")
+                     .arg(expected)
+                     .arg(q(out)));
         fs::remove(filesUnder(out, ".jpg").front());
         std::ofstream(out / ".handprobe-export", std::ios::app) << "0123\t12"; // cut line
-        const json resumed = runJson(
-            {"export", "crops", "--project", q(m_project), "--out", q(out), "--kind", "both"});
+        const json resumed = runJson(args);
         QCOMPARE(resumed["exported"].get<long long>(), 1LL);
         QCOMPARE(resumed["skipped"].get<long long>(), expected - 1);
-
-        const test::ProcessResult text = test::runHandprobe(
-            {"export", "crops", "--project", q(m_project), "--out", q(out), "--kind", "both"});
-        QCOMPARE(text.exitCode, 0);
-        QVERIFY2(text.out.startsWith(QStringLiteral("exported 0, skipped %1 already complete, 0 "
-                                                    "failed -> ")
-                                         .arg(expected)),
-                 qPrintable(text.out));
     }
 
     void cropsAsSingleImages()
@@ -268,12 +266,22 @@ private Q_SLOTS:
         QCOMPARE(again["skipped"].get<int>(), 6);
         QCOMPARE(again["computed"].get<int>(), 0);
 
-        // Without --frames: the project's two EPIC-ROI frames.
+        // Another overlay style rewrites the overlays only; at opacity 1 a pixel is the jet
+        // colour of the 8-bit map.
+        const json opaque = runJson(args + QStringList{"--opacity", "1"});
+        QCOMPARE(opaque["exported"].get<int>(), 2);
+        QCOMPARE(opaque["skipped"].get<int>(), 4);
+        const cv::Mat full = cv::imread((out / "overlay_P01_01_frame_0000000004.png").string());
+        const QRgb c = ui::colormapTable(ui::Colormap::Jet)[png.at<std::uint8_t>(100, 200)];
+        QCOMPARE(full.at<cv::Vec3b>(100, 200), cv::Vec3b(qBlue(c), qGreen(c), qRed(c)));
+
+        // Without --frames: the project's two EPIC-ROI frames, 4 (done above) and 9.
         const json roi = runJson({"export", "heatmaps", "--checkpoint", q(m_acp), "--project",
-                                  q(m_project), "--out", q(m_root / "roi-maps"), "--formats", "png",
-                                  "--scales", "64", "--grid", "3x2", "--threads", "1"});
-        QCOMPARE(roi["exported"].get<int>(), 2);
-        QVERIFY(fs::exists(m_root / "roi-maps" / "final_P01_01_frame_0000000009.png"));
+                                  q(m_project), "--out", q(out), "--formats", "png", "--scales",
+                                  "64", "--grid", "3x2", "--threads", "1"});
+        QCOMPARE(roi["exported"].get<int>(), 1);
+        QCOMPARE(roi["skipped"].get<int>(), 1);
+        QVERIFY(fs::exists(out / "final_P01_01_frame_0000000009.png"));
 
         if (!hasNumpy())
             QSKIP("/usr/bin/python3 with numpy is not available");
