@@ -240,12 +240,20 @@ TrackFilterProxy::TrackFilterProxy(QObject* parent)
     setDynamicSortFilter(false);
 }
 
+void TrackFilterProxy::refilter()
+{
+    // One layout change: invalidateFilter() would announce every removed or re-inserted
+    // interval separately, and the table's header does linear work per announcement (a
+    // "with hand" filter over 50k tracks is thousands of intervals).
+    invalidate();
+}
+
 void TrackFilterProxy::setVideoFilter(std::int64_t videoId)
 {
     if (videoId == m_videoId)
         return;
     m_videoId = videoId;
-    invalidateFilter();
+    refilter();
 }
 
 void TrackFilterProxy::setMinLength(int entries)
@@ -253,7 +261,7 @@ void TrackFilterProxy::setMinLength(int entries)
     if (entries == m_minLength)
         return;
     m_minLength = entries;
-    invalidateFilter();
+    refilter();
 }
 
 void TrackFilterProxy::setHandsOnly(bool handsOnly)
@@ -261,7 +269,7 @@ void TrackFilterProxy::setHandsOnly(bool handsOnly)
     if (handsOnly == m_handsOnly)
         return;
     m_handsOnly = handsOnly;
-    invalidateFilter();
+    refilter();
 }
 
 void TrackFilterProxy::setSearchText(const QString& text)
@@ -276,7 +284,7 @@ void TrackFilterProxy::setSearchText(const QString& text)
     bool ok = false;
     const int track = number.toInt(&ok);
     m_searchTrack = ok ? track : -1;
-    invalidateFilter();
+    refilter();
 }
 
 void TrackFilterProxy::setSourceModel(QAbstractItemModel* model)

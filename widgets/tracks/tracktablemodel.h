@@ -112,6 +112,9 @@ protected:
     bool filterAcceptsRow(int sourceRow, const QModelIndex& sourceParent) const override;
 
 private:
+    /// Re-applies the filters to every row.
+    void refilter();
+
     TrackTableModel* m_tracks = nullptr;
     std::int64_t m_videoId = 0;
     int m_minLength = 0;

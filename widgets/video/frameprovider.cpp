@@ -168,6 +168,10 @@ void FrameProvider::serve()
     if (m_lastServed >= 0 && request.frame != m_lastServed)
         m_direction = request.frame > m_lastServed ? 1 : -1;
     m_lastServed = request.frame;
+    if (m_scrubbing.load(std::memory_order_relaxed)) {
+        m_aheadLeft = 0;
+        return;
+    }
     const std::size_t perFrame = std::max<std::size_t>(imageBytes(frame), 1);
     const int fits = int(std::min<std::size_t>(m_options.cacheBytes / 2 / perFrame, 1 << 20));
     m_aheadLeft = std::min(m_options.framesAhead, fits);
@@ -186,7 +190,8 @@ void FrameProvider::readAhead()
         if (m_pending)
             return; // serve() is queued and restarts read-ahead from the new frame
     }
-    if (!m_reader || m_aheadLeft <= 0 || m_aheadNext < 0 || m_aheadNext >= m_frameCount)
+    if (!m_reader || m_aheadLeft <= 0 || m_aheadNext < 0 || m_aheadNext >= m_frameCount ||
+        m_scrubbing.load(std::memory_order_relaxed))
         return;
     const qint64 index = m_aheadNext;
     m_aheadNext += m_direction;

@@ -67,6 +67,13 @@ public:
     /// blocks. Requests before open() succeeded, or outside the video, answer frameFailed.
     void requestFrame(quint64 requestId, qint64 frameIndex);
 
+    /// While a timeline drag is on, nothing is read ahead: the next request is rarely the
+    /// next frame, and a read-ahead step against the direction of a long GOP would decode the
+    /// whole GOP before the next request could start. Thread-safe, never blocks.
+    void setScrubbing(bool scrubbing) noexcept
+    {
+        m_scrubbing.store(scrubbing, std::memory_order_relaxed);
+    }
     /// Makes a running open() (the packet scan of a long file on first use) stop soon; it then
     /// reports openFailed. Thread-safe.
     void cancelOpen() noexcept { m_cancelOpen.store(true, std::memory_order_relaxed); }
@@ -113,6 +120,7 @@ private:
     int m_aheadLeft = 0;
     bool m_aheadQueued = false;
     std::atomic<bool> m_cancelOpen{false};
+    std::atomic<bool> m_scrubbing{false};
 
     std::mutex m_mutex;
     std::optional<Request> m_pending; ///< guarded by m_mutex

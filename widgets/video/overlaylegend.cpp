@@ -54,7 +54,7 @@ QCheckBox* layerBox(const QString& text, const QIcon& icon, const QString& tip, 
 } // namespace
 
 OverlayLegend::OverlayLegend(QWidget* parent)
-    : QWidget(parent)
+    : CollapsingRow(parent)
     , m_hands(
           layerBox(tr("Hands"),
                    pairSwatch(sideColor(core::HandSide::Left), sideColor(core::HandSide::Right)),
@@ -80,21 +80,16 @@ OverlayLegend::OverlayLegend(QWidget* parent)
     m_thresholdValue->setMinimumWidth(
         m_thresholdValue->fontMetrics().horizontalAdvance(QStringLiteral("≥ 0.00")));
 
-    auto* layout = new QHBoxLayout(this);
-    layout->setContentsMargins(6, 2, 6, 2);
-    layout->setSpacing(10);
-    layout->addWidget(m_hands);
-    layout->addWidget(m_objects);
-    layout->addWidget(m_links);
-    layout->addWidget(m_tracks);
-    layout->addSpacing(8);
-    layout->addWidget(new QLabel(tr("Score"), this));
-    layout->addWidget(m_threshold);
-    layout->addWidget(m_thresholdValue);
-    layout->addSpacing(8);
-    // The state key may be clipped in a narrow player; it must not set the view's minimum width.
+    layout()->setContentsMargins(6, 2, 6, 2);
+    layout()->setSpacing(10);
+    enum Priority { Always = 0, Slider = 1, Caption = 2, Key = 3 };
+    for (QCheckBox* box : {m_hands, m_objects, m_links, m_tracks})
+        addWidget(box, Always);
+    addWidget(new QLabel(tr("Score"), this), Caption, 8);
+    addWidget(m_threshold, Slider);
+    addWidget(m_thresholdValue, Caption);
+    // The state key shows whole or not at all.
     auto* key = new QWidget(this);
-    key->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     auto* keyLayout = new QHBoxLayout(key);
     keyLayout->setContentsMargins(0, 0, 0, 0);
     keyLayout->setSpacing(10);
@@ -108,8 +103,8 @@ OverlayLegend::OverlayLegend(QWidget* parent)
         keyLayout->addWidget(chip);
         keyLayout->addWidget(text);
     }
-    keyLayout->addStretch(1);
-    layout->addWidget(key, 1);
+    addWidget(key, Key, 8);
+    addStretch();
 
     setOptions(OverlayOptions{});
     for (QCheckBox* box : {m_hands, m_objects, m_links, m_tracks})

@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "widgets/video/collapsingrow.h"
 #include "widgets/video/overlaypainter.h"
-
-#include <QWidget>
 
 class QCheckBox;
 class QLabel;
@@ -14,8 +13,9 @@ namespace hp::ui {
 /// The legend of the video overlay, which is also its switchboard: one checkable entry per
 /// layer (hands by side, objects, links, track ids) drawn in the layer's colours, the score
 /// threshold slider, and the contact-state colours the hand tags and timeline lanes use.
-/// GUI thread only.
-class OverlayLegend : public QWidget {
+/// In a narrow player the state key, then the threshold's caption and value, then the slider
+/// are hidden (the layer switches always stay). GUI thread only.
+class OverlayLegend : public CollapsingRow {
     Q_OBJECT
 public:
     explicit OverlayLegend(QWidget* parent = nullptr);

@@ -4,6 +4,7 @@
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "widgets/timeline/timelineview.h"
+#include "widgets/video/collapsingrow.h"
 #include "widgets/video/overlaylegend.h"
 #include "widgets/video/playbackcontroller.h"
 #include "widgets/video/videoannotations.h"
@@ -11,7 +12,6 @@
 
 #include <QComboBox>
 #include <QFutureWatcher>
-#include <QHBoxLayout>
 #include <QLabel>
 #include <QPointer>
 #include <QShortcut>
@@ -71,7 +71,8 @@ VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
     layout->setSpacing(2);
     layout->addWidget(m_view, 1);
     layout->addWidget(m_legend);
-    auto* bar = new QWidget(this);
+    auto* bar = new CollapsingRow(this);
+    bar->setObjectName(QStringLiteral("transportBar"));
     buildTransport(bar);
     layout->addWidget(bar);
     if (withTimeline) {
@@ -126,7 +127,12 @@ VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
     });
     if (m_timeline) {
         connect(m_timeline, &TimelineView::seekRequested, m_controller, &PlaybackController::seek);
-        connect(m_timeline, &TimelineView::scrubStarted, m_controller, &PlaybackController::pause);
+        connect(m_timeline, &TimelineView::scrubStarted, this, [this] {
+            m_controller->pause();
+            m_provider->provider()->setScrubbing(true);
+        });
+        connect(m_timeline, &TimelineView::scrubFinished, this,
+                [this] { m_provider->provider()->setScrubbing(false); });
         connect(m_timeline, &TimelineView::trackClicked, this, [this](int row) {
             selectTrack(row);
             Q_EMIT trackSelected(row);
@@ -142,11 +148,11 @@ VideoPlayer::~VideoPlayer()
         m_loadFeedback->cancel();
 }
 
-void VideoPlayer::buildTransport(QWidget* bar)
+void VideoPlayer::buildTransport(CollapsingRow* bar)
 {
-    auto* row = new QHBoxLayout(bar);
-    row->setContentsMargins(4, 0, 4, 0);
-    row->setSpacing(4);
+    // Priorities: what a narrow player hides first has the highest number; the steps, play
+    // and the frame number always stay.
+    enum Priority { Always = 0, Speed = 1, Time = 2, GoTo = 3, Zoom = 4, Captions = 5, Title = 6 };
     auto* start = transportButton(QStyle::SP_MediaSkipBackward, tr("First frame (Home)"), bar);
     auto* back =
         transportButton(QStyle::SP_MediaSeekBackward,
@@ -162,7 +168,7 @@ void VideoPlayer::buildTransport(QWidget* bar)
     connect(forward, &QToolButton::clicked, this, [this] { m_controller->step(1); });
     connect(end, &QToolButton::clicked, m_controller, &PlaybackController::goToEnd);
     for (QToolButton* b : {start, back, m_play, forward, end})
-        row->addWidget(b);
+        bar->addWidget(b, Always);
 
     QFont mono = font();
     mono.setFamily(QStringLiteral("monospace"));
@@ -174,17 +180,15 @@ void VideoPlayer::buildTransport(QWidget* bar)
     m_frameLabel->setToolTip(
         tr("0-based frame index / frame count (EPIC frame number = index + 1)"));
     m_timeLabel->setToolTip(tr("Presentation time of the frame shown / duration"));
-    row->addSpacing(6);
-    row->addWidget(m_frameLabel);
-    row->addSpacing(6);
-    row->addWidget(m_timeLabel);
-    row->addStretch(1);
+    bar->addWidget(m_frameLabel, Always, 6);
+    bar->addWidget(m_timeLabel, Time, 6);
+    bar->addStretch();
 
+    m_title->setObjectName(QStringLiteral("videoTitle"));
     m_title->setStyleSheet(QStringLiteral("font-weight: 600;"));
-    row->addWidget(m_title);
-    row->addSpacing(10);
+    bar->addWidget(m_title, Title);
 
-    row->addWidget(new QLabel(tr("Go to"), bar));
+    bar->addWidget(new QLabel(tr("Go to"), bar), Captions, 10);
     m_goTo->setObjectName(QStringLiteral("goToFrame"));
     m_goTo->setToolTip(tr("Go to frame (Ctrl+G, then Enter)"));
     m_goTo->setKeyboardTracking(false);
@@ -195,9 +199,9 @@ void VideoPlayer::buildTransport(QWidget* bar)
         m_controller->seek(m_goTo->value());
         m_view->setFocus();
     });
-    row->addWidget(m_goTo);
+    bar->addWidget(m_goTo, GoTo);
 
-    row->addWidget(new QLabel(tr("Speed"), bar));
+    bar->addWidget(new QLabel(tr("Speed"), bar), Captions);
     for (double s : kSpeeds)
         m_speed->addItem(QStringLiteral("%1×").arg(s), s);
     m_speed->setCurrentIndex(m_speed->findData(1.0));
@@ -205,7 +209,7 @@ void VideoPlayer::buildTransport(QWidget* bar)
     m_speed->setToolTip(tr("Playback speed (J/L shuttle doubles it)"));
     connect(m_speed, &QComboBox::activated, this,
             [this](int i) { m_controller->setSpeed(m_speed->itemData(i).toDouble()); });
-    row->addWidget(m_speed);
+    bar->addWidget(m_speed, Speed);
 
     auto* fit = new QToolButton(bar);
     fit->setText(tr("Fit"));
@@ -219,9 +223,9 @@ void VideoPlayer::buildTransport(QWidget* bar)
     connect(actual, &QToolButton::clicked, m_view, &VideoView::zoomActual);
     m_zoomLabel->setMinimumWidth(
         m_zoomLabel->fontMetrics().horizontalAdvance(QStringLiteral("3200%")));
-    row->addWidget(fit);
-    row->addWidget(actual);
-    row->addWidget(m_zoomLabel);
+    bar->addWidget(fit, Zoom);
+    bar->addWidget(actual, Zoom);
+    bar->addWidget(m_zoomLabel, Zoom);
 }
 
 void VideoPlayer::installShortcuts()
@@ -359,13 +363,17 @@ void VideoPlayer::rebuildLanes(bool keepRange)
 {
     if (!m_timeline)
         return;
-    if (!m_annotations || !hasVideo()) {
+    if (!hasVideo()) {
         if (!keepRange)
             m_timeline->clear();
         return;
     }
+    // Without annotations (none yet, or a bare file) the lanes are empty but span the video,
+    // so the timeline scrubs from the moment the video is open.
+    static const VideoAnnotations kNoAnnotations;
     TimelineLanes lanes =
-        buildLanes(*m_annotations, int(m_meta.info.frameCount), m_view->overlayOptions().minScore);
+        buildLanes(m_annotations ? *m_annotations : kNoAnnotations, int(m_meta.info.frameCount),
+                   m_view->overlayOptions().minScore);
     if (keepRange) {
         m_timeline->updateLanes(std::move(lanes));
     } else {

@@ -22,6 +22,7 @@ class Feedback;
 
 namespace hp::ui {
 
+class CollapsingRow;
 class OverlayLegend;
 class PlaybackController;
 class TimelineView;
@@ -109,7 +110,7 @@ Q_SIGNALS:
     void trackSelected(int row);
 
 private:
-    void buildTransport(QWidget* bar);
+    void buildTransport(CollapsingRow* bar);
     void installShortcuts();
     void requestFrame(qint64 frame);
     void onOpened(quint64 openId, const VideoMeta& meta);

@@ -37,6 +37,8 @@ BrowserView::BrowserView(ProjectSession& session, QWidget* parent)
     top->addWidget(m_videos);
     m_info->setStyleSheet(QStringLiteral("color: palette(dark);"));
     m_info->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    // Wraps instead of setting the window's minimum width to the whole line.
+    m_info->setWordWrap(true);
     top->addWidget(m_info, 1);
     layout->addLayout(top);
     layout->addWidget(m_player, 1);

@@ -69,13 +69,16 @@ TracksView::TracksView(ProjectSession& session, QWidget* parent)
     m_search->setObjectName(QStringLiteral("trackSearch"));
     m_search->setPlaceholderText(tr("Search video or #track"));
     m_search->setClearButtonEnabled(true);
-    m_search->setMinimumWidth(
-        m_search->fontMetrics().horizontalAdvance(m_search->placeholderText()) + 40);
+    m_search->setMinimumWidth(m_search->fontMetrics().horizontalAdvance(QLatin1Char('0')) * 14);
+    // Two rows, so the table side stays narrow enough for a 1280-pixel window.
     filters->addWidget(m_videoFilter);
-    filters->addWidget(m_minLength);
-    filters->addWidget(m_handsOnly);
     filters->addWidget(m_search, 1);
     leftLayout->addLayout(filters);
+    auto* limits = new QHBoxLayout;
+    limits->addWidget(m_minLength);
+    limits->addWidget(m_handsOnly);
+    limits->addStretch(1);
+    leftLayout->addLayout(limits);
 
     m_table->setObjectName(QStringLiteral("trackTable"));
     m_table->setModel(m_proxy);
@@ -110,6 +113,8 @@ TracksView::TracksView(ProjectSession& session, QWidget* parent)
     right->addWidget(top);
     right->addWidget(m_filmstrip);
     right->addWidget(m_plot);
+    // Shorter than the plot's own minimum, so the inspector fits a 720-pixel-high window.
+    m_plot->setMinimumHeight(150);
     right->setStretchFactor(0, 5);
     right->setStretchFactor(1, 2);
     right->setStretchFactor(2, 3);

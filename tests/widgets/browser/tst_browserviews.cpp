@@ -217,6 +217,32 @@ private Q_SLOTS:
         QCOMPARE(browse.last().at(2).toLongLong(), m_trackId);
     }
 
+    void viewsFitA1280By720Window()
+    {
+        // Beside the project dock and above the jobs dock of a 1280x720 window.
+        ui::JobRunner jobs;
+        ui::LogModel log;
+        ui::ProjectSession session(&jobs, &log);
+        ui::BrowserView browser(session);
+        ui::TracksView tracks(session);
+        QSignalSpy shown(&tracks, &ui::TracksView::trackShown);
+        browser.show();
+        tracks.show();
+        session.setProject(open());
+        QTRY_COMPARE_WITH_TIMEOUT(browser.player()->displayedFrame(), qint64(0), 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(browser.player()->annotations() != nullptr, 10000);
+        QTRY_COMPARE_WITH_TIMEOUT(shown.count(), 1, 10000);
+        for (const QWidget* view :
+             {static_cast<QWidget*>(&browser), static_cast<QWidget*>(&tracks)}) {
+            const QSize minimum = view->minimumSizeHint().expandedTo(view->minimumSize());
+            QVERIFY2(minimum.width() <= 1000 && minimum.height() <= 470,
+                     qPrintable(QStringLiteral("%1: minimum %2x%3")
+                                    .arg(view->metaObject()->className())
+                                    .arg(minimum.width())
+                                    .arg(minimum.height())));
+        }
+    }
+
     void screenshotsOfBothViews_data()
     {
         QTest::addColumn<QString>("view");

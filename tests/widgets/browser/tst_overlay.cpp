@@ -42,6 +42,16 @@ bool near(QRgb pixel, const QColor& colour, int tolerance = 60)
            tolerance;
 }
 
+/// Whether a pixel of column `x`, rows [y - 6, y + 6], is near `colour`: the plain object box
+/// is dashed, so a single probe may fall in a gap.
+bool columnNear(const QImage& image, QPoint at, const QColor& colour)
+{
+    for (int dy = -6; dy <= 6; ++dy)
+        if (near(image.pixel(at.x(), at.y() + dy), colour))
+            return true;
+    return false;
+}
+
 bool isBackground(QRgb pixel, QRgb background)
 {
     return std::abs(qRed(pixel) - qRed(background)) + std::abs(qGreen(pixel) - qGreen(background)) +
@@ -199,7 +209,7 @@ private Q_SLOTS:
 
         // Unchecking "Track ids" turns the tracked box into a plain object box.
         player.legend()->toggle(QStringLiteral("tracks"))->setChecked(false);
-        QVERIFY(near(view->grab().toImage().pixel(objectEdge), ui::objectColor()));
+        QVERIFY(columnNear(view->grab().toImage(), objectEdge, ui::objectColor()));
 
         // The threshold slider hides the object (score 0.8).
         player.legend()->thresholdSlider()->setValue(85);

@@ -2,6 +2,7 @@
 // The decode thread, the playback controller and the player: frame-exact display, latest
 // request wins, keyboard shortcuts, track selection -> seek -> displayed frame.
 #include "widgets/timeline/timelineview.h"
+#include "widgets/video/collapsingrow.h"
 #include "widgets/video/frameprovider.h"
 #include "widgets/video/playbackcontroller.h"
 #include "widgets/video/videoplayer.h"
@@ -12,6 +13,7 @@
 
 #include <QApplication>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QVBoxLayout>
@@ -303,6 +305,58 @@ private Q_SLOTS:
             QPointF(timeline->xOf(70.5), timeline->rowRect(4, 0).center().y()).toPoint());
         QVERIFY(showsFrame(player, 70));
         QCOMPARE(selected.count(), 1);
+    }
+
+    void timelineScrubsAVideoWithoutAnnotations()
+    {
+        // A bare file (no loader): the lanes are empty but span the video, so a drag scrubs.
+        ui::VideoPlayer player(true);
+        player.resize(900, 600);
+        player.show();
+        player.openVideo(source(), 0);
+        QVERIFY(showsFrame(player, 0));
+        ui::TimelineView* timeline = player.timeline();
+        QCOMPARE(timeline->lanes().frameCount, kFrames);
+        const int y = int(timeline->rowRect(0, 0).center().y());
+        const auto at = [&](double frame) { return QPointF(timeline->xOf(frame), y).toPoint(); };
+        QTest::mousePress(timeline, Qt::LeftButton, {}, at(20.5));
+        QVERIFY(showsFrame(player, 20));
+        for (double f : {30.5, 45.5, 61.5}) {
+            QMouseEvent move(QEvent::MouseMove, QPointF(at(f)), timeline->mapToGlobal(at(f)),
+                             Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+            QApplication::sendEvent(timeline, &move);
+        }
+        QTest::mouseRelease(timeline, Qt::LeftButton, {}, at(61.5));
+        QVERIFY(showsFrame(player, 61));
+        QCOMPARE(player.controller()->position(), qint64(61));
+    }
+
+    void transportCollapsesInANarrowPlayer()
+    {
+        ui::VideoPlayer player(true);
+        player.openVideo(source(), 0);
+        player.resize(1400, 600);
+        player.show();
+        QVERIFY(showsFrame(player, 0));
+        auto* bar = player.findChild<ui::CollapsingRow*>(QStringLiteral("transportBar"));
+        QVERIFY(bar);
+        auto* title = player.findChild<QLabel*>(QStringLiteral("videoTitle"));
+        auto* goTo = player.findChild<QSpinBox*>(QStringLiteral("goToFrame"));
+        auto* play = player.findChild<QWidget*>(QStringLiteral("playButton"));
+        auto* frame = player.findChild<QLabel*>(QStringLiteral("frameLabel"));
+        QTRY_VERIFY(title->isVisible() && goTo->isVisible());
+        // The player no longer needs the width of every control.
+        QVERIFY2(player.minimumSizeHint().width() <= 520,
+                 qPrintable(QString::number(player.minimumSizeHint().width())));
+        player.resize(player.minimumSizeHint().width(), 600);
+        QTRY_VERIFY(bar->isCollapsed(title));
+        QVERIFY(bar->isCollapsed(goTo));
+        QVERIFY(play->isVisible() && frame->isVisible());
+        QVERIFY(play->geometry().right() < frame->geometry().left());
+        QVERIFY(frame->geometry().right() <= bar->width());
+        player.resize(1400, 600);
+        QTRY_VERIFY(!bar->isCollapsed(title));
+        QVERIFY(goTo->isVisible());
     }
 
     void reopeningAnotherVideoDropsStaleFrames()
