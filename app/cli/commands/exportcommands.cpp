@@ -197,7 +197,7 @@ int runExportCrops(const Args& args, CommandContext& ctx)
 
 const CommandRegistration exportCrops{{
     "export crops",
-    "Write the mined track strips, or their single 128x128 crops, as image files.",
+    "Write the mined track strips, or their single 128x128 crops, as images.",
     [] {
         return CommandLine(
                    "export crops",
@@ -236,7 +236,7 @@ struct HeatmapFrame {
 /// frame (`roi`) or every ACP frame (`acp`) of the chosen videos; only the shard's names.
 std::map<std::string, std::vector<HeatmapFrame>>
 heatmapFrames(db::Project& project, const std::vector<db::VideoRecord>& videos, const Args& args,
-              const core::Shard& shard, ExportWriter& writer)
+              const core::Shard& shard, ExportWriter& writer, core::Feedback& feedback)
 {
     std::map<std::string, std::vector<HeatmapFrame>> out;
     std::map<std::string, const db::VideoRecord*> byCode;
@@ -275,9 +275,17 @@ heatmapFrames(db::Project& project, const std::vector<db::VideoRecord>& videos, 
     }
     const std::string select = args.value("select");
     if (select == "roi") {
-        for (const db::RoiFrameRecord& f : db::RoiRepository(project.connection()).frames())
+        long long elsewhere = 0;
+        for (const db::RoiFrameRecord& f : db::RoiRepository(project.connection()).frames()) {
             if (const auto it = byCode.find(f.videoCode); it != byCode.end())
                 add(*it->second, f.frameNumber - 1);
+            else
+                ++elsewhere;
+        }
+        if (elsewhere && !args.has("video"))
+            feedback.message(core::LogLevel::Warning,
+                             core::str(elsewhere, " EPIC-ROI frame(s) of videos that are not in "
+                                                  "the project left out"));
     } else if (select == "acp") {
         db::TrackRepository tracks(project.connection());
         for (const db::VideoRecord& v : videos)
@@ -385,7 +393,7 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
     const std::vector<db::VideoRecord> videos =
         chosenVideos(project, args.values("video"), core::Shard{});
     ExportWriter writer(fs::absolute(args.value("out")));
-    const auto frames = heatmapFrames(project, videos, args, shard, writer);
+    const auto frames = heatmapFrames(project, videos, args, shard, writer, ctx.feedback);
 
     // The infer options the maps depend on; the same strings go into every fingerprint.
     std::vector<std::string> inferOptions;
@@ -514,7 +522,7 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
 
 const CommandRegistration exportHeatmaps{{
     "export heatmaps",
-    "Write ROI, grasp or affordance maps of project frames (PNG, .npy, colour overlays).",
+    "Write ROI, grasp or affordance maps of project frames: PNG, .npy, overlays.",
     [] {
         return CommandLine(
                    "export heatmaps",
