@@ -2,6 +2,9 @@
 #include "widgets/roi/roicanvas.h"
 
 #include "core/roi/roiediting.h"
+#include "core/roi/roiraster.h"
+
+#include <opencv2/core.hpp>
 
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -10,6 +13,7 @@
 #include <QWheelEvent>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace hp::ui {
@@ -35,6 +39,38 @@ QPointF qpoint(core::Vec2 v)
 
 } // namespace
 
+QImage importedRasterOverlay(const cv::Mat& flags)
+{
+    if (flags.empty() || flags.type() != CV_8UC1)
+        return {};
+    // One colour per flag combination: the lowest category wins, then hands.
+    std::array<QRgb, 256> colour{};
+    for (int f = 0; f < 256; ++f) {
+        std::uint32_t rgb = 0;
+        bool shown = false;
+        for (int c = 1; c <= 4 && !shown; ++c)
+            if (f & core::roiCategoryBit(c)) {
+                rgb = core::roiCategoryColor(c);
+                shown = true;
+            }
+        if (!shown && (f & core::kRoiHandBit)) {
+            rgb = core::roiCategoryColor(0, true);
+            shown = true;
+        }
+        colour[std::size_t(f)] =
+            shown ? qRgba(int(rgb >> 16 & 0xff), int(rgb >> 8 & 0xff), int(rgb & 0xff), 255)
+                  : qRgba(0, 0, 0, 0);
+    }
+    QImage out(flags.cols, flags.rows, QImage::Format_ARGB32);
+    for (int y = 0; y < flags.rows; ++y) {
+        const std::uint8_t* in = flags.ptr<std::uint8_t>(y);
+        auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
+        for (int x = 0; x < flags.cols; ++x)
+            line[x] = colour[in[x]];
+    }
+    return out;
+}
+
 RoiCanvas::RoiCanvas(QWidget* parent)
     : QWidget(parent)
 {
@@ -47,11 +83,18 @@ RoiCanvas::RoiCanvas(QWidget* parent)
 void RoiCanvas::setFrame(const QImage& image, QSize size)
 {
     m_image = image;
+    m_imported = QImage();
     m_size = image.isNull() ? size : image.size();
     m_pending.clear();
     m_drag.reset();
     m_selected = -1;
     fit();
+}
+
+void RoiCanvas::setImportedMasks(const QImage& overlay)
+{
+    m_imported = overlay;
+    update();
 }
 
 void RoiCanvas::setRegions(std::vector<core::RoiRegion> regions)
@@ -465,6 +508,11 @@ void RoiCanvas::paintEvent(QPaintEvent*)
         p.fillRect(frameRect, QColor(96, 96, 100));
     else
         p.drawImage(frameRect, m_image);
+    if (!m_imported.isNull()) {
+        p.setOpacity(m_opacity);
+        p.drawImage(frameRect, m_imported);
+        p.setOpacity(1);
+    }
     for (std::size_t k = 0; k < m_regions.size(); ++k)
         if (visible(m_regions[k]))
             paintRegion(p, m_regions[k], int(k) == m_selected);

@@ -10,7 +10,16 @@
 #include <optional>
 #include <vector>
 
+namespace cv {
+class Mat;
+}
+
 namespace hp::ui {
+
+/// An imported ROI raster (core/roi flags, CV_8UC1) as an ARGB32 image of the same size: each
+/// positive pixel in the colour of its lowest category (red, green, blue, magenta), hands in
+/// the hand colour, everything else transparent. Null for an empty raster.
+QImage importedRasterOverlay(const cv::Mat& flags);
 
 /// The EPIC-ROI drawing surface: a full-resolution frame (zoom with the wheel about the
 /// cursor, pan with the middle button or Space+drag, F fits, 0 is 1:1) with its regions in
@@ -38,6 +47,10 @@ public:
 
     /// The frame's pixels (a null image: a grey frame of `size`).
     void setFrame(const QImage& image, QSize size);
+    /// The frame's imported masks (importedRasterOverlay; null: none), drawn under the
+    /// regions at the canvas opacity. setFrame() clears it.
+    void setImportedMasks(const QImage& overlay);
+    bool hasImportedMasks() const noexcept { return !m_imported.isNull(); }
     QSize frameSize() const noexcept { return m_size; }
     /// The regions shown, in drawing order; the selection is kept when the count allows.
     void setRegions(std::vector<core::RoiRegion> regions);
@@ -102,6 +115,7 @@ private:
     core::RoiRegion pendingRegion() const;
 
     QImage m_image;
+    QImage m_imported; ///< importedRasterOverlay of the frame, or null
     QSize m_size{1920, 1080};
     std::vector<core::RoiRegion> m_regions;
     Tool m_tool = Tool::Polygon;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/views/roiview.h"
 
+#include "core/base/error.h"
 #include "db/project.h"
+#include "db/roirepository.h"
 #include "widgets/commands/annotationstore.h"
 #include "widgets/commands/regioncommands.h"
 #include "widgets/common/projectsession.h"
@@ -148,6 +150,10 @@ RoiView::RoiView(ProjectSession& session, QWidget* parent)
     split->addWidget(side);
     split->setStretchFactor(0, 5);
     split->setStretchFactor(1, 1);
+    // Wide enough for a frame entry without eliding ("P01_11 #32617  12 regions, masks").
+    side->setMinimumWidth(m_frames->fontMetrics().horizontalAdvance(
+                              QStringLiteral("P01_11 #0000000  00 regions, masks")) +
+                          40);
     auto* layout = new QVBoxLayout(this);
     layout->addLayout(bar);
     layout->addWidget(split, 1);
@@ -240,11 +246,14 @@ void RoiView::reloadFrames()
     m_frames->clear();
     for (const db::RoiFrameRecord& f : repo.frames()) {
         const auto c = counts.find(f.id);
+        // Short enough for the side panel: video and frame number, then what the frame holds.
         auto* item = new QListWidgetItem(
-            QStringLiteral("%1  (%2 regions%3)")
-                .arg(QString::fromStdString(f.name))
-                .arg(c == counts.end() ? 0 : c->second.first)
-                .arg(c != counts.end() && c->second.second ? tr(", imported masks") : QString()));
+            QStringLiteral("%1 #%2  %3%4")
+                .arg(QString::fromStdString(f.videoCode))
+                .arg(f.frameNumber)
+                .arg(regionCount(c == counts.end() ? 0 : c->second.first))
+                .arg(c != counts.end() && c->second.second ? tr(", masks") : QString()));
+        item->setToolTip(QString::fromStdString(f.name));
         item->setData(Qt::UserRole, qint64(f.id));
         m_frames->addItem(item);
         if (f.id == current)
@@ -254,6 +263,11 @@ void RoiView::reloadFrames()
         m_frames->setCurrentRow(0);
         openFrame(m_frames->item(0)->data(Qt::UserRole).toLongLong());
     }
+}
+
+QString RoiView::regionCount(int n)
+{
+    return n == 1 ? tr("1 region") : tr("%1 regions").arg(n);
 }
 
 bool RoiView::openFrame(qint64 frameId)
@@ -271,6 +285,12 @@ bool RoiView::openFrame(qint64 frameId)
     if (image.isNull())
         image = CropImageSource(project).frame(m_frame.videoCode, m_frame.frameNumber);
     m_canvas->setFrame(image, QSize(m_frame.width, m_frame.height));
+    try {
+        m_canvas->setImportedMasks(
+            importedRasterOverlay(db::RoiRepository(project.connection()).importedRaster(frameId)));
+    } catch (const core::Error& e) {
+        m_status->setText(QString::fromUtf8(e.what())); // a damaged layer: say so, still edit
+    }
     reloadRegions();
     return true;
 }

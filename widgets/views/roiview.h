@@ -48,6 +48,8 @@ public:
     const std::vector<db::RoiRegionRecord>& storedRegions() const noexcept { return m_stored; }
 
 private:
+    /// "1 region", "N regions" (the frame list).
+    static QString regionCount(int n);
     void onProjectOpened();
     void onProjectClosed();
     void reloadFrames();

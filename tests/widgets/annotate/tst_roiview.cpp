@@ -233,6 +233,28 @@ private Q_SLOTS:
         QCOMPARE(int(gt.at<std::uint8_t>(1000, 200)), int(core::kGtHand));
         QVERIFY(ui::RegionList::describe(0, regions[0].region).contains(QStringLiteral("hand")));
     }
+
+    void importedMasksAreShownUnderTheRegions()
+    {
+        Fixture f(project());
+        QVERIFY(!f.canvas().hasImportedMasks());
+        cv::Mat flags(1080, 1920, CV_8UC1, cv::Scalar(0));
+        flags(cv::Rect(100, 100, 200, 100)).setTo(core::roiCategoryBit(2));
+        flags(cv::Rect(1000, 500, 50, 50)).setTo(core::kRoiHandBit);
+        db::RoiRepository repo(f.project->connection());
+        db::writeTransaction(f.project->connection(), [&] { repo.setRaster(f.frameId, flags); });
+        QVERIFY(f.view->openFrame(f.frameId));
+        QVERIFY(f.canvas().hasImportedMasks());
+
+        const QImage overlay = ui::importedRasterOverlay(flags);
+        QCOMPARE(overlay.size(), QSize(1920, 1080));
+        const auto rgb = [](std::uint32_t c) {
+            return qRgb(int(c >> 16), int(c >> 8 & 0xff), int(c & 0xff));
+        };
+        QCOMPARE(overlay.pixel(150, 150), rgb(core::roiCategoryColor(2)));
+        QCOMPARE(overlay.pixel(1020, 520), rgb(core::roiCategoryColor(0, true)));
+        QCOMPARE(qAlpha(overlay.pixel(10, 10)), 0);
+    }
 };
 
 QTEST_MAIN(TestRoiView)
