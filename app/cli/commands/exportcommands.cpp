@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <ostream>
 #include <set>
@@ -349,6 +350,44 @@ cv::Mat overlayImage(const cv::Mat& bgrFrame, const cv::Mat& gray, ui::Colormap 
 }
 
 constexpr const char* kWorkPrefix = ".work-";
+/// Frames per `infer` call.
+constexpr std::size_t kInferChunk = 32;
+
+/// A frame with outputs to write: {relative name, fingerprint} each, the overlay first (it
+/// reads the PNG before that is renamed into place).
+struct PendingFrame {
+    const HeatmapFrame* frame;
+    std::vector<std::pair<std::string, std::string>> outputs;
+};
+
+struct OverlayStyle {
+    ui::Colormap colormap = ui::Colormap::Viridis;
+    double opacity = 0.5;
+};
+
+/// Puts what infer wrote into `work` for one frame in place (a rename: infer wrote it
+/// atomically) and draws its overlay from the frame `frameAt` decodes (BGR).
+void placeOutputs(ExportWriter& writer, const fs::path& work, const PendingFrame& p,
+                  const std::function<cv::Mat(std::int64_t)>& frameAt, const OverlayStyle& style)
+{
+    const fs::path png = work / ("final_" + p.frame->name + ".png");
+    const fs::path npy = work / ("final_" + p.frame->name + ".npy");
+    for (const auto& [relative, key] : p.outputs) {
+        if (writer.complete(relative, key)) {
+            writer.skip();
+        } else if (core::startsWith(relative, "overlay_")) {
+            const cv::Mat gray = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+            if (gray.empty())
+                throw core::FileError(png, "infer wrote no readable map");
+            const cv::Mat overlay =
+                overlayImage(frameAt(p.frame->index), gray, style.colormap, style.opacity);
+            writer.write(relative, encodeImage(overlay, "png", writer.resolve(relative)), key);
+        } else {
+            fs::rename(core::endsWith(relative, ".npy") ? npy : png, writer.resolve(relative));
+            writer.recordWritten(relative, key);
+        }
+    }
+}
 
 /// Removes the work folders of export processes that no longer run (killed mid-video).
 void removeStaleWorkFolders(const fs::path& root)
@@ -412,6 +451,7 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
     for (const char* name : {"scales", "grid"})
         base.add(args.value(name));
     const std::string overlayStyle = core::str(args.value("colormap"), "@", opacity);
+    const OverlayStyle style{*colormap, opacity};
 
     // infer writes here first (one folder per process: shards may share --out).
     removeStaleWorkFolders(writer.root());
@@ -427,16 +467,11 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
             continue;
         const fs::path media = project.resolvePath(video.path);
         const std::string mediaKey = Fingerprint().addFile(media).hex();
-        struct Pending {
-            const HeatmapFrame* frame;
-            std::vector<std::pair<std::string, std::string>> outputs; ///< {relative, key}
-        };
-        std::vector<Pending> pending;
+        std::vector<PendingFrame> pending;
         for (const HeatmapFrame& f : it->second) {
             ++frameCount;
             const std::string key = Fingerprint(base).add(mediaKey).add(f.name).hex();
-            Pending p{&f, {}};
-            // The overlay first: it reads the PNG before that is renamed into place.
+            PendingFrame p{&f, {}};
             if (formats.overlay)
                 p.outputs.emplace_back("overlay_" + f.name + ".png",
                                        Fingerprint().add(key).add(overlayStyle).hex());
@@ -456,57 +491,45 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
             done += it->second.size();
             continue;
         }
-        std::string list;
-        for (const Pending& p : pending)
-            list += core::str(list.empty() ? "" : ",", p.frame->index);
-        std::vector<std::string> argv{"infer",        kind,
-                                      "--checkpoint", checkpoint.string(),
-                                      "--project",    projectFile.string(),
-                                      "--video",      video.code,
-                                      "--frames",     list,
-                                      "--out",        work.string()};
-        argv.insert(argv.end(), inferOptions.begin(), inferOptions.end());
-        try {
-            runSubcommand(argv, ctx);
-        } catch (const core::CanceledError&) {
-            throw;
-        } catch (const std::exception& e) {
-            writer.fail(video.code, e.what());
-            done += it->second.size();
-            continue;
-        }
-        computed += std::int64_t(pending.size());
         std::unique_ptr<core::VideoReader> reader;
-        for (const Pending& p : pending) {
-            ctx.feedback.throwIfCanceled();
+        // Chunks, so a kill loses at most one chunk's journal lines (and the maps are cached).
+        for (std::size_t first = 0; first < pending.size(); first += kInferChunk) {
+            const std::size_t end = std::min(pending.size(), first + kInferChunk);
+            std::string list;
+            for (std::size_t k = first; k < end; ++k)
+                list += core::str(list.empty() ? "" : ",", pending[k].frame->index);
+            std::vector<std::string> argv{"infer",        kind,
+                                          "--checkpoint", checkpoint.string(),
+                                          "--project",    projectFile.string(),
+                                          "--video",      video.code,
+                                          "--frames",     list,
+                                          "--out",        work.string()};
+            argv.insert(argv.end(), inferOptions.begin(), inferOptions.end());
             try {
-                const fs::path png = work / ("final_" + p.frame->name + ".png");
-                const fs::path npy = work / ("final_" + p.frame->name + ".npy");
-                for (const auto& [relative, key] : p.outputs) {
-                    if (writer.complete(relative, key)) {
-                        writer.skip();
-                    } else if (core::startsWith(relative, "overlay_")) {
-                        if (!reader)
-                            reader = core::VideoReader::open(media);
-                        const cv::Mat gray = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
-                        if (gray.empty())
-                            throw core::FileError(png, "infer wrote no readable map");
-                        writer.write(relative,
-                                     encodeImage(overlayImage(reader->frame(p.frame->index), gray,
-                                                              *colormap, opacity),
-                                                 "png", writer.resolve(relative)),
-                                     key);
-                    } else {
-                        // Written atomically by infer; a rename keeps it atomic here.
-                        const fs::path from = core::endsWith(relative, ".npy") ? npy : png;
-                        fs::rename(from, writer.resolve(relative));
-                        writer.recordWritten(relative, key);
-                    }
-                }
+                runSubcommand(argv, ctx);
             } catch (const core::CanceledError&) {
                 throw;
             } catch (const std::exception& e) {
-                writer.fail(p.frame->name, e.what());
+                writer.fail(core::str(video.code, " frames ", list), e.what());
+                continue;
+            }
+            computed += std::int64_t(end - first);
+            for (std::size_t k = first; k < end; ++k) {
+                ctx.feedback.throwIfCanceled();
+                try {
+                    placeOutputs(
+                        writer, work, pending[k],
+                        [&](std::int64_t index) {
+                            if (!reader)
+                                reader = core::VideoReader::open(media);
+                            return reader->frame(index);
+                        },
+                        style);
+                } catch (const core::CanceledError&) {
+                    throw;
+                } catch (const std::exception& e) {
+                    writer.fail(pending[k].frame->name, e.what());
+                }
             }
         }
         done += it->second.size();
