@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// bench_gui [--out DIR] [--json FILE] [--quick]
+// bench_gui [--out DIR] [--json FILE] [--quick] [--only video|project|timeline]
 //
 // The video browser under load, in a real event loop (offscreen unless a display is set):
 //   * scrubbing: the mouse drags across the whole timeline of a 456x256 59.94 fps video and
@@ -50,6 +50,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -67,7 +68,31 @@ struct VideoSpec {
     int frames;
 };
 
-/// Measures event-loop stalls: a 5 ms timer whose late ticks are the stalls.
+/// CPU time of the calling thread, ms.
+double threadCpuMs()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) * 1e3 + double(t.tv_nsec) / 1e6;
+}
+
+/// Time the calling thread has spent runnable but waiting for a core, ms (Linux schedstat;
+/// 0 where unavailable).
+double threadRunQueueMs()
+{
+    std::FILE* f = std::fopen("/proc/thread-self/schedstat", "r");
+    if (!f)
+        return 0;
+    unsigned long long run = 0, wait = 0;
+    const int n = std::fscanf(f, "%llu %llu", &run, &wait);
+    std::fclose(f);
+    return n == 2 ? double(wait) / 1e6 : 0;
+}
+
+/// Measures event-loop stalls: a 5 ms timer whose late ticks are the stalls. For the longest
+/// one it also keeps the GUI thread's CPU time over that gap and its time waiting for a core:
+/// CPU near the gap is work on the GUI thread, run-queue time near it is a loaded machine,
+/// neither is the thread blocked (a lock, I/O).
 class StallProbe {
 public:
     StallProbe()
@@ -76,9 +101,17 @@ public:
         m_timer.setInterval(5);
         QObject::connect(&m_timer, &QTimer::timeout, [this] {
             const double gap = double(m_clock.nsecsElapsed()) / 1e6;
+            const double cpu = threadCpuMs();
+            const double queued = threadRunQueueMs();
             m_clock.restart();
             const double stall = gap - 5;
-            m_max = std::max(m_max, stall);
+            if (stall > m_max) {
+                m_max = stall;
+                m_maxCpu = cpu - m_lastCpu;
+                m_maxQueued = queued - m_lastQueued;
+            }
+            m_lastCpu = cpu;
+            m_lastQueued = queued;
             if (stall > 50)
                 ++m_over50;
         });
@@ -86,18 +119,30 @@ public:
     void start()
     {
         m_max = 0;
+        m_maxCpu = 0;
         m_over50 = 0;
+        m_maxQueued = 0;
+        m_lastCpu = threadCpuMs();
+        m_lastQueued = threadRunQueueMs();
         m_clock.start();
         m_timer.start();
     }
     void stop() { m_timer.stop(); }
     double maxStall() const { return m_max; }
+    /// GUI-thread CPU ms during the longest stall.
+    double maxStallCpu() const { return m_maxCpu; }
+    /// GUI-thread ms waiting for a core during the longest stall.
+    double maxStallQueued() const { return m_maxQueued; }
     int over50() const { return m_over50; }
 
 private:
     QTimer m_timer;
     QElapsedTimer m_clock;
     double m_max = 0;
+    double m_maxCpu = 0;
+    double m_lastCpu = 0;
+    double m_maxQueued = 0;
+    double m_lastQueued = 0;
     int m_over50 = 0;
 };
 
@@ -107,6 +152,8 @@ struct Stats {
     double p50 = 0, p95 = 0, max = 0;
     double rate = 0; ///< frames shown per second (playback)
     double maxStall = 0;
+    double maxStallCpu = 0;    ///< GUI-thread CPU ms during the longest stall
+    double maxStallQueued = 0; ///< GUI-thread ms waiting for a core during it
     int stallsOver50 = 0;
     double seconds = 0;
 };
@@ -129,6 +176,8 @@ Stats summarise(std::string name, const std::vector<double>& latencies, const St
     s.p95 = percentile(latencies, 0.95);
     s.max = latencies.empty() ? 0 : *std::max_element(latencies.begin(), latencies.end());
     s.maxStall = probe.maxStall();
+    s.maxStallCpu = probe.maxStallCpu();
+    s.maxStallQueued = probe.maxStallQueued();
     s.stallsOver50 = probe.over50();
     return s;
 }
@@ -425,8 +474,9 @@ std::vector<Stats> timelinePaint()
 
 struct LoadResult {
     Stats stats;
-    double browserMs = 0; ///< project set -> first frame painted in the browser
-    double tableMs = 0;   ///< project set -> every track row in the table
+    double browserMs = 0;  ///< project set -> first frame painted in the browser
+    double tableMs = 0;    ///< project set -> every track row in the table
+    double fileOpenMs = 0; ///< db::Project::open of the file, before setProject
     int rows = 0;
 };
 
@@ -446,11 +496,17 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     spin(200);
 
     LoadResult result;
+    // Project::open (schema check, integrity check) is timed on its own: the views' part is
+    // what follows setProject().
+    QElapsedTimer fileClock;
+    fileClock.start();
+    auto project = std::make_unique<db::Project>(db::Project::open(file));
+    result.fileOpenMs = double(fileClock.nsecsElapsed()) / 1e6;
     StallProbe probe;
     probe.start();
     QElapsedTimer clock;
     clock.start();
-    session.setProject(std::make_unique<db::Project>(db::Project::open(file)));
+    session.setProject(std::move(project));
     const auto connection =
         QObject::connect(browser->player(), &ui::VideoPlayer::frameDisplayed, [&](qint64, double) {
             if (result.browserMs == 0)
@@ -484,8 +540,9 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
 
 void printRow(const Stats& s)
 {
-    std::printf("%-28s %7d %9.1f %9.1f %9.1f %9.1f %10.1f %6d\n", s.name.c_str(), s.samples, s.p50,
-                s.p95, s.max, s.rate, s.maxStall, s.stallsOver50);
+    std::printf("%-28s %7d %9.1f %9.1f %9.1f %9.1f %10.1f %8.1f %8.1f %6d\n", s.name.c_str(),
+                s.samples, s.p50, s.p95, s.max, s.rate, s.maxStall, s.maxStallCpu, s.maxStallQueued,
+                s.stallsOver50);
 }
 
 QJsonObject toJson(const Stats& s)
@@ -497,6 +554,8 @@ QJsonObject toJson(const Stats& s)
             {"max_ms", s.max},
             {"fps", s.rate},
             {"max_stall_ms", s.maxStall},
+            {"max_stall_gui_cpu_ms", s.maxStallCpu},
+            {"max_stall_run_queue_ms", s.maxStallQueued},
             {"stalls_over_50ms", s.stallsOver50},
             {"seconds", s.seconds}};
 }
@@ -508,6 +567,7 @@ int main(int argc, char** argv)
     fs::path dir = "/tmp/handprobe-bench-gui";
     std::string json;
     bool quick = false;
+    std::string only; // empty: every case
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--out" && i + 1 < argc)
@@ -516,8 +576,13 @@ int main(int argc, char** argv)
             json = argv[++i];
         else if (a == "--quick")
             quick = true;
+        else if (a == "--only" && i + 1 < argc &&
+                 (std::string(argv[i + 1]) == "video" || std::string(argv[i + 1]) == "project" ||
+                  std::string(argv[i + 1]) == "timeline"))
+            only = argv[++i];
         else {
-            std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick]\n");
+            std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick] "
+                                 "[--only video|project|timeline]\n");
             return 2;
         }
     }
@@ -538,7 +603,8 @@ int main(int argc, char** argv)
 
     std::vector<Stats> rows;
     bool identityOk = true;
-    {
+    const auto runs = [&only](const char* group) { return only.empty() || only == group; };
+    if (runs("video")) {
         QWidget window;
         window.resize(1400, 900);
         auto* player = new ui::VideoPlayer(true, &window);
@@ -555,25 +621,32 @@ int main(int argc, char** argv)
                 play(*player, std::string("play 4x ") + spec.name, 4, quick ? 1000 : 2000));
         }
     }
-    const LoadResult load = openProject(projectFile, tracks);
-    rows.push_back(load.stats);
-    for (const Stats& s : timelinePaint())
-        rows.push_back(s);
+    LoadResult load;
+    if (runs("project")) {
+        load = openProject(projectFile, tracks);
+        rows.push_back(load.stats);
+    }
+    if (runs("timeline"))
+        for (const Stats& s : timelinePaint())
+            rows.push_back(s);
 
-    std::printf("%-28s %7s %9s %9s %9s %9s %10s %6s\n", "case", "frames", "p50 ms", "p95 ms",
-                "max ms", "fps", "stall ms", ">50ms");
-    std::printf("(frames: frames painted; for the timeline rows, spans drawn per paint)\n");
+    std::printf("%-28s %7s %9s %9s %9s %9s %10s %8s %8s %6s\n", "case", "frames", "p50 ms",
+                "p95 ms", "max ms", "fps", "stall ms", "its CPU", "queued", ">50ms");
+    std::printf(
+        "(frames: frames painted; for the timeline rows, spans drawn per paint; its CPU: "
+        "GUI-thread CPU ms during the longest stall; queued: ms of it waiting for a core)\n");
     for (const Stats& s : rows)
         printRow(s);
-    std::printf("project with %d videos, %d tracks: browser first frame %.0f ms, table (%d rows) "
-                "%.0f ms\n",
-                videos, tracks, load.browserMs, load.rows, load.tableMs);
+    std::printf("project with %d videos, %d tracks: Project::open %.0f ms, then browser first "
+                "frame %.0f ms, table (%d rows) %.0f ms\n",
+                videos, tracks, load.fileOpenMs, load.browserMs, load.rows, load.tableMs);
     if (!json.empty()) {
         QJsonArray array;
         for (const Stats& s : rows)
             array.append(toJson(s));
         QJsonObject root{{"cases", array},
                          {"project", QJsonObject{{"videos", videos},
+                                                 {"project_open_ms", load.fileOpenMs},
                                                  {"tracks", tracks},
                                                  {"browser_first_frame_ms", load.browserMs},
                                                  {"table_ms", load.tableMs},

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/tracks/trackfilmstrip.h"
 
+#include "widgets/video/loaderpool.h"
 #include "widgets/video/overlaypainter.h"
 
 #include <QFutureWatcher>
@@ -97,8 +98,8 @@ void TrackFilmstrip::startLoads()
             const Pair images = watcher->result();
             setStripImages(int(i), images.first, images.second);
         });
-        watcher->setFuture(
-            QtConcurrent::run([objects = m_strips[i].objectPath, hands = m_strips[i].handPath] {
+        watcher->setFuture(QtConcurrent::run(
+            loaderPool(), [objects = m_strips[i].objectPath, hands = m_strips[i].handPath] {
                 return Pair(readStrip(objects), readStrip(hands));
             }));
     }

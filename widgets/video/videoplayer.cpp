@@ -5,6 +5,7 @@
 #include "core/base/feedback.h"
 #include "widgets/timeline/timelineview.h"
 #include "widgets/video/collapsingrow.h"
+#include "widgets/video/loaderpool.h"
 #include "widgets/video/overlaylegend.h"
 #include "widgets/video/playbackcontroller.h"
 #include "widgets/video/videoannotations.h"
@@ -339,15 +340,16 @@ void VideoPlayer::startAnnotationLoad(AnnotationLoader loader)
         else if (!loaded.error.isEmpty())
             m_view->setMessage(tr("Annotations not loaded: %1").arg(loaded.error));
     });
-    watcher->setFuture(QtConcurrent::run([loader = std::move(loader), feedback]() -> Loaded {
-        try {
-            return {loader(*feedback), {}};
-        } catch (const core::CanceledError&) {
-            return {};
-        } catch (const std::exception& e) {
-            return {nullptr, QString::fromUtf8(e.what())};
-        }
-    }));
+    watcher->setFuture(
+        QtConcurrent::run(loaderPool(), [loader = std::move(loader), feedback]() -> Loaded {
+            try {
+                return {loader(*feedback), {}};
+            } catch (const core::CanceledError&) {
+                return {};
+            } catch (const std::exception& e) {
+                return {nullptr, QString::fromUtf8(e.what())};
+            }
+        }));
 }
 
 void VideoPlayer::setAnnotations(std::shared_ptr<const VideoAnnotations> annotations)

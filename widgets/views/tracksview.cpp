@@ -12,6 +12,7 @@
 #include "widgets/tracks/trackloader.h"
 #include "widgets/tracks/tracktablemodel.h"
 #include "widgets/video/annotationloader.h"
+#include "widgets/video/loaderpool.h"
 #include "widgets/video/playbackcontroller.h"
 #include "widgets/video/videoannotations.h"
 #include "widgets/video/videoplayer.h"
@@ -201,7 +202,7 @@ void TracksView::reload()
             m_count->setText(tr("Tracks not loaded: %1").arg(QString::fromUtf8(e.what())));
         }
     });
-    watcher->setFuture(QtConcurrent::run([file = project->file()] {
+    watcher->setFuture(QtConcurrent::run(loaderPool(), [file = project->file()] {
         db::Connection connection = db::Connection::open(file, db::Connection::Mode::ReadOnly);
         core::Feedback feedback;
         return loadTrackTable(connection, feedback);
