@@ -28,6 +28,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <functional>
@@ -389,16 +390,28 @@ void placeOutputs(ExportWriter& writer, const fs::path& work, const PendingFrame
     }
 }
 
-/// Removes the work folders of export processes that no longer run (killed mid-video).
-void removeStaleWorkFolders(const fs::path& root)
+/// "<prefix><host>-": this host's work folders (shards on other hosts may share --out).
+std::string hostWorkPrefix()
+{
+    char host[256] = {};
+    if (::gethostname(host, sizeof host - 1) != 0)
+        host[0] = '\0';
+    std::string name(host);
+    std::replace_if(
+        name.begin(), name.end(), [](char c) { return !std::isalnum(std::uint8_t(c)); }, '_');
+    return core::str(kWorkPrefix, name, "-");
+}
+
+/// Removes this host's work folders of export processes that no longer run (killed).
+void removeStaleWorkFolders(const fs::path& root, const std::string& prefix)
 {
     std::error_code ec;
     for (const fs::directory_entry& e : fs::directory_iterator(root, ec)) {
         const std::string name = e.path().filename().string();
-        if (!e.is_directory() || !core::startsWith(name, kWorkPrefix))
+        if (!e.is_directory() || !core::startsWith(name, prefix))
             continue;
         try {
-            const auto pid = core::parseInt(name.substr(std::strlen(kWorkPrefix)), "pid");
+            const auto pid = core::parseInt(name.substr(prefix.size()), "pid");
             if (pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH)
                 fs::remove_all(e.path(), ec);
         } catch (const core::InvalidArgument&) {
@@ -434,7 +447,7 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
     ExportWriter writer(fs::absolute(args.value("out")));
     const auto frames = heatmapFrames(project, videos, args, shard, writer, ctx.feedback);
 
-    // The infer options the maps depend on; the same strings go into every fingerprint.
+    // What is passed on to infer.
     std::vector<std::string> inferOptions;
     for (const char* name : {"scales", "grid", "device", "batch", "threads"})
         if (args.has(name))
@@ -454,8 +467,9 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
     const OverlayStyle style{*colormap, opacity};
 
     // infer writes here first (one folder per process: shards may share --out).
-    removeStaleWorkFolders(writer.root());
-    const fs::path work = writer.resolve(core::str(kWorkPrefix, ::getpid()));
+    const std::string workPrefix = hostWorkPrefix();
+    removeStaleWorkFolders(writer.root(), workPrefix);
+    const fs::path work = writer.resolve(core::str(workPrefix, ::getpid()));
     long long frameCount = 0, computed = 0;
     std::size_t done = 0, total = 0;
     for (const auto& [code, list] : frames)
