@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `handprobe export crops|heatmaps|metrics` on a tiny project built here (one short
+// `handprobe export crops|heatmaps|embeddings|metrics` on a tiny project built here (one short
 // clip, synthetic detections, mined with the built executable; tiny checkpoints trained for
 // one step): file names, shapes and values, reruns that skip
 // everything, a hostile video id refused, and NumPy/json reading what was written.
@@ -301,6 +301,46 @@ private Q_SLOTS:
         QVERIFY(std::abs(parts[4].toDouble() - sum) < 1e-3 * std::max(1.0, sum));
     }
 
+    void embeddings()
+    {
+        trainStates();
+        const fs::path out = m_root / "emb" / "objects.npy";
+        const QStringList args{"export",    "embeddings", "--checkpoint", q(m_states),
+                               "--project", q(m_project), "--out",        q(out),
+                               "--threads", "1",          "--image-size", "32"};
+        const json r = runJson(args);
+        QVERIFY(!r.is_null());
+        QCOMPARE(r["exported"].get<int>(), 2);
+        const core::NdArray e = core::readNpy(out);
+        QCOMPARE(e.shape.size(), std::size_t(2));
+        QCOMPARE(e.shape[0], r["rows"].get<std::int64_t>());
+        QCOMPARE(e.shape[1], std::int64_t(512));
+        const fs::path index = m_root / "emb" / "objects.index.csv";
+        QVERIFY(fs::exists(index));
+
+        const json again = runJson(args);
+        QCOMPARE(again["exported"].get<int>(), 0);
+        QCOMPARE(again["skipped"].get<int>(), 2);
+
+        if (!hasNumpy())
+            QSKIP("/usr/bin/python3 with numpy is not available");
+        const auto values = e.values<float>();
+        const QString got =
+            python(QStringLiteral("import numpy as np, csv; a = np.load('%1'); rows = "
+                                  "list(csv.DictReader(open('%2'))); print(a.shape[0], a.shape[1], "
+                                  "len(rows), rows[0]['video'], repr(float(a[0, 0])), "
+                                  "repr(float(a[-1, -1])))")
+                       .arg(q(out), q(index)));
+        const QStringList parts = got.split(QLatin1Char(' '));
+        QCOMPARE(parts.size(), 6);
+        QCOMPARE(parts[0].toLongLong(), e.shape[0]);
+        QCOMPARE(parts[1].toLongLong(), e.shape[1]);
+        QCOMPARE(parts[2].toLongLong(), e.shape[0]);
+        QCOMPARE(parts[3], QStringLiteral("P01_01"));
+        QCOMPARE(parts[4].toFloat(), values.front());
+        QCOMPARE(parts[5].toFloat(), values.back());
+    }
+
     void metrics()
     {
         const fs::path json_ = m_root / "metrics.json";
@@ -394,10 +434,41 @@ private:
         QVERIFY(!r.is_null());
     }
 
+    void trainStates()
+    {
+        if (!m_states.empty())
+            return;
+        m_states = m_root / "tsc.pt";
+        const json r = runJson({"train",
+                                "states",
+                                "--method",
+                                "tsc",
+                                "--project",
+                                q(m_project),
+                                "--out",
+                                q(m_states),
+                                "--epochs",
+                                "1",
+                                "--batch",
+                                "4",
+                                "--image-size",
+                                "32",
+                                "--max-batches",
+                                "1",
+                                "--threads",
+                                "1",
+                                "--checkpoint-every",
+                                "1",
+                                "--keep-every",
+                                "0"});
+        QVERIFY(!r.is_null());
+    }
+
     QTemporaryDir m_dir;
     fs::path m_root;
     fs::path m_project;
     fs::path m_acp;
+    fs::path m_states;
 };
 
 QTEST_GUILESS_MAIN(TestExportCommands)

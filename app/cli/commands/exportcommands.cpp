@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Batch exports of a project (issue #11): `handprobe export crops|heatmaps|metrics`.
+// Batch exports of a project (issue #11): `handprobe export crops|heatmaps|embeddings|metrics`.
 // Each follows the rules of app/cli/exportwriter.h (atomic, resumable, inside --out, one
-// summary line). Heatmaps run the `infer` command through runSubcommand(), so the maps are
-// exactly its. docs/formats.md lists the files.
+// summary line). Heatmaps and embeddings run the `infer` and `embed` commands through
+// runSubcommand(), so the maps and vectors are exactly theirs. docs/formats.md lists the files.
 #include "app/cli/command.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/exportwriter.h"
@@ -598,6 +598,100 @@ const CommandRegistration exportHeatmaps{{
                     "kitchen.handprobe --out maps --formats png,overlay --colormap jet\n");
     },
     runExportHeatmaps,
+    true,
+}};
+
+// ---- export embeddings ---------------------------------------------------------------------
+
+int runExportEmbeddings(const Args& args, CommandContext& ctx)
+{
+    const std::string crops = args.value("crops");
+    if (crops != "object" && crops != "hand")
+        throw UsageError("--crops: expected object or hand, not '" + crops + "'");
+    const core::Shard shard = shardOption(args);
+    const fs::path checkpoint = fs::absolute(args.value("checkpoint"));
+    const fs::path projectFile = fs::absolute(args.value("project"));
+    const fs::path out = fs::absolute(args.value("out"));
+    if (out.extension() != ".npy")
+        throw UsageError("--out: the embeddings file must end in .npy");
+    if (!shard.whole())
+        throw UsageError("--shard: not yet available for export embeddings (needs embed --shard)");
+    std::vector<std::string> options{"--crops", crops};
+    for (const char* name : {"layer", "network", "image-size", "batch", "device", "threads"})
+        options.insert(options.end(), {std::string("--") + name, args.value(name)});
+
+    // Up to date: the same checkpoint, options and strip files as the run that wrote it.
+    Fingerprint key;
+    key.addFile(checkpoint);
+    for (const std::string& o : options)
+        key.add(o);
+    {
+        db::Project project = db::Project::open(projectFile, /*readOnly=*/true);
+        const fs::path data = project.dataDir();
+        for (const db::TrackSegmentRecord& g :
+             db::TrackRepository(project.connection()).segments("object")) {
+            const std::string& strip = crops == "hand" ? g.handStrip : g.objectStrip;
+            key.add(g.name).add(std::int64_t(g.range.count));
+            if (!strip.empty())
+                key.addFile(core::resolveInside(data, strip));
+        }
+    }
+    ExportWriter writer(out.parent_path());
+    const std::string fingerprint = key.hex();
+    std::vector<std::string> argv{"embed",     "--checkpoint",       checkpoint.string(),
+                                  "--project", projectFile.string(), "--out",
+                                  out.string()};
+    argv.insert(argv.end(), options.begin(), options.end());
+    json result;
+    const fs::path part = out;
+    const fs::path index = fs::path(out).replace_extension(".index.csv"); // embed's sidecar
+    const std::string npyName = part.filename().string();
+    const std::string indexName = index.filename().string();
+    if (writer.complete(npyName, fingerprint) && writer.complete(indexName, fingerprint)) {
+        writer.skip(2);
+    } else {
+        ctx.feedback.setStage("export embeddings");
+        result = runSubcommand(argv, ctx);
+        writer.recordWritten(npyName, fingerprint);
+        writer.recordWritten(indexName, fingerprint);
+    }
+    ctx.feedback.finishLine();
+    json extra = {
+        {"embeddings", part.string()}, {"index", index.string()}, {"shard", shard.text()}};
+    if (!result.is_null())
+        for (const char* k : {"rows", "dim", "model"})
+            extra[k] = result[k];
+    return writer.finish(ctx, extra);
+}
+
+const CommandRegistration exportEmbeddings{{
+    "export embeddings",
+    "Embed every strip crop of a project into X.npy + X.index.csv.",
+    [] {
+        return CommandLine(
+                   "export embeddings",
+                   "Write the files of `handprobe embed --project` (OUT.npy: rows x dim "
+                   "float32; OUT.index.csv: row, id, track, video, participant, sample) for "
+                   "every crop of the project's object strips or hand strips, each file "
+                   "atomically. Skipped when both files are complete and up to date: written by "
+                   "this command from the same checkpoint file (path, size, time), options and "
+                   "strip files (OUT's folder holds the .handprobe-export list).")
+            .required("checkpoint", "CKPT",
+                      "A `train states` checkpoint, or a torchvision ResNet state dict.")
+            .required("project", "FILE", "The project with mined track strips.")
+            .required("out", "X.npy", "The embeddings file; X.index.csv is written beside it.")
+            .option("crops", "object|hand", "Which strips: the object or the hand crops.", "object")
+            .option("layer", "trunk|head", "trunk (512-d ResNet output) or head (§8).", "trunk")
+            .option("network", "object|hand", "TSC+OHC: the object or the hand network.", "object")
+            .option("image-size", "PX", "Network input size (0: the checkpoint's).", "0")
+            .option("batch", "N", "Crops per forward pass.", "64")
+            .option("device", "cpu|cuda", "Where to run.", "cpu")
+            .option("threads", "N", "LibTorch threads (0: all cores).", "0")
+            .option("shard", "K/N", kShardHelp, "1/1")
+            .epilog("Example:\n  handprobe export embeddings --checkpoint tsc-ohc.pt --project "
+                    "kitchen.handprobe --out emb/objects.npy\n");
+    },
+    runExportEmbeddings,
     true,
 }};
 
