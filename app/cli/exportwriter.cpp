@@ -90,8 +90,10 @@ ExportWriter::ExportWriter(fs::path root)
     if (ec || !fs::is_directory(m_root))
         throw core::FileError(m_root, "cannot create the output folder: " + ec.message());
     const fs::path journal = m_root / kJournalName;
+    bool cutLine = false;
     if (fs::exists(journal)) {
         const std::string text = core::readFile(journal, kMaxJournalBytes);
+        cutLine = !text.empty() && text.back() != '\n';
         std::size_t begin = 0;
         while (begin < text.size()) {
             const std::size_t end = text.find('\n', begin);
@@ -116,6 +118,9 @@ ExportWriter::ExportWriter(fs::path root)
     m_journal = ::open(journal.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (m_journal < 0)
         throw core::FileError(journal, std::string("cannot open: ") + std::strerror(errno));
+    // End a line cut by a kill, so the next record starts on a line of its own.
+    if (cutLine && ::write(m_journal, "\n", 1) != 1)
+        throw core::FileError(journal, std::string("cannot append: ") + std::strerror(errno));
 }
 
 ExportWriter::~ExportWriter()

@@ -192,21 +192,21 @@ private Q_SLOTS:
         QCOMPARE(r["skipped"].get<long long>(), 0LL);
         QVERIFY(r["failed"].empty());
 
-        // A rerun writes nothing (and says so); a deleted file (a kill before its rename)
-        // comes back alone, and a journal line cut by the kill is ignored.
+        // A deleted file (a kill before its rename) comes back alone, a journal line cut by
+        // the kill is ignored; then a rerun writes nothing (and says so).
         const QStringList args{"export", "crops", "--project", q(m_project),
                                "--out",  q(out),  "--kind",    "both"};
+        fs::remove(filesUnder(out, ".jpg").front());
+        std::ofstream(out / ".handprobe-export", std::ios::app) << "0123\t12"; // cut line
+        const json resumed = runJson(args);
+        QCOMPARE(resumed["exported"].get<long long>(), 1LL);
+        QCOMPARE(resumed["skipped"].get<long long>(), expected - 1);
         const test::ProcessResult text = test::runHandprobe(args);
         QCOMPARE(text.exitCode, 0);
         QCOMPARE(text.out,
                  QStringLiteral("exported 0, skipped %1 already complete, 0 failed -> %2\n")
                      .arg(expected)
                      .arg(q(out)));
-        fs::remove(filesUnder(out, ".jpg").front());
-        std::ofstream(out / ".handprobe-export", std::ios::app) << "0123\t12"; // cut line
-        const json resumed = runJson(args);
-        QCOMPARE(resumed["exported"].get<long long>(), 1LL);
-        QCOMPARE(resumed["skipped"].get<long long>(), expected - 1);
     }
 
     void cropsAsSingleImages()
