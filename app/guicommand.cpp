@@ -11,9 +11,11 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
+#include <QTemporaryDir>
 #include <QTimer>
 
 #include <cstdlib>
+#include <memory>
 #include <ostream>
 
 namespace hp::app {
@@ -54,8 +56,13 @@ int runGui(const Args& args, CommandContext& ctx)
     if (QFile style(QStringLiteral(":/styles/handprobe.qss")); style.open(QIODevice::ReadOnly))
         app.setStyleSheet(QString::fromUtf8(style.readAll()));
 
-    Settings settings;
-    MainWindow window(settings);
+    // A screenshot shows the default layout and leaves the user's settings (saved layout,
+    // recent projects) alone.
+    QTemporaryDir scratch;
+    const auto settings =
+        screenshot ? std::make_unique<Settings>(scratch.filePath(QStringLiteral("settings.ini")))
+                   : std::make_unique<Settings>();
+    MainWindow window(*settings);
     if (args.has("project")) {
         QString error;
         if (!window.openProject(QString::fromStdString(args.value("project")), &error,

@@ -37,6 +37,10 @@
 #include <QVBoxLayout>
 
 namespace hp::app {
+namespace {
+/// Height of the Jobs/Log dock when no saved layout exists: a few job rows.
+constexpr int kDefaultJobDockHeight = 110;
+} // namespace
 
 MainWindow::MainWindow(Settings& settings, QWidget* parent)
     : QMainWindow(parent)
@@ -108,6 +112,8 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
         restoreGeometry(geometry);
     if (const QByteArray state = m_settings.windowState(); !state.isEmpty())
         restoreState(state);
+    else if (auto* jobs = findChild<QDockWidget*>(QStringLiteral("jobDock")))
+        resizeDocks({jobs}, {kDefaultJobDockHeight}, Qt::Vertical); // the views get the height
     refreshStatus();
 }
 
