@@ -4,6 +4,12 @@ hp_add_qtest(tst_cli SOURCES tst_cli.cpp LIBS handprobe::db TIMEOUT 1200)
 add_dependencies(tst_cli handprobe)
 hp_add_qtest(tst_guiscreenshot SOURCES tst_guiscreenshot.cpp LIBS handprobe::db Qt6::Gui)
 add_dependencies(tst_guiscreenshot handprobe)
+# Long jobs under faults: kill/resume of training, failing items in mine and import (torch only
+# to compare checkpoint tensors).
+hp_add_qtest(tst_jobfaults SOURCES tst_jobfaults.cpp
+    LIBS handprobe::db handprobe::core hp_ml_states hp_ml_acp torch TIMEOUT 600)
+target_precompile_headers(tst_jobfaults REUSE_FROM hp_ml_models)
+add_dependencies(tst_jobfaults handprobe)
 # The batch exports (crops, heatmaps, embeddings, metrics) on a tiny mined project.
 hp_add_qtest(tst_exportcommands SOURCES tst_exportcommands.cpp
     LIBS handprobe::db handprobe::widgets hp_core_io hp_core_video nlohmann_json::nlohmann_json

@@ -3,6 +3,8 @@
 // Every import is transactional per unit (a video, a CSV file, an ROI frame) and resumable:
 // what is already in is skipped, a rejected unit leaves the project as it was, and the
 // summary lists what was added, skipped and rejected, and why. Any rejection exits 1.
+// `import videos` and `import detections` stop at the first rejected input unless
+// --keep-going is given (the inputs before it stay imported).
 #include "app/cli/command.h"
 #include "app/cli/commands/importreport.h"
 #include "app/cli/consolefeedback.h"
@@ -52,6 +54,12 @@ CommandLine withProject(CommandLine line)
     return line.required("project", "FILE.handprobe", "The project to import into.");
 }
 
+CommandLine withKeepGoing(CommandLine line)
+{
+    return line.flag("keep-going", "After an input is rejected, import the others (default: stop "
+                                   "there; what was imported before it stays).");
+}
+
 std::vector<fs::path> sortedEntries(const fs::path& dir)
 {
     std::vector<fs::path> out;
@@ -76,9 +84,9 @@ bool hasVideoExtension(const fs::path& file)
     return kExtensions.count(core::toLower(file.extension().string())) > 0;
 }
 
-/// Video files and frame folders named by the arguments, in order; missing paths rejected.
-std::vector<fs::path> collectVideos(const std::vector<std::string>& args, ImportReport& report,
-                                    CommandContext& ctx)
+/// Video files and frame folders named by the arguments, in order; a path that does not
+/// exist is kept as given, to be rejected in its turn.
+std::vector<fs::path> collectVideos(const std::vector<std::string>& args)
 {
     std::vector<fs::path> out;
     std::function<void(const fs::path&)> walk = [&](const fs::path& dir) {
@@ -96,7 +104,7 @@ std::vector<fs::path> collectVideos(const std::vector<std::string>& args, Import
     for (const std::string& arg : args) {
         const fs::path p = fs::absolute(arg);
         if (!fs::exists(p))
-            report.rejected(ctx, arg, "no such file or folder");
+            out.push_back(arg);
         else if (fs::is_directory(p) && !isFrameFolder(p))
             walk(p);
         else
@@ -120,7 +128,8 @@ int importVideos(const Args& args, CommandContext& ctx)
 {
     db::Project project = openProject(args);
     ImportReport report("videos");
-    const std::vector<fs::path> inputs = collectVideos(args.positionals(), report, ctx);
+    const std::vector<fs::path> inputs = collectVideos(args.positionals());
+    const bool keepGoing = args.has("keep-going");
     db::VideoRepository videos(project.connection());
     core::VideoOpenOptions options;
     options.indexCacheDir = project.dataDir() / "video-index";
@@ -129,6 +138,12 @@ int importVideos(const Args& args, CommandContext& ctx)
         ctx.feedback.throwIfCanceled();
         ctx.feedback.setProgress(double(k), double(inputs.size()), "videos");
         const fs::path& path = inputs[k];
+        if (!fs::exists(path)) {
+            report.rejected(ctx, path.string(), "no such file or folder");
+            if (!keepGoing)
+                return report.stopAfter(ctx, inputs.size() - k - 1);
+            continue;
+        }
         const core::EpicVideoName name = videoName(path);
         if (videos.findByCode(name.video)) {
             report.skipped(path.string(),
@@ -154,6 +169,8 @@ int importVideos(const Args& args, CommandContext& ctx)
             throw;
         } catch (const core::Error& e) {
             report.rejected(ctx, path.string(), e.what());
+            if (!keepGoing)
+                return report.stopAfter(ctx, inputs.size() - k - 1);
             continue;
         }
         db::writeTransaction(project.connection(), [&] { videos.add(record); });
@@ -169,24 +186,53 @@ int importVideos(const Args& args, CommandContext& ctx)
 
 // ---- detections ---------------------------------------------------------------------------
 
-std::vector<fs::path> collectPickles(const std::vector<std::string>& args, ImportReport& report,
-                                     CommandContext& ctx)
+/// The pickles to import, sorted, and why each missing one is missing. A folder is
+/// <root>/<PID>/<VID>.pkl or one participant's <PID>/<VID>.pkl: there, every video of
+/// `pending` (no detections yet) whose participant folder it holds must have its pickle, and a
+/// missing one is listed like a missing argument, to be rejected in its turn.
+std::vector<fs::path> collectPickles(const std::vector<std::string>& args,
+                                     const std::vector<db::VideoRecord>& pending,
+                                     std::map<fs::path, std::string>& missing)
 {
     std::vector<fs::path> out;
     for (const std::string& arg : args) {
         const fs::path p = fs::absolute(arg);
         if (!fs::exists(p)) {
-            report.rejected(ctx, arg, "no such file or folder");
+            out.push_back(arg);
+            missing[arg] = "no such file or folder";
         } else if (fs::is_directory(p)) {
-            // <root>/<PID>/<VID>.pkl, or the pickles of one participant folder.
+            std::set<std::string> found;
             for (const auto& e : fs::recursive_directory_iterator(p))
-                if (e.is_regular_file() && e.path().extension() == ".pkl")
+                if (e.is_regular_file() && e.path().extension() == ".pkl") {
                     out.push_back(e.path());
+                    found.insert(e.path().stem().string());
+                }
+            for (const db::VideoRecord& v : pending) {
+                const fs::path folder = p.filename() == v.participant ? p : p / v.participant;
+                if (found.count(v.code) || !fs::is_directory(folder))
+                    continue;
+                const fs::path expected = folder / (v.code + ".pkl");
+                out.push_back(expected);
+                missing[expected] = core::str("no such file: video ", v.code,
+                                              " has no detections and its pickle is missing");
+            }
         } else {
             out.push_back(p);
         }
     }
     std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+}
+
+/// The project's videos that have no detections yet.
+std::vector<db::VideoRecord> videosWithoutDetections(db::Project& project)
+{
+    db::DetectionRepository detections(project.connection());
+    std::vector<db::VideoRecord> out;
+    for (db::VideoRecord& v : db::VideoRepository(project.connection()).list())
+        if (!detections.source(v.id))
+            out.push_back(std::move(v));
     return out;
 }
 
@@ -238,7 +284,10 @@ int importDetections(const Args& args, CommandContext& ctx)
         throw UsageError("--frame-tolerance: must be 0 or more");
     db::Project project = openProject(args);
     ImportReport report("detections");
-    const std::vector<fs::path> files = collectPickles(args.positionals(), report, ctx);
+    std::map<fs::path, std::string> missing;
+    const std::vector<fs::path> files =
+        collectPickles(args.positionals(), videosWithoutDetections(project), missing);
+    const bool keepGoing = args.has("keep-going");
     db::VideoRepository videos(project.connection());
     db::DetectionRepository detections(project.connection());
     ctx.feedback.setStage("import detections");
@@ -247,11 +296,19 @@ int importDetections(const Args& args, CommandContext& ctx)
         ctx.feedback.setProgress(double(k), double(files.size()), "videos");
         const fs::path& file = files[k];
         const std::string code = file.stem().string();
+        const auto reject = [&](const std::string& reason) {
+            report.rejected(ctx, file.string(), reason);
+            return !keepGoing;
+        };
+        if (const auto it = missing.find(file); it != missing.end()) {
+            if (reject(it->second))
+                return report.stopAfter(ctx, files.size() - k - 1);
+            continue;
+        }
         const auto video = videos.findByCode(code);
         if (!video) {
-            report.rejected(
-                ctx, file.string(),
-                core::str("video ", code, " is not in the project (import videos first)"));
+            if (reject(core::str("video ", code, " is not in the project (import videos first)")))
+                return report.stopAfter(ctx, files.size() - k - 1);
             continue;
         }
         if (detections.source(video->id)) {
@@ -263,13 +320,17 @@ int importDetections(const Args& args, CommandContext& ctx)
         source.format = "epic-hoa";
         source.path = project.storePath(file);
         std::vector<db::DetectionFrameRow> rows;
+        std::string refused;
         try {
             rows = checkedFrames(file, *video, tolerance, source);
         } catch (const core::FileError& e) {
-            report.rejected(ctx, file.string(), e.reason());
-            continue;
+            refused = e.reason();
         } catch (const core::Error& e) {
-            report.rejected(ctx, file.string(), e.what());
+            refused = e.what();
+        }
+        if (!refused.empty()) {
+            if (reject(refused))
+                return report.stopAfter(ctx, files.size() - k - 1);
             continue;
         }
         db::writeTransaction(project.connection(), [&] { detections.addVideo(source, rows); });
@@ -568,12 +629,14 @@ const CommandRegistration videosCommand{{
     "import videos",
     "Add video files or EPIC frame folders to a project.",
     [] {
-        return withProject(CommandLine("import videos",
-                                       "Probe video files and EPIC frame folders "
-                                       "(frame_0000000001.jpg ...) and add them to the project. "
-                                       "Participant and video come from EPIC names (P01_11), "
-                                       "else from the folder and file names."))
-            .positionals("DIR|FILE", "Videos, frame folders, or folders searched for them.", 1, -1);
+        return withKeepGoing(
+            withProject(CommandLine("import videos",
+                                    "Probe video files and EPIC frame folders "
+                                    "(frame_0000000001.jpg ...) and add them to the project. "
+                                    "Participant and video come from EPIC names (P01_11), "
+                                    "else from the folder and file names."))
+                .positionals("DIR|FILE", "Videos, frame folders, or folders searched for them.", 1,
+                             -1));
     },
     importVideos,
     true,
@@ -583,17 +646,20 @@ const CommandRegistration detectionsCommand{{
     "import detections",
     "Import hand-object detections (EPIC-KITCHENS HOA pickles).",
     [] {
-        return withProject(CommandLine("import detections",
-                                       "Import per-video HOA detection pickles "
-                                       "(<root>/<PID>/<VID>.pkl, a list of protobuf Detections "
-                                       "per frame) for videos already in the project. A video's "
-                                       "pickle is refused when its frame count disagrees with "
-                                       "the video, a message does not decode, or a box is "
-                                       "NaN/inf, negative, above 1 or inverted."))
-            .required("format", "FORMAT", "Input format: epic-hoa.")
-            .option("frame-tolerance", "N",
-                    "Accept this many frames more or fewer than the video has.", "0")
-            .positionals("DIR|FILE", "Detection folders or .pkl files.", 1, -1);
+        return withKeepGoing(
+            withProject(CommandLine("import detections",
+                                    "Import per-video HOA detection pickles "
+                                    "(<root>/<PID>/<VID>.pkl, a list of protobuf Detections "
+                                    "per frame) for videos already in the project. A video's "
+                                    "pickle is refused when its frame count disagrees with "
+                                    "the video, a message does not decode, or a box is "
+                                    "NaN/inf, negative, above 1 or inverted. In a folder, a "
+                                    "participant folder that lacks the pickle of one of its "
+                                    "videos without detections is a rejected input too."))
+                .required("format", "FORMAT", "Input format: epic-hoa.")
+                .option("frame-tolerance", "N",
+                        "Accept this many frames more or fewer than the video has.", "0")
+                .positionals("DIR|FILE", "Detection folders or .pkl files.", 1, -1));
     },
     importDetections,
     true,
@@ -649,13 +715,11 @@ void importDemoData(DemoContext& demo)
 {
     const fs::path synth = demo.outDir / "synth";
     const std::string project = demo.project.file().string();
-    const json videos =
-        runSubcommand({"import", "videos", "--project", project, (synth / "videos").string()},
-                      demo.cli);
-    const json detections =
-        runSubcommand({"import", "detections", "--format", "epic-hoa", "--project", project,
-                       (synth / "hand-objects").string()},
-                      demo.cli);
+    const json videos = runSubcommand(
+        {"import", "videos", "--project", project, (synth / "videos").string()}, demo.cli);
+    const json detections = runSubcommand({"import", "detections", "--format", "epic-hoa",
+                                           "--project", project, (synth / "hand-objects").string()},
+                                          demo.cli);
     const json& totals = detections["totals"];
     demo.summary.emplace_back(
         "imported", core::str(videos["added"].size(), " videos, ", totals.value("frames", 0),

@@ -46,6 +46,7 @@ int ImportReport::finish(CommandContext& ctx) const
                        {"added", m_added},
                        {"skipped", m_skipped},
                        {"rejected", m_rejected},
+                       {"not_tried", m_notTried},
                        {"totals", m_totals}});
     } else {
         ctx.out << "import " << m_what << ": " << m_added.size() << " added, " << m_skipped.size()
@@ -59,8 +60,17 @@ int ImportReport::finish(CommandContext& ctx) const
         for (const json& r : m_rejected)
             ctx.out << "  rejected " << r["input"].get<std::string>() << ": "
                     << r["reason"].get<std::string>() << "\n";
+        if (m_notTried > 0)
+            ctx.out << "  stopped at the first rejection: " << m_notTried
+                    << " inputs not tried (--keep-going imports them)\n";
     }
     return m_rejected.empty() ? 0 : 1;
+}
+
+int ImportReport::stopAfter(CommandContext& ctx, std::size_t notTried)
+{
+    m_notTried = notTried;
+    return finish(ctx);
 }
 
 } // namespace hp::app

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -27,6 +28,9 @@ public:
 
     /// Prints the summary; 1 when anything was rejected.
     int finish(CommandContext& ctx) const;
+    /// finish() for an import that stopped at a rejection (no --keep-going): the summary
+    /// also says that `notTried` inputs after it were not tried (JSON: "not_tried").
+    int stopAfter(CommandContext& ctx, std::size_t notTried);
 
 private:
     std::string m_what;
@@ -34,6 +38,7 @@ private:
     nlohmann::json m_skipped = nlohmann::json::array();
     nlohmann::json m_rejected = nlohmann::json::array();
     nlohmann::json m_totals = nlohmann::json::object();
+    std::size_t m_notTried = 0;
 };
 
 } // namespace hp::app

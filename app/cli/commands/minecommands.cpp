@@ -54,6 +54,9 @@ struct MineRequest {
     core::MiningSelection selection;
     core::MiningOptions options;
     int threads = 1; ///< videos mined at once
+    /// --keep-going: a failed video is listed and the others are mined; without it mining
+    /// stops at the first failure (the videos stored before it are kept).
+    bool keepGoing = false;
 };
 
 struct VideoFailure {
@@ -66,6 +69,7 @@ struct MineSummary {
     long long mined = 0;
     std::vector<std::string> skipped; ///< "P01_01: already mined"
     std::vector<VideoFailure> failed;
+    long long notMined = 0; ///< videos left untouched after the first failure (no --keep-going)
     std::vector<std::string> warnings;
     long long detectionFrames = 0; ///< frames mined
     long long objectTracks = 0;
@@ -93,6 +97,7 @@ struct MineSummary {
                 {"mined", mined},
                 {"skipped", skipped},
                 {"failed", failures},
+                {"not_mined", notMined},
                 {"warnings", warnings},
                 {"detection_frames", detectionFrames},
                 {"object_tracks", objectTracks},
@@ -394,8 +399,10 @@ void commitJob(VideoJob& job, db::Project& project, const MineRequest& request,
 /// Mines every selected video (resumable: a video already mined with the same settings is
 /// skipped unless named with --video or its detections were imported again since). Videos
 /// are mined `threads` at a time, each on its own thread and connection, and stored in order
-/// by this thread, so memory holds at most `threads` videos. A video that fails is listed and
-/// the others go on.
+/// by this thread, so memory holds at most `threads` videos. A video that fails is listed (its
+/// new strips removed, its stored results untouched); then the others go on with keepGoing,
+/// else mining stops there: videos after it in the order are not stored even when a worker
+/// had mined them already, so the outcome does not depend on `threads`.
 MineSummary runMining(db::Project& project, const MineRequest& request, core::Feedback& feedback)
 {
     const auto start = std::chrono::steady_clock::now();
@@ -436,7 +443,8 @@ MineSummary runMining(db::Project& project, const MineRequest& request, core::Fe
     const fs::path dataDir = project.dataDir();
     const std::size_t threads = std::max(1, request.threads);
     double done = 0;
-    for (std::size_t first = 0; first < plan.size(); first += threads) {
+    bool stopped = false;
+    for (std::size_t first = 0; first < plan.size() && !stopped; first += threads) {
         feedback.throwIfCanceled();
         const std::size_t count = std::min(threads, plan.size() - first);
         std::vector<VideoJob> jobs(count);
@@ -473,6 +481,11 @@ MineSummary runMining(db::Project& project, const MineRequest& request, core::Fe
         for (VideoJob& job : jobs) {
             if (job.canceled)
                 throw core::CanceledError();
+            if (stopped) { // mined alongside the failed video but after it: not stored
+                std::error_code ec;
+                fs::remove_all(job.stripDir, ec);
+                continue;
+            }
             if (job.result) {
                 try {
                     commitJob(job, project, request, summary);
@@ -486,6 +499,7 @@ MineSummary runMining(db::Project& project, const MineRequest& request, core::Fe
                 summary.failed.push_back({job.plan->video.code, job.error});
                 feedback.message(core::LogLevel::Error,
                                  core::str(job.plan->video.code, ": ", job.error));
+                stopped = !request.keepGoing;
             }
             for (const std::string& w : job.warnings)
                 feedback.message(core::LogLevel::Warning, w);
@@ -496,6 +510,7 @@ MineSummary runMining(db::Project& project, const MineRequest& request, core::Fe
             feedback.setProgress(done, totalFrames, "frames");
         }
     }
+    summary.notMined = (long long)plan.size() - summary.mined - (long long)summary.failed.size();
     summary.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return summary;
@@ -528,6 +543,7 @@ MineRequest requestFrom(const Args& args)
     if (threads < 0 || threads > 64)
         throw UsageError("--threads: must be 0..64, not " + std::to_string(threads));
     r.threads = threads ? int(threads) : defaultThreads();
+    r.keepGoing = args.has("keep-going");
     return r;
 }
 
@@ -566,6 +582,9 @@ int runMine(const Args& args, CommandContext& ctx)
         ctx.out << "  warning: " << w << "\n";
     for (const VideoFailure& f : s.failed)
         ctx.err << "failed " << f.video << ": " << f.error << "\n";
+    if (s.notMined > 0)
+        ctx.err << "stopped at the first failure: " << s.notMined
+                << " videos not mined (--keep-going mines them)\n";
     return s.failed.empty() ? 0 : 1;
 }
 
@@ -580,8 +599,10 @@ const CommandRegistration mine{{
                    "hands, 128x128 crop strips), ACP hand tracks and ACP per-frame metadata. "
                    "Resumable: videos already mined with the same settings are skipped; a video "
                    "named with --video is mined again, replacing its results atomically. A "
-                   "video that fails (say, its file cannot be decoded) is listed and the others "
-                   "go on; the exit code is then 1.")
+                   "video that fails (say, its file cannot be decoded in the middle, or a strip "
+                   "cannot be written) is listed with the reason and keeps its earlier results, "
+                   "if any; mining stops there (the videos before it stay mined) unless "
+                   "--keep-going is given, which mines the others. The exit code is then 1.")
             .required("project", "FILE", "The project file.")
             .repeated("video", "ID", "Mine only this video (again); may be repeated.")
             .option("kind", "KIND", "objects, hands, acp-frames or all.", "all")
@@ -591,6 +612,7 @@ const CommandRegistration mine{{
             .flag("no-crops", "Do not render crop strips (no video decoding).")
             .option("threads", "N", "Videos mined at once; 0: one per core (at most 8).", "0")
             .option("shard", "K/N", kShardHelp, "1/1")
+            .flag("keep-going", "After a video fails, mine the others (default: stop there).")
             .epilog("Example:\n  handprobe mine --project kitchen.handprobe --kind objects --json");
     },
     runMine,

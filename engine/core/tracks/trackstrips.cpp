@@ -9,11 +9,15 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
-#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -66,16 +70,33 @@ cv::Mat handTrackCrop(const cv::Mat& frame, const Box& box)
 
 namespace {
 
+/// Writes the strip's JPEG with POSIX calls, so a failure says why (a full disk is ENOSPC,
+/// or EFBIG over a file size limit); a strip that was not written whole is removed.
 void writeStrip(const StripPlan& plan, const cv::Mat& image)
 {
     std::vector<unsigned char> jpeg;
     if (!cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, kStripJpegQuality}))
         throw FileError(plan.file, "could not encode the strip as JPEG");
-    std::ofstream out(plan.file, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(jpeg.data()), std::streamsize(jpeg.size()));
-    out.close();
-    if (!out)
-        throw FileError(plan.file, "could not write the strip");
+    const int fd = ::open(plan.file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0)
+        throw FileError(plan.file, str("cannot create the strip: ", std::strerror(errno)));
+    int error = 0;
+    for (std::size_t done = 0; done < jpeg.size() && error == 0;) {
+        const ssize_t n = ::write(fd, jpeg.data() + done, jpeg.size() - done);
+        if (n > 0)
+            done += std::size_t(n);
+        else if (n == 0 || errno != EINTR)
+            error = n == 0 ? EIO : errno;
+    }
+    if (::close(fd) != 0 && error == 0)
+        error = errno;
+    if (error != 0) {
+        ::unlink(plan.file.c_str());
+        const bool full = error == ENOSPC || error == EFBIG || error == EDQUOT;
+        throw FileError(plan.file,
+                        str("writing the strip failed", full ? " (the disk may be full)" : "", ": ",
+                            std::strerror(error), "; nothing of it was kept"));
+    }
 }
 
 /// Decodes frames [first, last] on its own thread into a small queue of reused buffers.
@@ -194,8 +215,10 @@ CropPassStats renderStrips(VideoReader& video, std::span<const StripPlan> strips
     const std::int64_t first = jobs.front().frame;
     const std::int64_t last = jobs.back().frame;
     if (first < 0 || last >= video.info().frameCount)
-        throw FileError(video.path(), str("crops need frames ", first, "..", last,
-                                          " but the video has ", video.info().frameCount));
+        throw FileError(video.path(),
+                        str("decoding stops at frame ", video.info().frameCount,
+                            " (the file is cut short or damaged?); crops need frames ", first, "..",
+                            last));
 
     std::vector<cv::Mat> open(strips.size());
     FramePump pump(video, first, last);

@@ -97,8 +97,8 @@ private Q_SLOTS:
 
     void importsVideos()
     {
-        auto r = run({"import", "videos", q(dir("videos")), q(dir("corrupt") / "P01_02.mp4"),
-                      q(dir("missing.mp4"))});
+        auto r = run({"import", "videos", "--keep-going", q(dir("videos")),
+                      q(dir("corrupt") / "P01_02.mp4"), q(dir("missing.mp4"))});
         QCOMPARE(r.exitCode, 1);
         QVERIFY2(r.out.contains("2 added, 0 skipped, 2 rejected"), qPrintable(r.out));
         QVERIFY2(
@@ -150,8 +150,10 @@ private Q_SLOTS:
         }
         fs::remove(root / "P01" / "P01_03.pkl");
         r = run({"import", "detections", "--format", "epic-hoa", q(root)});
-        QCOMPARE(r.exitCode, 0);
+        QCOMPARE(r.exitCode, 1); // P01_04 is in the project, its pickle is not in P01/
         QVERIFY2(r.out.contains("P01_01 already has detections"), qPrintable(r.out));
+        QVERIFY2(r.err.contains("video P01_04 has no detections and its pickle is missing"),
+                 qPrintable(r.err));
         r = run({"import", "detections", "--format", "yolo", q(root)});
         QCOMPARE(r.exitCode, 2);
     }
