@@ -244,20 +244,14 @@ private:
 
     void save(const fs::path& file, int epochsDone, bool full)
     {
-        detail::ModelCheckpoint ckpt;
-        ckpt.info.kind = CheckpointKind::Acp;
         json config = json::parse(m_config.toJson());
         config["grasp_trained"] = graspOn();
-        ckpt.info.config = config.dump();
-        ckpt.info.epoch = epochsDone;
-        ckpt.info.step = m_step;
-        ckpt.model = detail::moduleState(*m_model);
-        ckpt.state = {{"grasp_counts", m_counts.counts()},
-                      {"plateau", m_plateau.state()},
-                      {"epoch_loss", historyTensor(m_history)}};
-        if (full)
-            ckpt.optimizer = detail::optimizerState(*m_optimizer);
-        detail::writeModelCheckpoint(file, ckpt);
+        detail::writeTrainingCheckpoint(file, CheckpointKind::Acp, config.dump(), epochsDone,
+                                        m_step, *m_model,
+                                        {{"grasp_counts", m_counts.counts()},
+                                         {"plateau", m_plateau.state()},
+                                         {"epoch_loss", historyTensor(m_history)}},
+                                        full ? m_optimizer.get() : nullptr);
     }
 
     const AcpTrainConfig& m_config;

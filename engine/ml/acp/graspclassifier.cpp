@@ -373,19 +373,13 @@ private:
 
     void save(const fs::path& file, int epochsDone, bool full)
     {
-        detail::ModelCheckpoint ckpt;
-        ckpt.info.kind = CheckpointKind::Grasp;
         json config = json::parse(m_config.toJson());
         config["adapted"] = adapting();
-        ckpt.info.config = config.dump();
-        ckpt.info.epoch = epochsDone;
-        ckpt.info.step = m_step;
-        ckpt.model = detail::moduleState(*m_net);
-        ckpt.state = {{"plateau", m_plateau.state()},
-                      {"best", torch::tensor({m_bestMap, double(m_bestEpoch)}, torch::kDouble)}};
-        if (full)
-            ckpt.optimizer = detail::optimizerState(*m_optimizer);
-        detail::writeModelCheckpoint(file, ckpt);
+        detail::writeTrainingCheckpoint(
+            file, CheckpointKind::Grasp, config.dump(), epochsDone, m_step, *m_net,
+            {{"plateau", m_plateau.state()},
+             {"best", torch::tensor({m_bestMap, double(m_bestEpoch)}, torch::kDouble)}},
+            full ? m_optimizer.get() : nullptr);
     }
 
     const GraspTrainConfig& m_config;

@@ -4,6 +4,7 @@
 #include "core/base/error.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
+#include "ml/models/detail/statedict.h"
 
 #include <torch/csrc/jit/serialization/pickle.h>
 
@@ -138,6 +139,22 @@ ModelCheckpoint readModelCheckpoint(const fs::path& file, CheckpointKind kind)
         out.optimizer.assign(static_cast<const char*>(t.data_ptr()), std::size_t(t.numel()));
     }
     return out;
+}
+
+void writeTrainingCheckpoint(const fs::path& file, CheckpointKind kind, std::string config,
+                             int epoch, std::int64_t step, const torch::nn::Module& model,
+                             NamedTensors state, torch::optim::Optimizer* optimizer)
+{
+    ModelCheckpoint ckpt;
+    ckpt.info.kind = kind;
+    ckpt.info.config = std::move(config);
+    ckpt.info.epoch = epoch;
+    ckpt.info.step = step;
+    ckpt.model = moduleState(model);
+    ckpt.state = std::move(state);
+    if (optimizer)
+        ckpt.optimizer = optimizerState(*optimizer);
+    writeModelCheckpoint(file, ckpt);
 }
 
 std::string optimizerState(torch::optim::Optimizer& optimizer)

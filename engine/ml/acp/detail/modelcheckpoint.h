@@ -27,6 +27,14 @@ struct ModelCheckpoint {
 
 /// Writes atomically (temp file + rename); throws core::FileError.
 void writeModelCheckpoint(const std::filesystem::path& file, const ModelCheckpoint& checkpoint);
+/// Writes the checkpoint of a training run after `epoch` epochs and `step` steps: `model`'s
+/// state dict, the run's `state` tensors and, when `optimizer` is given, its state (a resumable
+/// file; snapshots pass nullptr). `config` is the run's configuration as JSON text. Throws like
+/// writeModelCheckpoint().
+void writeTrainingCheckpoint(const std::filesystem::path& file, CheckpointKind kind,
+                             std::string config, int epoch, std::int64_t step,
+                             const torch::nn::Module& model, NamedTensors state,
+                             torch::optim::Optimizer* optimizer);
 /// Reads a checkpoint of `kind`; throws core::FileError naming the file when it is not one.
 ModelCheckpoint readModelCheckpoint(const std::filesystem::path& file, CheckpointKind kind);
 
