@@ -16,3 +16,7 @@ hp_add_qtest(tst_exportcommands SOURCES tst_exportcommands.cpp
          opencv_imgcodecs)
 target_include_directories(tst_exportcommands PRIVATE ${PROJECT_SOURCE_DIR}/bench/tracks)
 add_dependencies(tst_exportcommands handprobe)
+# Sharded batch runs and merge-shards, resumable and --keep-going inference (tiny world).
+hp_add_qtest(tst_shards SOURCES tst_shards.cpp
+    LIBS handprobe::db handprobe::core nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(tst_shards handprobe)

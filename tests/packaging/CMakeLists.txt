@@ -16,3 +16,14 @@ if(HP_DPKG_DEB AND HP_DPKG_SHLIBDEPS)
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checkdeb.sh ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
     set_tests_properties(deb_package_installs_and_runs PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
+# The Slurm templates (packaging/slurm/) at least parse; shellcheck them when it is installed.
+foreach(script handprobe-array.sbatch handprobe-merge.sbatch submit.sh)
+    add_test(NAME slurm_${script}_parses
+             COMMAND bash -n ${PROJECT_SOURCE_DIR}/packaging/slurm/${script})
+endforeach()
+find_program(HP_SHELLCHECK shellcheck)
+if(HP_SHELLCHECK)
+    add_test(NAME slurm_shellcheck
+             COMMAND ${HP_SHELLCHECK} handprobe-array.sbatch handprobe-merge.sbatch submit.sh
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/packaging/slurm)
+endif()

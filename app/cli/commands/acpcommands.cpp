@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `handprobe train acp`, `train grasp` and `infer roi|grasp|affordance` (reference §5), and the
 // demo stages 600 (train ACP) and 700 (infer and evaluate heatmaps).
+#include "app/cli/commands/acpcommands.h"
+
 #include "app/cli/command.h"
+#include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
 #include "app/cli/framelist.h"
@@ -601,7 +604,46 @@ struct InferRequest {
     std::optional<fs::path> handMask; ///< a mask file, or a folder of <name>.png
     fs::path cacheDir;                ///< empty: no cache
     ml::PredictorOptions predictor;
+    /// Where the run records its settings and frames (--project); empty: nowhere, and no
+    /// frame is skipped. Frames whose outputs exist are skipped when the recorded settings
+    /// equal this run's (outputs are written atomically, so an existing file is complete).
+    fs::path manifest;
+    nlohmann::json manifestContent; ///< "settings" (what the maps depend on) and the selection
+    bool keepGoing = false;         ///< a failing frame is reported and the others go on
 };
+
+/// What the maps of `request` depend on: a frame's outputs written under other settings are
+/// not this run's and are computed again.
+json inferSettings(const InferRequest& request)
+{
+    std::error_code ec;
+    const auto size = fs::file_size(request.checkpoint, ec);
+    const auto time = fs::last_write_time(request.checkpoint, ec).time_since_epoch().count();
+    return {{"kind", std::string(ml::heatmapKindName(request.kind))},
+            {"checkpoint", request.checkpoint.lexically_normal().string()},
+            {"checkpoint_bytes", ec ? 0 : std::uint64_t(size)},
+            {"checkpoint_time", std::int64_t(time)},
+            {"scales", request.grid.scales},
+            {"grid", {request.grid.columns, request.grid.rows}},
+            {"fast", request.fast},
+            {"npy", request.npy},
+            {"red_rule", request.redRule},
+            {"hand_mask", request.handMask ? request.handMask->string() : std::string()}};
+}
+
+/// Whether `manifest` exists and records `settings`.
+bool sameSettings(const fs::path& manifest, const json& settings)
+{
+    std::error_code ec;
+    if (manifest.empty() || !fs::exists(manifest, ec))
+        return false;
+    try {
+        const json j = json::parse(core::readFile(manifest, std::uint64_t(64) << 20));
+        return j.is_object() && j.contains("settings") && j["settings"] == settings;
+    } catch (const std::exception&) {
+        return false; // unreadable: compute everything again and replace it
+    }
+}
 
 /// The hand mask of `frame`, or an empty Mat.
 cv::Mat handMaskFor(const InferRequest& request, const InferFrame& frame, cv::Size size)
@@ -632,68 +674,99 @@ json inferFrames(const InferRequest& request, core::Feedback& feedback)
                                                                 "without GUN-71 labels; its maps "
                                                                 "are not meaningful"));
     json frames = json::array();
+    json failed = json::array();
+    std::size_t skipped = 0;
+    const json settings = inferSettings(request);
+    const bool resume = sameSettings(request.manifest, settings);
+    if (!request.manifest.empty()) {
+        json manifest = request.manifestContent;
+        manifest["settings"] = settings;
+        core::writeFileAtomic(request.manifest, manifest.dump(1) + "\n");
+    }
     std::unique_ptr<core::VideoReader> reader;
     fs::path readerPath;
     const auto start = std::chrono::steady_clock::now();
     for (std::size_t i = 0; i < request.frames.size(); ++i) {
         const InferFrame& frame = request.frames[i];
         feedback.throwIfCanceled();
-        cv::Mat rgb;
-        if (!frame.image.empty()) {
-            rgb = readRgbImage(frame.image);
-        } else {
-            if (!reader || readerPath != frame.video) {
-                reader = core::VideoReader::open(frame.video);
-                readerPath = frame.video;
+        const std::vector<fs::path> outputs = inferOutputs(settings, request.out, frame.name);
+        if (resume && std::all_of(outputs.begin(), outputs.end(), [](const fs::path& f) {
+                std::error_code ec;
+                return fs::exists(f, ec);
+            })) {
+            ++skipped;
+            frames.push_back(
+                {{"name", frame.name}, {"file", outputs.front().string()}, {"skipped", true}});
+            feedback.setProgress(double(i + 1), double(request.frames.size()), "frames");
+            continue;
+        }
+        try {
+            cv::Mat rgb;
+            if (!frame.image.empty()) {
+                rgb = readRgbImage(frame.image);
+            } else {
+                if (!reader || readerPath != frame.video) {
+                    reader.reset();
+                    readerPath = frame.video;
+                    reader = core::VideoReader::open(frame.video);
+                }
+                cv::cvtColor(reader->frame(frame.index), rgb, cv::COLOR_BGR2RGB);
             }
-            cv::cvtColor(reader->frame(frame.index), rgb, cv::COLOR_BGR2RGB);
-        }
-        const cv::Mat mask = handMaskFor(request, frame, rgb.size());
-        core::SubFeedback sub(feedback, double(i) / request.frames.size(),
-                              double(i + 1) / request.frames.size(), frame.name + ": ");
-        ml::HeatmapResult result;
-        ml::RoiResult fast;
-        if (request.fast && request.kind == ml::HeatmapKind::Roi) {
-            fast = predictor.predictor().predictRoiFast(
-                rgb, request.grid, mask.empty() ? nullptr : &mask, request.redRule, sub);
-            result.roi = fast.heatmap;
-            result.patches = fast.patches;
-            result.seconds = fast.seconds;
-        } else {
-            ml::HeatmapSettings settings;
-            settings.kind = request.kind;
-            settings.grid = request.grid;
-            settings.redRule = request.redRule;
-            result = predictor.compute(rgb, frame.cacheId, settings, mask.empty() ? nullptr : &mask,
-                                       sub);
-        }
-        json entry{{"name", frame.name},
-                   {"patches", result.patches},
-                   {"seconds", result.seconds},
-                   {"cached", result.fromCache}};
-        if (request.kind == ml::HeatmapKind::Roi) {
-            const fs::path png = request.out / ("final_" + frame.name + ".png");
-            writePng(png, ml::heatmapToGray8(result.roi));
-            entry["file"] = png.string();
-            if (request.npy) {
-                const cv::Mat m = result.roi.isContinuous() ? result.roi : result.roi.clone();
+            const cv::Mat mask = handMaskFor(request, frame, rgb.size());
+            core::SubFeedback sub(feedback, double(i) / request.frames.size(),
+                                  double(i + 1) / request.frames.size(), frame.name + ": ");
+            ml::HeatmapResult result;
+            ml::RoiResult fast;
+            if (request.fast && request.kind == ml::HeatmapKind::Roi) {
+                fast = predictor.predictor().predictRoiFast(
+                    rgb, request.grid, mask.empty() ? nullptr : &mask, request.redRule, sub);
+                result.roi = fast.heatmap;
+                result.patches = fast.patches;
+                result.seconds = fast.seconds;
+            } else {
+                ml::HeatmapSettings settings;
+                settings.kind = request.kind;
+                settings.grid = request.grid;
+                settings.redRule = request.redRule;
+                result = predictor.compute(rgb, frame.cacheId, settings,
+                                           mask.empty() ? nullptr : &mask, sub);
+            }
+            json entry{{"name", frame.name},
+                       {"patches", result.patches},
+                       {"seconds", result.seconds},
+                       {"cached", result.fromCache}};
+            // The PNG last: a frame counts as done when all its files exist.
+            if (request.kind == ml::HeatmapKind::Roi) {
+                if (request.npy) {
+                    const cv::Mat m = result.roi.isContinuous() ? result.roi : result.roi.clone();
+                    core::writeNpy(
+                        outputs.at(1),
+                        core::NdArray::from<float>({m.rows, m.cols}, {m.ptr<float>(), m.total()}));
+                }
+                writePng(outputs.front(), ml::heatmapToGray8(result.roi));
+            } else {
                 core::writeNpy(
-                    request.out / ("final_" + frame.name + ".npy"),
-                    core::NdArray::from<float>({m.rows, m.cols}, {m.ptr<float>(), m.total()}));
+                    outputs.front(),
+                    core::NdArray::from<float>({rgb.rows, rgb.cols, ml::kGraspCount}, result.maps));
             }
-        } else {
-            const fs::path npy = request.out / ("final_" + frame.name + ".npy");
-            core::writeNpy(npy, core::NdArray::from<float>({rgb.rows, rgb.cols, ml::kGraspCount},
-                                                           result.maps));
-            entry["file"] = npy.string();
+            entry["file"] = outputs.front().string();
+            frames.push_back(std::move(entry));
+        } catch (const core::CanceledError&) {
+            throw;
+        } catch (const std::exception& e) {
+            if (!request.keepGoing)
+                throw core::Error(core::str(frame.name, ": ", e.what()));
+            failed.push_back({{"name", frame.name}, {"error", e.what()}});
+            feedback.message(core::LogLevel::Error, core::str(frame.name, ": ", e.what()));
         }
-        frames.push_back(std::move(entry));
     }
     return {{"kind", std::string(ml::heatmapKindName(request.kind))},
             {"checkpoint", request.checkpoint.string()},
             {"out", request.out.string()},
             {"fast", request.fast},
             {"frames", frames},
+            {"skipped", skipped},
+            {"failed", failed},
             {"seconds",
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
 }
@@ -734,43 +807,56 @@ int runInfer(ml::HeatmapKind kind, const Args& args, CommandContext& ctx)
         request.frames.push_back(
             {file.stem().string(), file, {}, -1, core::str(file.string(), "@", time)});
     } else {
-        if (!args.has("video") || !args.has("frames"))
-            throw UsageError("--project needs --video ID and --frames LIST");
+        if (!args.has("frames"))
+            throw UsageError("--project needs --frames LIST");
+        const core::Shard shard = shardOption(args);
         db::Project project = db::Project::open(args.value("project"));
-        db::VideoRepository videos(project.connection());
-        const std::string code = args.value("video");
-        const std::optional<db::VideoRecord> video = videos.findByCode(code);
-        if (!video)
-            throw core::InvalidArgument("--video", core::str("no video ", code, " in the project"));
-        const std::vector<std::int64_t> indices =
-            asUsage([&] { return parseFrameList(args.value("frames")); });
-        for (const std::int64_t index : indices) {
-            if (index >= video->frameCount)
-                throw core::InvalidArgument("--frames",
-                                            core::str("frame ", index, " is beyond the ",
-                                                      video->frameCount, " frames of ", code));
-            request.frames.push_back({epicFrameName(code, index),
-                                      {},
-                                      project.resolvePath(video->path),
-                                      index,
-                                      core::str(code, ":", index)});
-        }
+        for (ProjectInferFrame& f :
+             projectInferFrames(project, args.value("video"), args.value("frames")))
+            if (shard.contains(f.name))
+                request.frames.push_back(
+                    {f.name, {}, std::move(f.media), f.index, core::str(f.video, ":", f.index)});
         if (!args.has("no-cache"))
             request.cacheDir = project.dataDir() / "heatmaps";
+        request.keepGoing = args.has("keep-going");
+        request.manifest = request.out / shardedPath(kInferManifest, shard);
+        request.manifestContent = {{"kind", "infer"},
+                                   {"project", project.file().string()},
+                                   {"video", args.value("video")},
+                                   {"frames", args.value("frames")},
+                                   {"shard", shard.text()},
+                                   {"frame_names", [&] {
+                                        json names = json::array();
+                                        for (const InferFrame& f : request.frames)
+                                            names.push_back(f.name);
+                                        return names;
+                                    }()}};
     }
     const json result = inferFrames(request, ctx.feedback);
     ctx.feedback.finishLine();
+    const int code = result["failed"].empty() ? 0 : 1;
     if (ctx.json) {
         ctx.printJson(result);
-        return 0;
+    } else {
+        ctx.out << "infer " << result["kind"].get<std::string>() << ": " << result["frames"].size()
+                << " frame(s) in " << core::formatDuration(result["seconds"].get<double>());
+        if (result["skipped"].get<std::size_t>())
+            ctx.out << " (" << result["skipped"] << " already done)";
+        ctx.out << "\n";
+        for (const json& f : result["frames"]) {
+            ctx.out << "  " << f["file"].get<std::string>();
+            if (f.value("skipped", false))
+                ctx.out << "  (already done)\n";
+            else
+                ctx.out << "  (" << f["patches"] << " patches, "
+                        << fixed(f["seconds"].get<double>(), 1) << " s"
+                        << (f["cached"].get<bool>() ? ", cached" : "") << ")\n";
+        }
     }
-    ctx.out << "infer " << result["kind"].get<std::string>() << ": " << result["frames"].size()
-            << " frame(s) in " << core::formatDuration(result["seconds"].get<double>()) << "\n";
-    for (const json& f : result["frames"])
-        ctx.out << "  " << f["file"].get<std::string>() << "  (" << f["patches"] << " patches, "
-                << fixed(f["seconds"].get<double>(), 1) << " s"
-                << (f["cached"].get<bool>() ? ", cached" : "") << ")\n";
-    return 0;
+    for (const json& f : result["failed"])
+        ctx.err << "failed " << f["name"].get<std::string>() << ": "
+                << f["error"].get<std::string>() << "\n";
+    return code;
 }
 
 CommandLine inferOptions(const std::string& kind, const std::string& summary,
@@ -780,9 +866,22 @@ CommandLine inferOptions(const std::string& kind, const std::string& summary,
     line.required("checkpoint", "CKPT", "ACP checkpoint from `train acp`.")
         .option("image", "IMG", "One image (JPEG or PNG).")
         .option("project", "FILE.handprobe", "Project whose video frames to run.")
-        .option("video", "ID", "Video code in the project (with --project).")
+        .option("video", "ID",
+                "Video code in the project (with --project; default: every "
+                "video, each up to its length).")
         .option("frames", "LIST", "0-based frame indices: 12,40-60,100-200:10 (with --project).")
-        .required("out", "DIR", "Output folder.")
+        .required("out", "DIR",
+                  "Output folder. With --project it is resumable: a rerun skips the frames "
+                  "whose files exist from a run with the same settings (recorded in "
+                  "DIR/handprobe-infer[.shardKofN].json).")
+        .option("shard", "K/N",
+                "With --project: only part K of N of the frames (a fixed split by frame name); "
+                "`handprobe merge-shards --kind infer` checks that the N parts are complete.",
+                "1/1")
+        .flag("keep-going",
+              "A frame that cannot be read (missing video file, decoding error) is reported "
+              "and the others go on; the exit code is then 1. Without it the first failure "
+              "stops the run.")
         .option("scales", "S,S,...", "Square sizes in pixels (" + defaults + ").")
         .option("grid", "CxR", "Squares per row and column of each size.")
         .option("hand-mask", "PNG|DIR",
@@ -839,6 +938,52 @@ const CommandRegistration inferAffordanceCommand{{
     [](const Args& a, CommandContext& c) { return runInfer(ml::HeatmapKind::Affordance, a, c); },
     true,
 }};
+
+} // namespace
+
+std::vector<ProjectInferFrame> projectInferFrames(db::Project& project, const std::string& video,
+                                                  const std::string& frames)
+{
+    db::VideoRepository videos(project.connection());
+    std::vector<db::VideoRecord> selected;
+    if (!video.empty()) {
+        std::optional<db::VideoRecord> v = videos.findByCode(video);
+        if (!v)
+            throw core::InvalidArgument("--video",
+                                        core::str("no video ", video, " in the project"));
+        selected.push_back(std::move(*v));
+    } else {
+        selected = videos.list();
+    }
+    const std::vector<std::int64_t> indices = asUsage([&] { return parseFrameList(frames); });
+    std::vector<ProjectInferFrame> out;
+    for (const db::VideoRecord& v : selected)
+        for (const std::int64_t index : indices) {
+            if (index >= v.frameCount) {
+                if (!video.empty())
+                    throw core::InvalidArgument("--frames",
+                                                core::str("frame ", index, " is beyond the ",
+                                                          v.frameCount, " frames of ", v.code));
+                break; // every video: the list applies up to each one's length
+            }
+            out.push_back(
+                {epicFrameName(v.code, index), v.code, index, project.resolvePath(v.path)});
+        }
+    return out;
+}
+
+std::vector<fs::path> inferOutputs(const json& settings, const fs::path& out,
+                                   const std::string& name)
+{
+    if (settings.value("kind", "") != "roi")
+        return {out / ("final_" + name + ".npy")};
+    std::vector<fs::path> files{out / ("final_" + name + ".png")};
+    if (settings.value("npy", false))
+        files.push_back(out / ("final_" + name + ".npy"));
+    return files;
+}
+
+namespace {
 
 // ---- demo ----------------------------------------------------------------------------------
 

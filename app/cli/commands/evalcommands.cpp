@@ -2,11 +2,13 @@
 // `handprobe eval roi|gao|states`: the paper's three benchmarks on predictions on disk.
 #include "app/cli/commands/evalcommands.h"
 
+#include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
 #include "core/base/error.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
+#include "core/eval/benchmarksplit.h"
 #include "core/eval/gaobenchmark.h"
 #include "core/eval/roibenchmark.h"
 #include "core/eval/statesbenchmark.h"
@@ -24,8 +26,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <optional>
 #include <ostream>
+#include <set>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -131,6 +135,54 @@ CommandLine& commonOptions(CommandLine& line)
 
 // ---- eval roi ------------------------------------------------------------------------------
 
+/// Prints, plots and stores an EPIC-ROI report (the tail of `eval roi` and of merged shards).
+void finishRoi(const Args& args, CommandContext& ctx, const core::RoiReport& report,
+               const nlohmann::json& inputs, const std::string& method)
+{
+    if (!report.missing.empty())
+        ctx.err << "warning: " << report.missing.size()
+                << " frame(s) without predictions left out: " << core::join(report.missing, ", ")
+                << "\n";
+    if (args.has("curves"))
+        core::writeFileAtomic(args.value("curves"), core::roiCurvesJson(report).dump(1) + "\n");
+    finish(
+        args, ctx, "roi", report.split, inputs, core::roiReportJson(report),
+        [&] {
+            // Table 2 of the paper: one row per method, AP (%) per category at 0 % / 1 % slack.
+            ctx.out << "method,split";
+            for (const core::RoiCategory& c : core::kRoiCategories)
+                ctx.out << "," << c.name << " 0%," << c.name << " 1%";
+            ctx.out << "\n" << method << "," << report.split;
+            for (const core::RoiCategory& c : core::kRoiCategories)
+                for (int d : core::kRoiDilations)
+                    ctx.out << "," << percent(report.at(c.id, d).ap);
+            ctx.out << "\n";
+        },
+        [&](ui::EvalPlot& plot) {
+            ui::showRoiReport(plot, report, QString::fromStdString(method));
+        },
+        QSize(1500, 600));
+}
+
+/// The partial result of `eval roi --shard K/N`: the shard's frames and, per curve, the
+/// score histograms and counts (sums over frames), from which the merge computes the exact
+/// AP of the whole split.
+nlohmann::json roiPartial(const core::RoiReport& report, const nlohmann::json& inputs,
+                          const std::string& method)
+{
+    nlohmann::json curves = nlohmann::json::array();
+    for (const core::RoiCurve& c : report.curves)
+        curves.push_back({{"category", c.category},
+                          {"dilation", c.dilation},
+                          {"ignored", c.counts.ignored},
+                          {"hands", c.counts.hands},
+                          {"positives", c.histogram.positives},
+                          {"negatives", c.histogram.negatives}});
+    return {{"benchmark", "roi"}, {"split", report.split},   {"inputs", inputs},
+            {"method", method},   {"frames", report.frames}, {"missing", report.missing},
+            {"curves", curves}};
+}
+
 int evalRoi(const Args& args, CommandContext& ctx)
 {
     core::RoiOptions o;
@@ -145,15 +197,15 @@ int evalRoi(const Args& args, CommandContext& ctx)
     o.maskRcnnWeight = args.doubleValue("mask-rcnn-weight");
     o.allowMissing = args.has("allow-missing");
     o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
-
-    const core::RoiReport report = core::evaluateRoi(o, ctx.feedback);
-    ctx.feedback.finishLine();
-    if (!report.missing.empty())
-        ctx.err << "warning: " << report.missing.size()
-                << " frame(s) without predictions left out: " << core::join(report.missing, ", ")
-                << "\n";
-    if (args.has("curves"))
-        core::writeFileAtomic(args.value("curves"), core::roiCurvesJson(report).dump(1) + "\n");
+    const core::Shard shard = shardOption(args);
+    if (shard.whole() == args.has("partial"))
+        throw UsageError("--shard K/N with N > 1 needs --partial FILE, and --partial needs it");
+    if (!shard.whole())
+        for (const char* name : {"curves", "plot", "project"})
+            if (args.has(name))
+                throw UsageError(core::str("--", name,
+                                           " belongs to `merge-shards --kind eval`, "
+                                           "not to a shard"));
 
     const std::string method = o.predictions.filename().empty()
                                    ? o.predictions.parent_path().filename().string()
@@ -163,24 +215,138 @@ int evalRoi(const Args& args, CommandContext& ctx)
         {"pred", absolutePath(o.predictions)},   {"blur", o.blurRadius},
         {"mask_rcnn", absolutePath(o.maskRcnn)}, {"mask_rcnn_weight", o.maskRcnnWeight},
         {"allow_missing", o.allowMissing}};
-    finish(
-        args, ctx, "roi", o.split, inputs, core::roiReportJson(report),
-        [&] {
-            // Table 2 of the paper: one row per method, AP (%) per category at 0 % / 1 % slack.
-            ctx.out << "method,split";
-            for (const core::RoiCategory& c : core::kRoiCategories)
-                ctx.out << "," << c.name << " 0%," << c.name << " 1%";
-            ctx.out << "\n" << method << "," << o.split;
-            for (const core::RoiCategory& c : core::kRoiCategories)
-                for (int d : core::kRoiDilations)
-                    ctx.out << "," << percent(report.at(c.id, d).ap);
-            ctx.out << "\n";
-        },
-        [&](ui::EvalPlot& plot) {
-            ui::showRoiReport(plot, report, QString::fromStdString(method));
-        },
-        QSize(1500, 600));
+    if (shard.whole()) {
+        const core::RoiReport report = core::evaluateRoi(o, ctx.feedback);
+        ctx.feedback.finishLine();
+        finishRoi(args, ctx, report, inputs, method);
+        return 0;
+    }
+
+    // A shard evaluates its frames of the split through a frames file listing only them.
+    const fs::path partial = shardedPath(fs::absolute(args.value("partial")), shard);
+    std::vector<std::string> mine;
+    for (std::string& frame : core::readBenchmarkSplit(o.framesJson, o.split, ".png"))
+        if (shard.contains(frame))
+            mine.push_back(std::move(frame));
+    core::RoiReport report;
+    report.split = o.split;
+    if (mine.empty()) {
+        for (const core::RoiCategory& c : core::kRoiCategories)
+            for (int d : core::kRoiDilations)
+                report.curves.push_back({std::string(c.id), d, {}, {}, {}, NAN});
+    } else {
+        const fs::path framesFile = core::str(partial.string(), ".frames.tmp");
+        core::writeFileAtomic(framesFile,
+                              nlohmann::json{{o.split + "_images", mine}}.dump() + "\n");
+        o.framesJson = framesFile;
+        try {
+            report = core::evaluateRoi(o, ctx.feedback);
+        } catch (...) {
+            fs::remove(framesFile);
+            throw;
+        }
+        fs::remove(framesFile);
+    }
+    ctx.feedback.finishLine();
+    writePartManifest(partial, "eval", shard, roiPartial(report, inputs, method));
+    if (ctx.json)
+        ctx.printJson({{"partial", partial.string()},
+                       {"shard", shard.text()},
+                       {"frames", report.frames.size()},
+                       {"missing", report.missing.size()}});
+    else
+        ctx.out << "eval roi shard " << shard.text() << ": " << report.frames.size()
+                << " frame(s) -> " << partial.string() << "\n";
     return 0;
+}
+
+/// The histogram of `values` (256 counts) from a partial, with the file for errors.
+std::array<std::int64_t, 256> histogramCounts(const nlohmann::json& values, const fs::path& file)
+{
+    if (!values.is_array() || values.size() != 256)
+        throw core::FileError(file, "a curve's histogram does not have 256 counts");
+    std::array<std::int64_t, 256> out{};
+    for (std::size_t i = 0; i < 256; ++i) {
+        if (!values[i].is_number_integer() || values[i].get<std::int64_t>() < 0)
+            throw core::FileError(file, "a curve's histogram holds a value that is not a count");
+        out[i] = values[i].get<std::int64_t>();
+    }
+    return out;
+}
+
+/// `merge-shards --kind eval` for `eval roi` parts: sums the histograms and counts, so the
+/// curves and APs are exactly those of the unsharded run over the same frames.
+void mergeRoiParts(const std::vector<EvalPart>& parts, const Args& args, CommandContext& ctx)
+{
+    const nlohmann::json& first = parts.front().content;
+    core::RoiReport report;
+    report.split = first.value("split", "");
+    for (const core::RoiCategory& c : core::kRoiCategories)
+        for (int d : core::kRoiDilations)
+            report.curves.push_back({std::string(c.id), d, {}, {}, {}, NAN});
+    std::map<std::string, std::string> owner; // frame -> the part that evaluated it
+    for (const EvalPart& part : parts) {
+        const nlohmann::json& j = part.content;
+        if (j.value("split", "") != report.split || j["inputs"] != first["inputs"])
+            throw core::FileError(
+                part.file, core::str("evaluates other inputs than ", parts.front().file.string(),
+                                     " (another split, prediction or ground-truth "
+                                     "folder, or other options)"));
+        for (const char* list : {"frames", "missing"})
+            for (const nlohmann::json& frame : j.at(list)) {
+                const auto [at, added] = owner.emplace(frame.get<std::string>(), part.file);
+                if (!added)
+                    throw core::FileError(part.file,
+                                          core::str("overlaps ", at->second, ": both hold frame ",
+                                                    frame.get<std::string>()));
+            }
+        const nlohmann::json& curves = j.at("curves");
+        if (!curves.is_array() || curves.size() != report.curves.size())
+            throw core::FileError(part.file, "does not hold every category's curves");
+        for (std::size_t v = 0; v < curves.size(); ++v) {
+            core::RoiCurve& curve = report.curves[v];
+            if (curves[v].value("category", "") != curve.category ||
+                curves[v].value("dilation", -1) != curve.dilation)
+                throw core::FileError(part.file, "holds its curves in another order");
+            core::ScoreHistogram h;
+            h.positives = histogramCounts(curves[v].at("positives"), part.file);
+            h.negatives = histogramCounts(curves[v].at("negatives"), part.file);
+            curve.histogram += h;
+            curve.counts.ignored += curves[v].value("ignored", std::int64_t(0));
+            curve.counts.hands += curves[v].value("hands", std::int64_t(0));
+        }
+    }
+    // Frames in the split's order, as the unsharded run lists them; every one in some part.
+    const fs::path framesJson = first["inputs"].value("frames", "");
+    std::vector<std::string> absent;
+    std::set<std::string> missing;
+    for (const EvalPart& part : parts)
+        for (const nlohmann::json& frame : part.content.at("missing"))
+            missing.insert(frame.get<std::string>());
+    for (const std::string& frame : core::readBenchmarkSplit(framesJson, report.split, ".png")) {
+        if (!owner.count(frame))
+            absent.push_back(frame);
+        else
+            (missing.count(frame) ? report.missing : report.frames).push_back(frame);
+    }
+    if (!absent.empty())
+        throw core::Error(core::str(
+            absent.size(), " frame(s) of the ", report.split, " split are in no part: ",
+            core::join({absent.begin(),
+                        absent.begin() + std::ptrdiff_t(std::min<std::size_t>(10, absent.size()))},
+                       ", ")));
+    if (owner.size() != report.frames.size() + report.missing.size())
+        throw core::Error(core::str("the parts hold frames that are not in the ", report.split,
+                                    " split of ", framesJson.string()));
+    if (report.frames.empty())
+        throw core::Error("no part evaluated any frame");
+    for (core::RoiCurve& curve : report.curves) {
+        curve.counts.positives = curve.histogram.positiveCount();
+        curve.counts.negatives = curve.histogram.negativeCount();
+        curve.curve = core::precisionRecallCurve(curve.histogram);
+        curve.ap = core::trapezoidAveragePrecision(curve.curve);
+    }
+    finishRoi(args, ctx, report, first["inputs"], first.value("method", ""));
 }
 
 const CommandRegistration roi{{
@@ -205,8 +371,15 @@ const CommandRegistration roi{{
             .option("mask-rcnn-weight", "W", "Weight w of (w*MaskRCNN + X)/(w + 1).", "2")
             .option("curves", "OUT.json", "Also write the precision-recall points of every curve.")
             .flag("allow-missing", "Evaluate the frames that have predictions; list the others.")
-            .option("threads", "N",
-                    "Frames decoded in parallel (default: the CPU count, up to 8).");
+            .option("threads", "N", "Frames decoded in parallel (default: the CPU count, up to 8).")
+            .option("shard", "K/N",
+                    "Evaluate only part K of N of the split's frames (a fixed split by frame "
+                    "name) and write their partial result (score histograms) to --partial; "
+                    "`handprobe merge-shards --kind eval` combines the N parts into the exact "
+                    "metric of the whole split.",
+                    "1/1")
+            .option("partial", "FILE.json",
+                    "With --shard: where the part goes (as FILE.shardKofN.json).");
         commonOptions(line).epilog(
             "Example:\n  handprobe eval roi --gt epic-roi/roi-data --frames "
             "epic-roi/annotated_frames.json --pred out/acp --split test --blur 25 --plot acp.png");
@@ -432,6 +605,30 @@ void demoEvaluate(DemoContext& demo)
 const DemoStageRegistration evaluateStage{{800, "evaluate", demoEvaluate}};
 
 } // namespace
+
+void mergeEvalParts(const std::vector<EvalPart>& parts, const Args& args, CommandContext& ctx)
+{
+    if (parts.empty())
+        throw core::Error("no parts to merge");
+    const std::string benchmark = parts.front().content.value("benchmark", "");
+    for (const EvalPart& part : parts)
+        if (part.content.value("benchmark", "") != benchmark)
+            throw core::FileError(part.file, core::str("is a part of `eval ",
+                                                       part.content.value("benchmark", ""),
+                                                       "`, not of `eval ", benchmark, "`"));
+    if (benchmark != "roi")
+        throw core::FileError(parts.front().file,
+                              "is not a part of `eval roi` (the only sharded benchmark)");
+    mergeRoiParts(parts, args, ctx);
+}
+
+void addEvalMergeOptions(CommandLine& line)
+{
+    line.option("curves", "OUT.json",
+                "eval: also write the precision-recall points of every curve.")
+        .option("plot", "OUT",
+                "eval: also draw the result: OUT.png (raster), OUT.svg or OUT.pdf (vector).");
+}
 
 StatesEvalModeRegistration::StatesEvalModeRegistration(StatesEvalMode mode)
 {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 
@@ -38,5 +39,22 @@ struct StatesEvalMode {
 struct StatesEvalModeRegistration {
     explicit StatesEvalModeRegistration(StatesEvalMode mode);
 };
+
+/// One part of a sharded evaluation (`eval roi --shard K/N --partial FILE`), as
+/// `merge-shards` read it (its manifest checks done: same N, every K once).
+struct EvalPart {
+    std::filesystem::path file;
+    nlohmann::json content;
+};
+
+/// `merge-shards --kind eval`: combines the parts into the exact metric of the unsharded run
+/// and prints, plots and stores it as `eval roi` does (--json, --curves, --plot, --project of
+/// `args`, declared by addEvalMergeOptions()). Throws core::FileError naming the part for
+/// parts of other inputs or benchmarks, overlapping parts (a frame twice) and malformed
+/// content; core::Error listing the split's frames that no part holds.
+void mergeEvalParts(const std::vector<EvalPart>& parts, const Args& args, CommandContext& ctx);
+
+/// Declares --curves and --plot, which mergeEvalParts() reads besides --json and --project.
+void addEvalMergeOptions(CommandLine& line);
 
 } // namespace hp::app

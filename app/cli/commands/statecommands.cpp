@@ -2,14 +2,15 @@
 // State-sensitive features: `handprobe train states`, `embed`, `neighbours`, the linear-probe
 // mode of `eval states`, and demo stages 400 (train) and 500 (embed and probe).
 #include "app/cli/command.h"
+#include "app/cli/commands/embeddingfiles.h"
 #include "app/cli/commands/evalcommands.h"
+#include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
-#include "core/io/csv.h"
 #include "core/io/epic.h"
 #include "core/io/npy.h"
 #include "core/neighbours/cosineindex.h"
@@ -316,69 +317,6 @@ const CommandRegistration trainStatesCommand{{
 
 // ---- embeddings files ---------------------------------------------------------------------
 
-/// The sidecar of X.npy: X.index.csv, one row per embedding.
-fs::path indexPath(const fs::path& npy)
-{
-    fs::path p = npy;
-    p.replace_extension(".index.csv");
-    return p;
-}
-
-struct EmbeddingIndexRow {
-    std::string id, track, video, participant;
-    int sample = -1;
-};
-
-void writeEmbeddings(const fs::path& out, const std::vector<float>& values, int dim,
-                     const std::vector<EmbeddingIndexRow>& index)
-{
-    const std::int64_t rows = std::int64_t(index.size());
-    core::writeNpy(out, core::NdArray::from<float>({rows, dim}, values));
-    std::string csv = "row,id,track,video,participant,sample\n";
-    for (std::int64_t r = 0; r < rows; ++r) {
-        const auto& i = index[std::size_t(r)];
-        csv += core::str(r, ",", core::csvQuote(i.id), ",", core::csvQuote(i.track), ",",
-                         core::csvQuote(i.video), ",", core::csvQuote(i.participant), ",",
-                         i.sample >= 0 ? std::to_string(i.sample) : std::string(), "\n");
-    }
-    core::writeFileAtomic(indexPath(out), csv);
-}
-
-struct Embeddings {
-    core::NdArray array;
-    std::int64_t rows = 0;
-    int dim = 0;
-    std::vector<EmbeddingIndexRow> index; ///< empty when the file has no sidecar
-    std::span<const float> values() const { return array.values<float>(); }
-};
-
-Embeddings readEmbeddings(const fs::path& file)
-{
-    Embeddings e;
-    e.array = core::readNpy(file);
-    if (e.array.dtype != core::DType::Float32 || e.array.shape.size() != 2)
-        throw core::FileError(file, "expected a 2-D float32 array, got " + e.array.shapeText());
-    e.rows = e.array.shape[0];
-    e.dim = int(e.array.shape[1]);
-    const fs::path sidecar = indexPath(file);
-    if (fs::exists(sidecar)) {
-        const core::CsvTable t = core::CsvTable::read(sidecar);
-        const std::size_t id = t.column("id"), track = t.column("track"), video = t.column("video"),
-                          participant = t.column("participant"), sample = t.column("sample");
-        for (const core::CsvRow& row : t.rows()) {
-            EmbeddingIndexRow r{row.fields[id], row.fields[track], row.fields[video],
-                                row.fields[participant], -1};
-            if (!row.fields[sample].empty())
-                r.sample = int(core::parseInt(row.fields[sample], "sample"));
-            e.index.push_back(std::move(r));
-        }
-        if (std::int64_t(e.index.size()) != e.rows)
-            throw core::FileError(sidecar, core::str(e.index.size(), " rows for ", e.rows,
-                                                     " embeddings in ", file.string()));
-    }
-    return e;
-}
-
 cv::Mat readRgb(const fs::path& file)
 {
     const std::string bytes = core::readFile(file, std::uint64_t(256) << 20);
@@ -419,10 +357,28 @@ ml::EmbedderOptions embedderOptions(const Args& args)
     return o;
 }
 
+/// Embeds `count` crops in batches of `batch` but never a crop alone when batch > 1: LibTorch's
+/// CPU convolution of a single image takes another path whose results differ in the last bits,
+/// so a lone last crop would embed differently in a sharded run than in the whole one (and
+/// `merge-shards` could not reproduce the unsharded file). Such a crop runs beside a copy.
+std::vector<float> embedWithoutLoneCrop(ml::Embedder& embedder, int batch, std::int64_t count,
+                                        const std::function<cv::Mat(std::int64_t)>& crop,
+                                        core::Feedback& feedback)
+{
+    if (count == 0)
+        return {};
+    const bool pad = batch > 1 && count % batch == 1;
+    std::vector<float> values = embedder.embed(
+        count + pad, [&](std::int64_t i) { return crop(std::min(i, count - 1)); }, feedback);
+    values.resize(std::size_t(count) * std::size_t(embedder.dim()));
+    return values;
+}
+
 /// Embeds every crop of the project's strips (object strips, or hand strips with
-/// `hands`), rows in segment-name then crop order.
-std::vector<float> embedProject(ml::Embedder& embedder, db::Project& project, bool hands,
-                                std::vector<EmbeddingIndexRow>& index, core::Feedback& feedback)
+/// `hands`) of the videos in `shard`, rows in segment-name then crop order.
+std::vector<float> embedProject(ml::Embedder& embedder, int batch, db::Project& project, bool hands,
+                                const core::Shard& shard, std::vector<EmbeddingIndexRow>& index,
+                                core::Feedback& feedback)
 {
     const std::vector<ml::TrackStrip> strips = projectStrips(project);
     struct Crop {
@@ -431,7 +387,7 @@ std::vector<float> embedProject(ml::Embedder& embedder, db::Project& project, bo
     };
     std::vector<Crop> crops;
     for (const auto& s : strips) {
-        if (hands && s.handStrip.empty())
+        if ((hands && s.handStrip.empty()) || !shard.contains(s.video))
             continue;
         for (int k = 0; k < s.length; ++k) {
             crops.push_back({&s, k});
@@ -439,8 +395,8 @@ std::vector<float> embedProject(ml::Embedder& embedder, db::Project& project, bo
         }
     }
     ml::StripCache cache(std::size_t(256) << 20);
-    return embedder.embed(
-        std::int64_t(crops.size()),
+    return embedWithoutLoneCrop(
+        embedder, batch, std::int64_t(crops.size()),
         [&](std::int64_t i) {
             const Crop& c = crops[std::size_t(i)];
             const auto strip =
@@ -450,44 +406,69 @@ std::vector<float> embedProject(ml::Embedder& embedder, db::Project& project, bo
         feedback);
 }
 
-std::vector<float> embedImages(ml::Embedder& embedder, const std::vector<fs::path>& files,
-                               core::Feedback& feedback)
+std::vector<float> embedImages(ml::Embedder& embedder, int batch,
+                               const std::vector<fs::path>& files, core::Feedback& feedback)
 {
-    return embedder.embed(
-        std::int64_t(files.size()), [&](std::int64_t i) { return readRgb(files[std::size_t(i)]); },
-        feedback);
+    return embedWithoutLoneCrop(
+        embedder, batch, std::int64_t(files.size()),
+        [&](std::int64_t i) { return readRgb(files[std::size_t(i)]); }, feedback);
 }
 
 int runEmbed(const Args& args, CommandContext& ctx)
 {
     if (args.has("project") == args.has("images"))
         throw UsageError("give exactly one of --project and --images");
-    ml::Embedder embedder = ml::Embedder::load(args.value("checkpoint"), embedderOptions(args));
-    const fs::path out = fs::absolute(args.value("out"));
+    const core::Shard shard = shardOption(args);
+    const ml::EmbedderOptions options = embedderOptions(args);
+    ml::Embedder embedder = ml::Embedder::load(args.value("checkpoint"), options);
+    const fs::path out = shardedPath(fs::absolute(args.value("out")), shard);
     std::vector<EmbeddingIndexRow> index;
     std::vector<float> values;
+    // The part manifest: what `merge-shards --kind embed` checks the parts against.
+    json part = {{"checkpoint", fs::absolute(args.value("checkpoint")).lexically_normal().string()},
+                 {"model", embedder.describe()},
+                 {"dim", embedder.dim()},
+                 {"layer", args.value("layer")},
+                 {"network", args.value("network")},
+                 {"crops", args.value("crops")},
+                 {"image_size", args.intValue("image-size")}};
     ctx.feedback.setStage("embed");
     if (args.has("project")) {
         db::Project project = db::Project::open(args.value("project"));
         const bool hands = args.value("crops") == "hand" ||
                            (args.value("crops").empty() && args.value("network") == "hand");
-        values = embedProject(embedder, project, hands, index, ctx.feedback);
+        values = embedProject(embedder, options.batch, project, hands, shard, index, ctx.feedback);
+        json videos = json::array();
+        for (const db::VideoRecord& v : db::VideoRepository(project.connection()).list())
+            if (shard.contains(v.code))
+                videos.push_back(v.code);
+        part["project"] = project.file().string();
+        part["videos"] = videos;
     } else {
-        const std::vector<fs::path> files = imageFiles(args.value("images"));
+        std::vector<fs::path> files = imageFiles(args.value("images"));
+        std::erase_if(files,
+                      [&](const fs::path& f) { return !shard.contains(f.filename().string()); });
         for (const auto& f : files)
             index.push_back({f.filename().string(), "", "", "", -1});
-        values = embedImages(embedder, files, ctx.feedback);
+        values = embedImages(embedder, options.batch, files, ctx.feedback);
+        part["images"] = fs::absolute(args.value("images")).lexically_normal().string();
     }
-    if (index.empty())
+    // A shard may own no strip at all; the whole job must have some.
+    if (index.empty() && shard.whole())
         throw core::Error("nothing to embed: the project has no track strips");
     writeEmbeddings(out, values, embedder.dim(), index);
+    if (!shard.whole()) {
+        part["rows"] = index.size();
+        writePartManifest(partManifestPath(out), "embed", shard, part);
+    }
     ctx.feedback.finishLine();
     if (ctx.json) {
         ctx.printJson({{"embeddings", out.string()},
                        {"index", indexPath(out).string()},
                        {"rows", index.size()},
                        {"dim", embedder.dim()},
-                       {"model", embedder.describe()}});
+                       {"model", embedder.describe()},
+                       {"shard", shard.text()}});
     } else {
         ctx.out << "embedded " << index.size() << " crops (" << embedder.dim() << "-d, "
                 << embedder.describe() << ") -> " << out.string() << " + "
@@ -535,7 +516,14 @@ const CommandRegistration embedCommand{{
             .option("crops", "object|hand",
                     "Which strips of the project (default: those of "
                     "--network).")
-            .required("out", "X.npy", "Output embeddings.");
+            .required("out", "X.npy",
+                      "Output embeddings. With --shard K/N (N > 1) the part goes to "
+                      "X.shardKofN.npy (+ .index.csv, + .part.json for `merge-shards`).")
+            .option("shard", "K/N",
+                    "Embed only the crops of part K of N of the videos (a fixed split by video "
+                    "id, or by file name with --images); `handprobe merge-shards --kind embed` "
+                    "joins the N parts into the unsharded file.",
+                    "1/1");
         embedderOptionLines(line).epilog(
             "Example:\n  handprobe embed --checkpoint tsc-ohc.pt --project kitchen.handprobe "
             "--layer head --out crops.npy\n");
@@ -750,7 +738,7 @@ ProbeInputs probeInputs(const Args& args, CommandContext& ctx)
         for (const auto& f : files)
             paths.push_back(core::resolveInside(dir, f));
         ctx.feedback.setStage("embed crops");
-        in.features = embedImages(embedder, paths, ctx.feedback);
+        in.features = embedImages(embedder, options.batch, paths, ctx.feedback);
         in.dim = embedder.dim();
         in.model = embedder.describe();
     }
