@@ -168,7 +168,7 @@ void FrameProvider::serve()
     if (m_lastServed >= 0 && request.frame != m_lastServed)
         m_direction = request.frame > m_lastServed ? 1 : -1;
     m_lastServed = request.frame;
-    if (m_scrubbing.load(std::memory_order_relaxed)) {
+    if (m_direction < 0 && m_scrubbing.load(std::memory_order_relaxed)) {
         m_aheadLeft = 0;
         return;
     }
@@ -191,7 +191,7 @@ void FrameProvider::readAhead()
             return; // serve() is queued and restarts read-ahead from the new frame
     }
     if (!m_reader || m_aheadLeft <= 0 || m_aheadNext < 0 || m_aheadNext >= m_frameCount ||
-        m_scrubbing.load(std::memory_order_relaxed))
+        (m_direction < 0 && m_scrubbing.load(std::memory_order_relaxed)))
         return;
     const qint64 index = m_aheadNext;
     m_aheadNext += m_direction;

@@ -67,9 +67,10 @@ public:
     /// blocks. Requests before open() succeeded, or outside the video, answer frameFailed.
     void requestFrame(quint64 requestId, qint64 frameIndex);
 
-    /// While a timeline drag is on, nothing is read ahead: the next request is rarely the
-    /// next frame, and a read-ahead step against the direction of a long GOP would decode the
-    /// whole GOP before the next request could start. Thread-safe, never blocks.
+    /// While a timeline drag is on, nothing is read ahead backwards: a backward read-ahead step
+    /// past the frames the reader keeps decodes the whole GOP before the next request can
+    /// start. Forwards it goes on (those frames are decoded on the way to the next request
+    /// anyway). Thread-safe, never blocks.
     void setScrubbing(bool scrubbing) noexcept
     {
         m_scrubbing.store(scrubbing, std::memory_order_relaxed);
