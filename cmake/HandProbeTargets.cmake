@@ -41,8 +41,12 @@ function(hp_add_qtest name)
         set(ARG_TIMEOUT 300)
     endif()
     add_test(NAME ${name} COMMAND ${name})
+    # Qt Test stops a single test function after 5 minutes by default; ctest's TIMEOUT is the
+    # budget that counts, so one long function (the demo end to end) may use all of it.
+    math(EXPR function_timeout_ms "${ARG_TIMEOUT} * 1000")
     set_tests_properties(${name} PROPERTIES
         TIMEOUT ${ARG_TIMEOUT}
         LABELS "${ARG_LABELS}"
-        ENVIRONMENT "QT_QPA_PLATFORM=offscreen;HP_QUIET=1;${ARG_ENV}")
+        ENVIRONMENT
+            "QT_QPA_PLATFORM=offscreen;HP_QUIET=1;QTEST_FUNCTION_TIMEOUT=${function_timeout_ms};${ARG_ENV}")
 endfunction()
