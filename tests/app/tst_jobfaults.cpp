@@ -220,20 +220,22 @@ private Q_SLOTS:
     }
 
     /// `train states` SIGKILLed right after its first interval checkpoint, then --resume:
-    /// the final weights and the per-step loss curve equal an uninterrupted run's.
+    /// the final weights and the per-step loss curve equal those of an uninterrupted run that
+    /// wrote no checkpoint before its end (so saving and loading change nothing either).
     void trainStatesResumesAfterSigkill()
     {
-        const auto args = [&](const fs::path& out) {
+        const auto args = [&](const fs::path& out, int checkpointEvery = 1) {
             return QStringLiteral("train states --method tsc --epochs 3 --batch 4 --image-size 32 "
-                                  "--max-batches 2 --checkpoint-every 1 --keep-every 0 "
+                                  "--max-batches 2 --keep-every 0 "
                                   "--threads 1 --workers 1 --seed 11 --json")
                        .split(QLatin1Char(' '))
-                   << "--project" << q(m_trained) << "--out" << q(out);
+                   << "--project" << q(m_trained) << "--out" << q(out) << "--checkpoint-every"
+                   << QString::number(checkpointEvery);
         };
         const fs::path straight = path("straight-states.pt");
         QElapsedTimer timer;
         timer.start();
-        RUN_EXPECT(full, 0, args(straight));
+        RUN_EXPECT(full, 0, args(straight, 0)); // no checkpoint until the end
         const qint64 fullMs = timer.elapsed();
 
         const fs::path split = path("split-states.pt");
@@ -273,21 +275,23 @@ private Q_SLOTS:
     }
 
     /// `train acp` SIGKILLed right after its first resume file, then --resume that file: the
-    /// final model and the per-step loss curve equal an uninterrupted run's. Two epochs, not
-    /// three: each epoch writes a 190 MB resume file and a 60 MB snapshot of the ResNet-18.
+    /// final model and the per-step loss curve equal an uninterrupted run's (one that wrote
+    /// no snapshot or resume file). Two epochs, not three: each epoch writes a 190 MB resume
+    /// file and a 60 MB snapshot of the ResNet-18.
     void trainAcpResumesAfterSigkill()
     {
-        const auto args = [&](const fs::path& out) {
+        const auto args = [&](const fs::path& out, int checkpointEvery = 1) {
             return QStringLiteral("train acp --epochs 2 --iters-per-epoch 2 --batch 4 "
-                                  "--backbone resnet18 --threads 1 --seed 11 --checkpoint-every 1 "
+                                  "--backbone resnet18 --threads 1 --seed 11 "
                                   "--validation-every 0 --val-fraction 0 --max-frames 40 --json")
                        .split(QLatin1Char(' '))
-                   << "--project" << q(m_trained) << "--out" << q(out);
+                   << "--project" << q(m_trained) << "--out" << q(out) << "--checkpoint-every"
+                   << QString::number(checkpointEvery);
         };
         const fs::path straight = path("straight-acp.pth");
         QElapsedTimer timer;
         timer.start();
-        RUN_EXPECT(full, 0, args(straight));
+        RUN_EXPECT(full, 0, args(straight, 0)); // no checkpoint until the end
         const qint64 fullMs = timer.elapsed();
 
         const fs::path split = path("split-acp.pth");
