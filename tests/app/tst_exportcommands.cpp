@@ -322,6 +322,18 @@ private Q_SLOTS:
         QCOMPARE(again["exported"].get<int>(), 0);
         QCOMPARE(again["skipped"].get<int>(), 2);
 
+        // Two shards into the same folder: X.shardKofN.npy parts that add up to the whole.
+        std::int64_t rows = 0;
+        for (const char* shard : {"1/2", "2/2"}) {
+            const json part = runJson(args + QStringList{"--shard", shard});
+            QCOMPARE(part["exported"].get<int>(), 2);
+            const std::string k(1, shard[0]);
+            const fs::path file = m_root / "emb" / ("objects.shard" + k + "of2.npy");
+            QCOMPARE(part["embeddings"].get<std::string>(), file.string());
+            rows += core::readNpy(file).shape[0];
+        }
+        QCOMPARE(rows, e.shape[0]);
+
         if (!hasNumpy())
             QSKIP("/usr/bin/python3 with numpy is not available");
         const auto values = e.values<float>();

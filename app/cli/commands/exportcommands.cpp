@@ -4,6 +4,8 @@
 // summary line). Heatmaps and embeddings run the `infer` and `embed` commands through
 // runSubcommand(), so the maps and vectors are exactly theirs. docs/formats.md lists the files.
 #include "app/cli/command.h"
+#include "app/cli/commands/embeddingfiles.h"
+#include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/exportwriter.h"
 #include "app/cli/framelist.h"
@@ -614,9 +616,7 @@ int runExportEmbeddings(const Args& args, CommandContext& ctx)
     const fs::path out = fs::absolute(args.value("out"));
     if (out.extension() != ".npy")
         throw UsageError("--out: the embeddings file must end in .npy");
-    if (!shard.whole())
-        throw UsageError("--shard: not yet available for export embeddings (needs embed --shard)");
-    std::vector<std::string> options{"--crops", crops};
+    std::vector<std::string> options{"--crops", crops, "--shard", shard.text()};
     for (const char* name : {"layer", "network", "image-size", "batch", "device", "threads"})
         options.insert(options.end(), {std::string("--") + name, args.value(name)});
 
@@ -643,10 +643,9 @@ int runExportEmbeddings(const Args& args, CommandContext& ctx)
                                   out.string()};
     argv.insert(argv.end(), options.begin(), options.end());
     json result;
-    const fs::path part = out;
-    const fs::path index = fs::path(out).replace_extension(".index.csv"); // embed's sidecar
+    const fs::path part = shardedPath(out, shard); // where `embed --shard` writes
     const std::string npyName = part.filename().string();
-    const std::string indexName = index.filename().string();
+    const std::string indexName = indexPath(part).filename().string();
     if (writer.complete(npyName, fingerprint) && writer.complete(indexName, fingerprint)) {
         writer.skip(2);
     } else {
@@ -656,8 +655,9 @@ int runExportEmbeddings(const Args& args, CommandContext& ctx)
         writer.recordWritten(indexName, fingerprint);
     }
     ctx.feedback.finishLine();
-    json extra = {
-        {"embeddings", part.string()}, {"index", index.string()}, {"shard", shard.text()}};
+    json extra = {{"embeddings", part.string()},
+                  {"index", indexPath(part).string()},
+                  {"shard", shard.text()}};
     if (!result.is_null())
         for (const char* k : {"rows", "dim", "model"})
             extra[k] = result[k];
@@ -679,7 +679,10 @@ const CommandRegistration exportEmbeddings{{
             .required("checkpoint", "CKPT",
                       "A `train states` checkpoint, or a torchvision ResNet state dict.")
             .required("project", "FILE", "The project with mined track strips.")
-            .required("out", "X.npy", "The embeddings file; X.index.csv is written beside it.")
+            .required("out", "X.npy",
+                      "The embeddings file; X.index.csv is written beside it. With --shard K/N "
+                      "(N > 1) the part goes to X.shardKofN.npy (+ .index.csv, + .part.json "
+                      "for `merge-shards --kind embed`), as `embed --shard` writes it.")
             .option("crops", "object|hand", "Which strips: the object or the hand crops.", "object")
             .option("layer", "trunk|head", "trunk (512-d ResNet output) or head (§8).", "trunk")
             .option("network", "object|hand", "TSC+OHC: the object or the hand network.", "object")
