@@ -154,6 +154,17 @@ void ExportWriter::write(const std::string& relative, std::string_view bytes,
     record(relative, fingerprint);
 }
 
+bool ExportWriter::update(const std::string& relative, std::string_view bytes,
+                          const std::string& fingerprint)
+{
+    if (complete(relative, fingerprint)) {
+        skip();
+        return false;
+    }
+    write(relative, bytes, fingerprint);
+    return true;
+}
+
 void ExportWriter::recordWritten(const std::string& relative, const std::string& fingerprint)
 {
     record(relative, fingerprint);

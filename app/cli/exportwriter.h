@@ -65,6 +65,10 @@ public:
     /// Writes `bytes` to `relative` atomically (creating its folders) and records it as
     /// complete; counts one exported file. Throws core::FileError.
     void write(const std::string& relative, std::string_view bytes, const std::string& fingerprint);
+    /// write() unless `relative` is complete from `fingerprint`, which then counts one skip.
+    /// Returns whether it wrote. Throws core::FileError.
+    bool update(const std::string& relative, std::string_view bytes,
+                const std::string& fingerprint);
     /// Records `relative`, already written atomically by another writer (core::writeNpy,
     /// core::AtomicFileWriter), as complete; counts one exported file.
     void recordWritten(const std::string& relative, const std::string& fingerprint);

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `handprobe export crops|heatmaps|embeddings|metrics` on a tiny project built here (one short
-// clip, synthetic detections, mined with the built executable; tiny checkpoints trained for
-// one step): file names, shapes and values, reruns that skip
-// everything, a hostile video id refused, and NumPy/json reading what was written.
+// `handprobe export crops|heatmaps|embeddings|metrics|tracks|states|roi` on a tiny project built
+// here (one short clip, synthetic detections, mined with the built executable; tiny checkpoints
+// trained for one step): file names, shapes and values, reruns that skip everything (and
+// rewrite only what changed), hostile ids refused, and NumPy/json reading what was written.
 #include "core/base/files.h"
 #include "core/io/hoa.h"
 #include "core/io/npy.h"
@@ -411,6 +411,138 @@ private Q_SLOTS:
                  qPrintable(r.err));
         QVERIFY(!fs::exists(m_root / "evil-out" / "escape"));
         QVERIFY(filesUnder(m_root / "evil-out", ".jpg").empty());
+    }
+
+    /// `export tracks` writes one file: a rerun leaves it alone, a re-mined video (a new
+    /// 'objects' run) rewrites it.
+    void tracksRerunSkips()
+    {
+        const fs::path copy = m_root / "tracks.handprobe";
+        fs::copy_file(m_project, copy);
+        const fs::path out = m_root / "tracks-out" / "tracks.jsonl";
+        const QStringList args{"export", "tracks", "--project", q(copy), "--out", q(out)};
+        const json first = runJson(args);
+        QCOMPARE(first["exported"].get<int>(), 1);
+        QVERIFY(first["tracks"].get<int>() > 0);
+        QCOMPARE(first["out"].get<std::string>(), out.string());
+        const std::string bytes = core::readFile(out);
+        const json again = runJson(args);
+        QCOMPARE(again["exported"].get<int>(), 0);
+        QCOMPARE(again["skipped"].get<int>(), 1);
+        QCOMPARE(again["tracks"], first["tracks"]);
+        {
+            db::Project p = db::Project::open(copy);
+            p.connection().exec("UPDATE mining_runs SET finished_at = '2030-01-01T00:00:00.000Z'");
+        }
+        const json remined = runJson(args);
+        QCOMPARE(remined["exported"].get<int>(), 1);
+        QVERIFY(core::readFile(out) == bytes);
+    }
+
+    /// `export states`: a rerun skips the file, a changed label rewrites it.
+    void statesRerunSkipsChangedLabelRewrites()
+    {
+        const fs::path project = m_root / "states.handprobe";
+        QCOMPARE(test::runHandprobe({"project", "create", q(project)}).exitCode, 0);
+        const fs::path csv = m_root / "states.csv", entries = m_root / "states.json";
+        core::writeFileAtomic(csv, ",object,state,file,split,pid\n"
+                                   "0,jar,open,00000001_P01_01_1_9_0_0_0.jpg,train,P01\n"
+                                   "1,drawer,close,00000002_P01_01_3_9_0_0_0.jpg,train,P01\n");
+        core::writeFileAtomic(entries, R"({"00000001_P01_01_1_9_0_0_0.jpg": {"video_id": "P01_01",
+            "frame": 5, "bb_epicstates": [10, 20, 110, 120], "noun": "jar"},
+            "00000002_P01_01_3_9_0_0_0.jpg": {"video_id": "P01_01", "frame": 7,
+            "bb_epicstates": [0, 0, 50, 50], "noun": "drawer"}})");
+        QCOMPARE(test::runHandprobe(
+                     {"import", "epic-states", "--project", q(project), q(csv), q(entries)})
+                     .exitCode,
+                 0);
+        const fs::path out = m_root / "states-out" / "labels.csv";
+        const QStringList args{"export",   "states",          "--project", q(project),
+                               "--format", "epic-states-csv", "--out",     q(out)};
+        const json first = runJson(args);
+        QCOMPARE(first["exported"].get<int>(), 1);
+        QCOMPARE(first["labels"].get<int>(), 2);
+        QCOMPARE(core::readFile(out), core::readFile(csv));
+        const json again = runJson(args);
+        QCOMPARE(again["exported"].get<int>(), 0);
+        QCOMPARE(again["skipped"].get<int>(), 1);
+        {
+            db::Project p = db::Project::open(project);
+            p.connection().exec("UPDATE state_labels SET states = 'open,inhand' WHERE "
+                                "source_row = 0");
+        }
+        const test::ProcessResult changed = test::runHandprobe(args);
+        QCOMPARE(changed.exitCode, 0);
+        QVERIFY2(changed.out.endsWith(
+                     QStringLiteral("exported 1, skipped 0 already complete, 0 failed -> %1\n")
+                         .arg(q(out.parent_path()))),
+                 qPrintable(changed.out));
+        QVERIFY(core::readFile(out).find("\"open,inhand\"") != std::string::npos);
+    }
+
+    /// `export roi`: a rerun skips every mask, an edited region rewrites only its frame's ten
+    /// masks, and a frame name that would leave the output folder is refused.
+    void roiRerunRewritesOnlyTheChangedFrame()
+    {
+        const fs::path copy = m_root / "roi.handprobe";
+        fs::copy_file(m_project, copy);
+        const auto frameId = [](db::RoiRepository& roi, int number) {
+            char name[64];
+            std::snprintf(name, sizeof name, "P01_01_frame_%010d", number);
+            return roi.frameByName(name)->id;
+        };
+        {
+            db::Project p = db::Project::open(copy);
+            db::RoiRepository roi(p.connection());
+            db::writeTransaction(p.connection(), [&] {
+                for (const int number : {4, 9}) {
+                    db::RoiRegionRecord r;
+                    r.frameId = frameId(roi, number);
+                    r.region.category = 1;
+                    r.region.points = {{10, 10}, {100, 10}, {100, 80}, {10, 80}};
+                    roi.insertRegion(r);
+                }
+            });
+        }
+        const fs::path out = m_root / "roi-out";
+        const QStringList args{"export",   "roi",    "--project", q(copy),
+                               "--format", "gt-png", "--out",     q(out)};
+        const json first = runJson(args);
+        QCOMPARE(first["exported"].get<int>(), 21); // 2 frames x 10 masks + annotated_frames.json
+        QCOMPARE(first["files"].get<int>(), 20);
+        QCOMPARE(first["out"].get<std::string>(), out.string());
+        const json again = runJson(args);
+        QCOMPARE(again["exported"].get<int>(), 0);
+        QCOMPARE(again["skipped"].get<int>(), 21);
+        {
+            db::Project p = db::Project::open(copy);
+            db::RoiRepository roi(p.connection());
+            db::RoiRegionRecord r = roi.regions(frameId(roi, 9)).front();
+            r.region.points[2] = {200, 120};
+            db::writeTransaction(p.connection(), [&] { roi.updateRegion(r); });
+        }
+        const json edited = runJson(args);
+        QCOMPARE(edited["exported"].get<int>(), 10);
+        QCOMPARE(edited["skipped"].get<int>(), 11);
+
+        const fs::path coco = m_root / "roi-coco" / "roi.json";
+        const QStringList cocoArgs{"export",   "roi",  "--project", q(copy),
+                                   "--format", "coco", "--out",     q(coco)};
+        QCOMPARE(runJson(cocoArgs)["exported"].get<int>(), 1);
+        QCOMPARE(runJson(cocoArgs)["skipped"].get<int>(), 1);
+
+        {
+            db::Project p = db::Project::open(copy);
+            p.connection().exec("UPDATE roi_frames SET name = '../x' WHERE frame_number = 4");
+        }
+        const json hostile = runJson(args, 1);
+        QCOMPARE(hostile["failed"].size(), std::size_t(1));
+        QCOMPARE(hostile["failed"][0]["item"].get<std::string>(), std::string("../x"));
+        QVERIFY(hostile["failed"][0]["error"].get<std::string>().find(
+                    "outside the output folder") != std::string::npos);
+        QCOMPARE(hostile["skipped"].get<int>(), 10);
+        QCOMPARE(hostile["exported"].get<int>(), 1); // annotated_frames.json without the frame
+        QVERIFY(!fs::exists(out / "x.png") && !fs::exists(m_root / "x.png"));
     }
 
 private:

@@ -5,6 +5,7 @@
 #include "app/cli/command.h"
 #include "app/cli/commands/importreport.h"
 #include "app/cli/consolefeedback.h"
+#include "app/cli/exportwriter.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -53,36 +54,34 @@ int exportStates(const Args& args, CommandContext& ctx)
     db::Project project = db::Project::open(args.value("project"), true);
     const db::EpicStatesExport e = db::LabelRepository(project.connection())
                                        .exportEpicStates(args.has("include-rejected"), split);
-    const fs::path out = args.value("out");
-    if (format == "epic-states-csv")
-        core::writeFileAtomic(out, core::epicStatesCsv(e.rows));
-    else
-        core::writeFileAtomic(out, core::epicStatesJson(e.entries));
-    const double seconds = secondsSince(start);
-    if (ctx.json) {
-        ctx.printJson({{"export", format},
-                       {"out", out.string()},
-                       {"labels", e.rows.size()},
-                       {"crops", e.entries.size()},
-                       {"left_out",
-                        {{"empty", e.empty},
-                         {"ambiguous", e.ambiguous},
-                         {"rejected", e.rejected},
-                         {"other_splits", e.otherSplits}}},
-                       {"crops_without_entry", e.withoutEntry},
-                       {"seconds", seconds}});
-        return 0;
+    const fs::path out = fs::absolute(args.value("out"));
+    ExportWriter writer(out.parent_path());
+    const std::string text =
+        format == "epic-states-csv" ? core::epicStatesCsv(e.rows) : core::epicStatesJson(e.entries);
+    // The file is made by one query; its bytes are what it is made from, so a rerun with the
+    // same labels leaves it (and its modification time) alone.
+    writer.update(out.filename().string(), text, Fingerprint().add(format).add(text).hex());
+    if (!ctx.json) {
+        ctx.out << "export states: " << e.rows.size() << " labels of " << e.entries.size()
+                << " crops " << (writer.exported() ? "to " : "already in ") << out.string() << " ("
+                << format << ", " << core::formatDuration(secondsSince(start)) << ")\n";
+        if (e.empty + e.ambiguous + e.rejected + e.otherSplits)
+            ctx.out << "  left out: " << e.empty << " cleared, " << e.ambiguous << " ambiguous, "
+                    << e.rejected << " rejected, " << e.otherSplits << " of other splits\n";
+        if (e.withoutEntry && format == "epic-states-json")
+            ctx.out << "  " << e.withoutEntry
+                    << " crops had no epic-states.json entry; written from the crop's own data\n";
     }
-    ctx.out << "export states: " << e.rows.size() << " labels of " << e.entries.size()
-            << " crops to " << out.string() << " (" << format << ", "
-            << core::formatDuration(seconds) << ")\n";
-    if (e.empty + e.ambiguous + e.rejected + e.otherSplits)
-        ctx.out << "  left out: " << e.empty << " cleared, " << e.ambiguous << " ambiguous, "
-                << e.rejected << " rejected, " << e.otherSplits << " of other splits\n";
-    if (e.withoutEntry && format == "epic-states-json")
-        ctx.out << "  " << e.withoutEntry
-                << " crops had no epic-states.json entry; written from the crop's own data\n";
-    return 0;
+    return writer.finish(ctx, {{"export", format},
+                               {"out", out.string()},
+                               {"labels", e.rows.size()},
+                               {"crops", e.entries.size()},
+                               {"left_out",
+                                {{"empty", e.empty},
+                                 {"ambiguous", e.ambiguous},
+                                 {"rejected", e.rejected},
+                                 {"other_splits", e.otherSplits}}},
+                               {"crops_without_entry", e.withoutEntry}});
 }
 
 // ---- export roi ---------------------------------------------------------------------------
@@ -136,6 +135,58 @@ std::string annotatedFramesJson(const std::vector<db::RoiFrameRecord>& frames)
            "\n";
 }
 
+/// What a frame's ten GT masks are made from: its name, size and composed raster (regions
+/// painted over the imported layers), so an edited region rewrites that frame's masks only.
+std::string maskFingerprint(const db::RoiFrameRecord& frame, const cv::Mat& raster)
+{
+    const cv::Mat bytes = raster.isContinuous() ? raster : raster.clone();
+    return Fingerprint()
+        .add("epic-roi gt-png v1")
+        .add(frame.name)
+        .add(std::int64_t(bytes.rows))
+        .add(std::int64_t(bytes.cols))
+        .add(std::int64_t(bytes.type()))
+        .add(std::string_view(reinterpret_cast<const char*>(bytes.data),
+                              bytes.total() * bytes.elemSize()))
+        .hex();
+}
+
+/// The gt-png export: one frame's raster and masks in memory at a time; a frame whose name
+/// is not a usable file name is counted as failed. Returns the frames written or skipped.
+std::vector<db::RoiFrameRecord> exportMasks(db::RoiRepository& repo,
+                                            const std::vector<db::RoiFrameRecord>& frames,
+                                            ExportWriter& writer, core::Feedback& feedback)
+{
+    for (const core::GtLayerId& id : core::gtLayerIds())
+        fs::create_directories(writer.resolve(id.folder()));
+    std::vector<db::RoiFrameRecord> done;
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+        feedback.throwIfCanceled();
+        feedback.setProgress(double(k), double(frames.size()), "frames");
+        const db::RoiFrameRecord& f = frames[k];
+        cv::Mat raster;
+        try {
+            safeComponent(f.name, "ROI frame name");
+            raster = repo.composedRaster(f);
+        } catch (const core::CanceledError&) {
+            throw;
+        } catch (const core::Error& e) {
+            writer.fail(f.name, e.what());
+            continue;
+        }
+        const std::string fingerprint = maskFingerprint(f, raster);
+        for (const core::GtLayerId& id : core::gtLayerIds()) {
+            const std::string file = id.folder() + "/" + f.name + ".png";
+            if (writer.complete(file, fingerprint))
+                writer.skip();
+            else
+                writer.write(file, core::encodeGreyPng(core::gtLayer(raster, id)), fingerprint);
+        }
+        done.push_back(f);
+    }
+    return done;
+}
+
 int exportRoi(const Args& args, CommandContext& ctx)
 {
     const std::string format = args.value("format");
@@ -148,27 +199,23 @@ int exportRoi(const Args& args, CommandContext& ctx)
     db::Project project = db::Project::open(args.value("project"), true);
     db::RoiRepository repo(project.connection());
     const std::vector<db::RoiFrameRecord> frames = selectedFrames(repo, args, split);
-    const fs::path out = args.value("out");
+    const fs::path out = fs::absolute(args.value("out"));
+    ExportWriter writer(format == "gt-png" ? out : out.parent_path());
     ctx.feedback.setStage("export roi");
     std::int64_t files = 0, regions = 0, unsplit = 0;
     if (format == "gt-png") {
-        for (const core::GtLayerId& id : core::gtLayerIds())
-            fs::create_directories(out / id.folder());
-        for (std::size_t k = 0; k < frames.size(); ++k) {
-            ctx.feedback.throwIfCanceled();
-            ctx.feedback.setProgress(double(k), double(frames.size()), "frames");
-            const db::RoiFrameRecord& f = frames[k];
-            const cv::Mat raster = repo.composedRaster(f);
-            for (const core::GtLayerId& id : core::gtLayerIds()) {
-                core::writeFileAtomic(out / id.folder() / (f.name + ".png"),
-                                      core::encodeGreyPng(core::gtLayer(raster, id)));
-                ++files;
-            }
+        const std::vector<db::RoiFrameRecord> done =
+            exportMasks(repo, frames, writer, ctx.feedback);
+        for (const db::RoiFrameRecord& f : done) {
             regions += std::int64_t(repo.regions(f.id).size());
             unsplit += f.split.empty();
         }
-        core::writeFileAtomic(out / "annotated_frames.json", annotatedFramesJson(frames));
+        files = std::int64_t(done.size() * core::gtLayerIds().size());
+        const std::string index = annotatedFramesJson(done);
+        writer.update("annotated_frames.json", index, Fingerprint().add(index).hex());
     } else {
+        // The COCO document is one file built in memory (core::writeCoco); its bytes are the
+        // fingerprint.
         core::CocoDocument doc;
         for (const db::RoiFrameRecord& f : frames) {
             ctx.feedback.throwIfCanceled();
@@ -180,28 +227,25 @@ int exportRoi(const Args& args, CommandContext& ctx)
             if (cv::Mat raster = repo.importedRaster(f.id); !raster.empty())
                 doc.rasters.push_back({f.id, std::move(raster)});
         }
-        core::writeFileAtomic(out, core::writeCoco(doc));
+        const std::string text = core::writeCoco(doc);
+        writer.update(out.filename().string(), text, Fingerprint().add("coco").add(text).hex());
         files = 1;
     }
     ctx.feedback.finishLine();
-    const double seconds = secondsSince(start);
-    if (ctx.json) {
-        ctx.printJson({{"export", format},
-                       {"out", out.string()},
-                       {"frames", frames.size()},
-                       {"regions", regions},
-                       {"files", files},
-                       {"frames_without_split", unsplit},
-                       {"seconds", seconds}});
-        return 0;
+    if (!ctx.json) {
+        ctx.out << "export roi: " << frames.size() << " frames, " << regions << " drawn regions, "
+                << files << " files in " << out.string() << " (" << format << ", "
+                << core::formatDuration(secondsSince(start)) << ")\n";
+        if (unsplit)
+            ctx.out << "  " << unsplit
+                    << " frames have no split and are not listed in annotated_frames.json\n";
     }
-    ctx.out << "export roi: " << frames.size() << " frames, " << regions << " drawn regions, "
-            << files << " files to " << out.string() << " (" << format << ", "
-            << core::formatDuration(seconds) << ")\n";
-    if (unsplit)
-        ctx.out << "  " << unsplit
-                << " frames have no split and are not listed in annotated_frames.json\n";
-    return 0;
+    return writer.finish(ctx, {{"export", format},
+                               {"out", out.string()},
+                               {"frames", frames.size()},
+                               {"regions", regions},
+                               {"files", files},
+                               {"frames_without_split", unsplit}});
 }
 
 // ---- import coco --------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include "app/cli/command.h"
 #include "app/cli/commands/embeddingfiles.h"
 #include "app/cli/commands/shardparts.h"
+#include "app/cli/commands/videoselection.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/exportwriter.h"
 #include "app/cli/framelist.h"
@@ -59,24 +60,6 @@ std::string encodeImage(const cv::Mat& bgr, const std::string& ext, const fs::pa
     if (!cv::imencode("." + ext, bgr, bytes, params))
         throw core::FileError(file, "could not encode the " + ext + " image");
     return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
-
-/// The videos named by `codes` (every video when empty) that belong to `shard`; an unknown
-/// code is a usage error naming it.
-std::vector<db::VideoRecord>
-chosenVideos(db::Project& project, const std::vector<std::string>& codes, const core::Shard& shard)
-{
-    const std::vector<db::VideoRecord> all = db::VideoRepository(project.connection()).list();
-    for (const std::string& code : codes)
-        if (std::none_of(all.begin(), all.end(), [&](const auto& v) { return v.code == code; }))
-            throw core::InvalidArgument("--video", core::str("no video '", core::printable(code),
-                                                             "' in ", project.file().string()));
-    std::vector<db::VideoRecord> out;
-    for (const db::VideoRecord& v : all)
-        if ((codes.empty() || std::find(codes.begin(), codes.end(), v.code) != codes.end()) &&
-            shard.contains(v.code))
-            out.push_back(v);
-    return out;
 }
 
 // ---- export crops --------------------------------------------------------------------------
@@ -146,7 +129,7 @@ int runExportCrops(const Args& args, CommandContext& ctx)
         throw UsageError("--kind: expected object, hand or both, not '" + kind + "'");
     const core::Shard shard = shardOption(args);
     db::Project project = db::Project::open(args.value("project"), /*readOnly=*/true);
-    const std::vector<db::VideoRecord> videos = chosenVideos(project, args.values("video"), shard);
+    const std::vector<db::VideoRecord> videos = selectVideos(project, args.values("video"), shard);
     db::TrackRepository tracks(project.connection());
     const fs::path data = project.dataDir();
     ExportWriter writer(fs::absolute(args.value("out")));
@@ -445,7 +428,7 @@ int runExportHeatmaps(const Args& args, CommandContext& ctx)
     const fs::path projectFile = fs::absolute(args.value("project"));
     db::Project project = db::Project::open(projectFile, /*readOnly=*/true);
     const std::vector<db::VideoRecord> videos =
-        chosenVideos(project, args.values("video"), core::Shard{});
+        selectVideos(project, args.values("video"), core::Shard{});
     ExportWriter writer(fs::absolute(args.value("out")));
     const auto frames = heatmapFrames(project, videos, args, shard, writer, ctx.feedback);
 

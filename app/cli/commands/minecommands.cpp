@@ -3,8 +3,10 @@
 // with crop strips) and `handprobe export tracks`, plus the demo stage that mines the demo
 // project (order 300). The engine is core/tracks (mineVideo); storage is db/trackrepository.
 #include "app/cli/command.h"
+#include "app/cli/commands/videoselection.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/cli/exportwriter.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -239,28 +241,6 @@ std::set<std::string> referencedStripDirs(db::Connection& c, std::int64_t videoI
     st.bind(1, videoId);
     while (st.step())
         out.insert(st.columnText(0));
-    return out;
-}
-
-/// The videos named by `codes` (all when empty) that belong to `shard`.
-std::vector<db::VideoRecord>
-selectVideos(db::Project& project, const std::vector<std::string>& codes, const core::Shard& shard)
-{
-    db::VideoRepository videos(project.connection());
-    std::vector<db::VideoRecord> named;
-    if (codes.empty())
-        named = videos.list();
-    for (const std::string& code : codes) {
-        std::optional<db::VideoRecord> v = videos.findByCode(code);
-        if (!v)
-            throw core::InvalidArgument(
-                "--video", core::str(code, ": no such video in ", project.file().string()));
-        named.push_back(std::move(*v));
-    }
-    std::vector<db::VideoRecord> out;
-    for (db::VideoRecord& v : named)
-        if (shard.contains(v.code))
-            out.push_back(std::move(v));
     return out;
 }
 
@@ -693,6 +673,24 @@ json trackJson(const std::string& video, const db::ObjectTrackRecord& r)
             {"segments", segments}};
 }
 
+/// What an `export tracks` file is made from: the format, the project and, per video, its
+/// id and the 'objects' mining run (settings and finish time), since `mine` replaces a
+/// video's tracks and that run together.
+std::string tracksFingerprint(db::Project& project, db::TrackRepository& tracks,
+                              const std::vector<db::VideoRecord>& videos)
+{
+    Fingerprint f;
+    f.add("export tracks jsonl v1").add(fs::absolute(project.file()).string());
+    for (const db::VideoRecord& v : videos) {
+        f.add(v.id).add(v.code);
+        if (const auto run = tracks.run(v.id, "objects"))
+            f.add(run->settings).add(run->finishedAt);
+        else
+            f.add("not mined");
+    }
+    return f.hex();
+}
+
 int runExportTracks(const Args& args, CommandContext& ctx)
 {
     if (args.value("format") != "jsonl")
@@ -701,27 +699,41 @@ int runExportTracks(const Args& args, CommandContext& ctx)
     db::TrackRepository tracks(project.connection());
     const std::vector<db::VideoRecord> videos =
         selectVideos(project, args.values("video"), shardOption(args));
-    const fs::path out = args.value("out");
-    core::AtomicFileWriter writer(out);
+    const fs::path out = fs::absolute(args.value("out"));
+    ExportWriter writer(out.parent_path());
+    const std::string name = out.filename().string();
+    const std::string fingerprint = tracksFingerprint(project, tracks, videos);
     long long lines = 0;
-    ctx.feedback.setStage("export tracks");
-    for (std::size_t v = 0; v < videos.size(); ++v) {
-        ctx.feedback.throwIfCanceled();
-        tracks.forEachObjectTrack(videos[v].id, [&](const db::ObjectTrackRecord& r) {
-            writer.write(trackJson(videos[v].code, r).dump());
-            writer.write("\n");
-            ++lines;
-        });
-        ctx.feedback.setProgress(double(v + 1), double(videos.size()), "videos");
+    if (writer.complete(name, fingerprint)) {
+        writer.skip();
+        for (const db::VideoRecord& v : videos) {
+            db::Statement st = project.connection().prepare(
+                "SELECT COUNT(*) FROM tracks WHERE video_id = ? AND kind = 'object'");
+            st.bindAll(v.id);
+            st.step();
+            lines += st.columnInt(0);
+        }
+    } else {
+        core::AtomicFileWriter file(writer.resolve(name));
+        ctx.feedback.setStage("export tracks");
+        for (std::size_t v = 0; v < videos.size(); ++v) {
+            ctx.feedback.throwIfCanceled();
+            tracks.forEachObjectTrack(videos[v].id, [&](const db::ObjectTrackRecord& r) {
+                file.write(trackJson(videos[v].code, r).dump());
+                file.write("\n");
+                ++lines;
+            });
+            ctx.feedback.setProgress(double(v + 1), double(videos.size()), "videos");
+        }
+        file.commit();
+        writer.recordWritten(name, fingerprint);
+        ctx.feedback.finishLine();
     }
-    writer.commit();
-    ctx.feedback.finishLine();
-    if (ctx.json)
-        ctx.printJson({{"out", out.string()}, {"tracks", lines}, {"videos", videos.size()}});
-    else
-        ctx.out << "exported " << lines << " object tracks of " << videos.size() << " videos to "
-                << out.string() << "\n";
-    return 0;
+    if (!ctx.json)
+        ctx.out << "export tracks: " << lines << " object tracks of " << videos.size()
+                << " videos in " << out.string() << "\n";
+    return writer.finish(ctx,
+                         {{"out", out.string()}, {"tracks", lines}, {"videos", videos.size()}});
 }
 
 const CommandRegistration exportTracks{{
@@ -736,7 +748,9 @@ const CommandRegistration exportTracks{{
                            "bbox (last detection), samples (raw and smoothed boxes, the hand, "
                            "h^m) and segments (strip names and paths). See docs/tracks.md.")
             .required("project", "FILE", "The project file.")
-            .required("out", "FILE", "The JSON-lines file to write (replaced atomically).")
+            .required("out", "FILE",
+                      "The JSON-lines file to write (replaced atomically; left alone when "
+                      "complete and up to date, see docs/formats.md).")
             .option("format", "FORMAT", "Output format: jsonl.", "jsonl")
             .repeated("video", "ID", "Export only this video; may be repeated.")
             .option("shard", "K/N", kShardHelp, "1/1");
