@@ -348,7 +348,8 @@ const CommandRegistration exportStatesCommand{{
                            "in review unless --include-rejected.")
             .required("project", "FILE.handprobe", "The project.")
             .required("format", "FORMAT", "epic-states-csv or epic-states-json.")
-            .required("out", "FILE", "The file to write (replaced atomically).")
+            .required("out", "FILE",
+                      "The file to write (replaced atomically; left alone when up to date).")
             .option("split", "train|val|test", "Only crops of this split.")
             .flag("include-rejected", "Also write labels rejected in review.");
     },
@@ -369,7 +370,9 @@ const CommandRegistration exportRoiCommand{{
                            "that `handprobe import coco` reads back losslessly.")
             .required("project", "FILE.handprobe", "The project.")
             .required("format", "FORMAT", "gt-png or coco.")
-            .required("out", "DIR|FILE", "Folder (gt-png) or file (coco) to write.")
+            .required("out", "DIR|FILE",
+                      "Folder (gt-png) or file (coco) to write; a rerun rewrites only the "
+                      "frames (files) whose data changed.")
             .option("split", "val|test", "Only frames of this split.")
             .repeated("frame", "NAME",
                       "Only this frame (repeatable); default: every annotated "
