@@ -113,6 +113,8 @@ QVector<JobSchema> buildCatalog()
              QStringLiteral("Repair the reference implementation's known quirks.")),
         flag(QStringLiteral("no-crops"), QStringLiteral("No crop strips"),
              QStringLiteral("Do not render crop strips (no video decoding).")),
+        flag(QStringLiteral("keep-going"), QStringLiteral("Keep going"),
+             QStringLiteral("After a video fails, mine the others (default: stop there).")),
         integer(QStringLiteral("threads"), QStringLiteral("Threads"), 0, 0, 64,
                 QStringLiteral("Videos mined at once; 0: one per core (at most 8).")),
     };

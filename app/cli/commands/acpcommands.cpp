@@ -1172,9 +1172,11 @@ void demoInfer(DemoContext& demo)
         "grasp maps", core::str(graspResult["frames"].size(), " frame(s) -> ", grasp.out.string()));
     demo.summary.emplace_back("ROI AP (synthetic)",
                               core::str("ACP ", fixed(100 * apAcp, 1), ", centre bias ",
-                                        fixed(100 * apCentre, 1), ", uniform ",
-                                        fixed(100 * apUniform, 1), " (", roi.frames.size(),
-                                        " frames seen in training)"));
+                                        fixed(100 * apCentre, 1), ", constant map ",
+                                        fixed(100 * apUniform, 1),
+                                        " (the trapezoid AP of any constant map is (1 + "
+                                        "positive rate) / 2; ",
+                                        roi.frames.size(), " frames seen in training)"));
     demo.json["heatmaps"] = {
         {"roi", roiResult},
         {"grasp", graspResult},
