@@ -16,7 +16,7 @@ add_custom_command(OUTPUT ${hp_migrations_cpp}
 hp_add_library(hp_db ALIAS db
     SOURCES connection.cpp migrations.cpp project.cpp videorepository.cpp jobrepository.cpp
             detectionrepository.cpp narrationrepository.cpp trackrepository.cpp
-            labelrepository.cpp roirepository.cpp
+            labelrepository.cpp roirepository.cpp evalrunrepository.cpp
             ${hp_migrations_cpp}
     INCLUDE_DIR ${PROJECT_SOURCE_DIR}
     PUBLIC_LIBS handprobe::core
