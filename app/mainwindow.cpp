@@ -87,8 +87,14 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
 
     addView(QStringLiteral("training"), tr("T&raining"), QStringLiteral("Ctrl+6"),
             new ui::TrainingView(*m_session, this));
-    addView(QStringLiteral("heatmap"), tr("&Heatmaps"), QStringLiteral("Ctrl+7"),
-            new ui::HeatmapView(*m_session, this));
+    auto* heatmapView = new ui::HeatmapView(*m_session, this);
+    addView(QStringLiteral("heatmap"), tr("&Heatmaps"), QStringLiteral("Ctrl+7"), heatmapView);
+    connect(browserView, &ui::BrowserView::heatmapRequested, this,
+            [this, heatmapView](const QImage& image, const QString& video, qint64 frame) {
+                heatmapView->setSourceFrame(image, video, frame);
+                showView(QStringLiteral("heatmap"));
+                heatmapView->compute(); // says in its status line what is missing
+            });
     addView(QStringLiteral("embedding"), tr("&Embedding map"), QStringLiteral("Ctrl+8"),
             new ui::EmbeddingView(*m_session, this));
 

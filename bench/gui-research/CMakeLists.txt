@@ -5,3 +5,7 @@ add_executable(bench_gui_research bench_gui_research.cpp)
 set_target_properties(bench_gui_research PROPERTIES AUTOMOC ON)
 target_link_libraries(bench_gui_research PRIVATE handprobe::widgets handprobe::db handprobe::core
     Qt6::Widgets)
+# bench_heatmap_preview: coarse-preview and final latency of in-process heatmaps from an ACP
+# checkpoint (cold, warm, cache hit), GUI-thread cost of pasting and colour-mapping a map.
+add_executable(bench_heatmap_preview bench_heatmap_preview.cpp)
+target_link_libraries(bench_heatmap_preview PRIVATE handprobe::widgets Qt6::Widgets)

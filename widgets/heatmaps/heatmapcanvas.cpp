@@ -14,6 +14,9 @@ namespace {
 
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 constexpr int kSwipeGrab = 6; ///< pixels either side of the split that start a drag
+/// Layers are colour-mapped at most this size (a 1920x1080 map at 1024x576): more than a
+/// canvas pane shows, and a style change on a 1080p map stays a few milliseconds.
+constexpr int kMaxRenderSide = 1024;
 
 } // namespace
 
@@ -35,6 +38,7 @@ void HeatmapCanvas::setHeatmap(int layer, const HeatmapImage& heat, const QStrin
 {
     Layer& l = m_layers[std::size_t(std::clamp(layer, 0, 1))];
     l.heat = heat;
+    l.display = shrinkHeatmap(heat, kMaxRenderSide);
     l.caption = caption;
     renderLayer(std::clamp(layer, 0, 1));
     update();
@@ -63,7 +67,7 @@ void HeatmapCanvas::setSwipePosition(double fraction)
 void HeatmapCanvas::renderLayer(int layer)
 {
     Layer& l = m_layers[std::size_t(layer)];
-    l.rendered = renderHeatmap(l.heat, m_style);
+    l.rendered = renderHeatmap(l.display, m_style);
 }
 
 QSize HeatmapCanvas::frameSize() const

@@ -16,6 +16,8 @@ namespace hp::ui {
 /// a swipe (A left of a draggable split, B right of it) or A and B side by side. Heatmaps of
 /// any resolution are stretched over the frame, so a coarse preview can be shown first and
 /// replaced in place by the refined map. Hovering reports the values under the cursor.
+/// Maps larger than 1024 px are colour-mapped shrunk (area average), so a style change or a
+/// refined pass costs a few milliseconds on the GUI thread even for a 1080p map.
 /// GUI thread only.
 class HeatmapCanvas : public QWidget {
     Q_OBJECT
@@ -60,7 +62,8 @@ protected:
 
 private:
     struct Layer {
-        HeatmapImage heat;
+        HeatmapImage heat;    ///< full resolution: hover values
+        HeatmapImage display; ///< shrunk to the render size
         QImage rendered;
         QString caption;
     };

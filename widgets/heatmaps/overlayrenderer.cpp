@@ -3,6 +3,8 @@
 
 #include "widgets/heatmaps/heatmapimage.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -23,23 +25,37 @@ QImage renderHeatmap(const HeatmapImage& heat, const OverlayStyle& style)
         const auto pre = [alpha](int channel) { return (channel * alpha + 127) / 255; };
         premultiplied[i] = qRgba(pre(qRed(c)), pre(qGreen(c)), pre(qBlue(c)), alpha);
     }
+    // Per pixel one float multiply-add and a table load: the index is (v - minimum) scaled to
+    // [0, 255]; below the threshold's index (and NaN, which fails every comparison) is clear.
     const double span = style.maximum - style.minimum;
     const bool degenerate = !(span > 0);
-    const double scale = degenerate ? 0.0 : 1.0 / span;
+    const float scale = degenerate ? 0.0f : float(255.0 / span);
+    const float minimum = float(style.minimum);
+    const float cut = float(std::clamp(style.threshold, 0.0, 1.0) * 255.0);
     for (int y = 0; y < heat.height; ++y) {
         auto* line = reinterpret_cast<QRgb*>(out.scanLine(y));
         const float* row = heat.values.data() + std::size_t(y) * std::size_t(heat.width);
         for (int x = 0; x < heat.width; ++x) {
-            const double v = row[x];
-            if (std::isnan(v)) {
-                line[x] = 0;
-                continue;
-            }
-            const double d = v - style.minimum;
-            const double t = std::clamp(degenerate ? (d >= 0 ? 1.0 : 0.0) : d * scale, 0.0, 1.0);
-            line[x] = t < style.threshold ? 0 : premultiplied[std::size_t(t * 255 + 0.5)];
+            const float d = row[x] - minimum;
+            const float t =
+                degenerate ? (d >= 0 ? 255.0f : 0.0f) : std::clamp(d * scale, 0.0f, 255.0f);
+            line[x] = (t >= cut && !std::isnan(d)) ? premultiplied[std::size_t(t + 0.5f)] : 0;
         }
     }
+    return out;
+}
+
+HeatmapImage shrinkHeatmap(const HeatmapImage& heat, int maxSide)
+{
+    if (heat.isNull() || maxSide <= 0 || std::max(heat.width, heat.height) <= maxSide)
+        return heat;
+    const double factor = double(maxSide) / std::max(heat.width, heat.height);
+    const int w = std::max(1, int(std::lround(heat.width * factor)));
+    const int h = std::max(1, int(std::lround(heat.height * factor)));
+    HeatmapImage out{w, h, std::vector<float>(std::size_t(w) * std::size_t(h))};
+    const cv::Mat source(heat.height, heat.width, CV_32FC1, const_cast<float*>(heat.values.data()));
+    cv::Mat target(h, w, CV_32FC1, out.values.data());
+    cv::resize(source, target, target.size(), 0, 0, cv::INTER_AREA);
     return out;
 }
 

@@ -26,6 +26,11 @@ struct OverlayStyle {
 /// Pure function, thread-safe (it may run in a job).
 QImage renderHeatmap(const HeatmapImage& heat, const OverlayStyle& style);
 
+/// `heat` shrunk (area average, NaN where any source pixel is NaN) so that neither side
+/// exceeds `maxSide`; unchanged when it fits. What the canvas colour-maps: the screen never
+/// shows more pixels than this, and a 1080p map renders in a fraction of the time. Thread-safe.
+HeatmapImage shrinkHeatmap(const HeatmapImage& heat, int maxSide);
+
 /// Smallest and largest finite value (0, 1 when there is none).
 std::pair<double, double> heatmapRange(const HeatmapImage& heat);
 

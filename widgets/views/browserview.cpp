@@ -14,6 +14,8 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLocale>
+#include <QShortcut>
+#include <QToolButton>
 #include <QVBoxLayout>
 
 namespace hp::ui {
@@ -40,6 +42,15 @@ BrowserView::BrowserView(ProjectSession& session, QWidget* parent)
     // Wraps instead of setting the window's minimum width to the whole line.
     m_info->setWordWrap(true);
     top->addWidget(m_info, 1);
+    auto* heatmap = new QToolButton(this);
+    heatmap->setText(tr("Heatmap of this frame"));
+    heatmap->setToolTip(tr("Compute ROI and grasp heatmaps of the frame on screen (H)"));
+    heatmap->setFocusPolicy(Qt::NoFocus);
+    connect(heatmap, &QToolButton::clicked, this, &BrowserView::requestHeatmap);
+    auto* heatmapKey = new QShortcut(Qt::Key_H, this);
+    heatmapKey->setContext(Qt::WidgetWithChildrenShortcut);
+    connect(heatmapKey, &QShortcut::activated, this, &BrowserView::requestHeatmap);
+    top->addWidget(heatmap);
     layout->addLayout(top);
     layout->addWidget(m_player, 1);
 
@@ -122,6 +133,16 @@ void BrowserView::reloadVideos()
 qint64 BrowserView::currentVideoId() const
 {
     return m_player->source().videoId;
+}
+
+bool BrowserView::requestHeatmap()
+{
+    const qint64 frame = m_player->displayedFrame();
+    const QImage& image = m_player->view()->image();
+    if (frame < 0 || image.isNull())
+        return false;
+    Q_EMIT heatmapRequested(image, m_player->source().code, frame);
+    return true;
 }
 
 void BrowserView::onVideoChosen(int index)

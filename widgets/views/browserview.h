@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include <QImage>
 #include <QWidget>
 
 class QComboBox;
@@ -28,6 +29,14 @@ public:
     VideoPlayer* player() const noexcept { return m_player; }
     /// The videos.id shown, 0 when none.
     qint64 currentVideoId() const;
+    /// Asks for the heatmaps of the frame on screen ("Heatmap of this frame", key H):
+    /// emits heatmapRequested. False when no frame is shown.
+    bool requestHeatmap();
+
+Q_SIGNALS:
+    /// The user wants heatmaps of frame `frame` (0-based) of video `videoCode`, whose
+    /// full-resolution picture is `image`.
+    void heatmapRequested(const QImage& image, const QString& videoCode, qint64 frame);
 
 protected:
     void showEvent(QShowEvent* event) override;

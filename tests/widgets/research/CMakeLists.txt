@@ -4,3 +4,7 @@ hp_add_qtest(tst_lossplot SOURCES tst_lossplot.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_launcher SOURCES tst_launcher.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_trainingview SOURCES tst_trainingview.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_embeddingview SOURCES tst_embeddingview.cpp LIBS handprobe::widgets)
+# A tiny random ACP network (torch) computed through the heatmap view.
+hp_add_qtest(tst_heatmapcompute SOURCES tst_heatmapcompute.cpp
+             LIBS handprobe::widgets hp_ml_acp torch TIMEOUT 300)
+target_precompile_headers(tst_heatmapcompute REUSE_FROM hp_ml_models)

@@ -1,0 +1,254 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The heatmap view computing maps in-process from an ACP checkpoint (a tiny random ResNet-18
+// network, 48 patches on a 160x96 picture): the coarse pass reaches the canvas before the
+// final one, the overlay changes the pixels, a second request is a cache hit, a cancelled
+// job caches nothing, the EPIC-ROI annotation of the frame is the B side, and the request is
+// restored when the project is shown again. Also the display-size shrinking of big maps.
+#include "db/project.h"
+#include "db/roirepository.h"
+#include "ml/acp/acptraining.h"
+#include "ml/acp/detail/acpnet.h"
+#include "ml/acp/detail/modelcheckpoint.h"
+#include "ml/models/detail/statedict.h"
+#include "widgets/common/projectsession.h"
+#include "widgets/heatmaps/heatmapcanvas.h"
+#include "widgets/heatmaps/heatmapcomputer.h"
+#include "widgets/heatmaps/overlayrenderer.h"
+#include "widgets/jobs/jobrunner.h"
+#include "widgets/log/logmodel.h"
+#include "widgets/views/heatmapview.h"
+
+#include "testsupport.h"
+
+#include <QComboBox>
+#include <QLineEdit>
+#include <QSignalSpy>
+
+#include <torch/torch.h>
+
+#include <cmath>
+
+using namespace hp;
+using namespace hp::ui;
+namespace md = hp::ml::detail;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kTimeoutMs = 120000; ///< generous for a loaded 2-core CI machine
+
+/// A random ACP checkpoint (ResNet-18 encoder), as trainAcp writes it.
+void writeRandomCheckpoint(const fs::path& file)
+{
+    torch::manual_seed(3);
+    md::AcpNet net(ml::ResNetDepth::ResNet18);
+    ml::AcpTrainConfig config;
+    config.backbone = ml::ResNetDepth::ResNet18;
+    md::ModelCheckpoint ckpt;
+    ckpt.info.kind = ml::CheckpointKind::Acp;
+    ckpt.info.config = config.toJson();
+    ckpt.info.epoch = 1;
+    ckpt.info.step = 1;
+    ckpt.model = md::moduleState(*net);
+    md::writeModelCheckpoint(file, ckpt);
+}
+
+/// Smooth colour waves with no zero red (the ROI red rule leaves them alone).
+QImage picture(int width, int height, int phase)
+{
+    QImage image(width, height, QImage::Format_RGB32);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            image.setPixel(x, y,
+                           qRgb(int(128 + 90 * std::sin((x + phase) / 23.0)),
+                                int(128 + 90 * std::cos(y / 17.0)),
+                                int(128 + 60 * std::sin((x + y) / 31.0))));
+    return image;
+}
+
+int cachedMaps(const fs::path& dir)
+{
+    int n = 0;
+    if (fs::exists(dir))
+        for (const auto& entry : fs::directory_iterator(dir))
+            n += entry.path().string().ends_with(".roi.png");
+    return n;
+}
+
+int differingPixels(const QImage& a, const QImage& b)
+{
+    if (a.size() != b.size())
+        return -1;
+    int n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            n += a.pixel(x, y) != b.pixel(x, y);
+    return n;
+}
+
+} // namespace
+
+class TestHeatmapCompute : public QObject {
+    Q_OBJECT
+    QTemporaryDir m_dir;
+    fs::path m_checkpoint;
+    fs::path m_projectFile;
+    std::unique_ptr<JobRunner> m_runner;
+    std::unique_ptr<LogModel> m_log;
+    std::unique_ptr<ProjectSession> m_session;
+    std::unique_ptr<HeatmapView> m_view;
+
+    fs::path cacheDir() const { return m_projectFile.parent_path() / "p.data" / "heatmaps"; }
+
+    /// Starts a computation and waits for the job of layer A to end; the passes shown.
+    QList<QList<QVariant>> computeAndWait()
+    {
+        QSignalSpy shown(m_view.get(), &HeatmapView::mapShown);
+        QSignalSpy finished(m_view->computer(), &HeatmapComputer::finished);
+        if (!m_view->compute())
+            return {};
+        if (!finished.wait(kTimeoutMs) && finished.isEmpty())
+            return {};
+        return shown;
+    }
+
+private Q_SLOTS:
+    void initTestCase()
+    {
+        torch::set_num_threads(1);
+        m_checkpoint = test::path(m_dir, "acp.pth");
+        writeRandomCheckpoint(m_checkpoint);
+        m_projectFile = test::path(m_dir, "p.handprobe");
+        auto project = std::make_unique<db::Project>(db::Project::create(m_projectFile));
+        // An EPIC-ROI annotation of frame 7 of P01_01: a positive square.
+        db::RoiRepository roi(project->connection());
+        db::RoiFrameRecord frame{0, "P01_01_frame_0000000008", "P01_01", 8, 160, 96, "", ""};
+        roi.ensureFrame(frame);
+        db::RoiRegionRecord square;
+        square.frameId = frame.id;
+        square.region.points = {{20, 20}, {60, 20}, {60, 60}, {20, 60}};
+        roi.insertRegion(square);
+
+        m_runner = std::make_unique<JobRunner>();
+        m_log = std::make_unique<LogModel>();
+        m_session = std::make_unique<ProjectSession>(m_runner.get(), m_log.get());
+        m_session->setProject(std::move(project));
+        m_view = std::make_unique<HeatmapView>(*m_session);
+        m_view->computer()->setPredictorOptions({"cpu", 8, 1});
+        m_view->resize(640, 420);
+        m_view->show();
+        QVERIFY(QTest::qWaitForWindowExposed(m_view.get()));
+        m_view->setCheckpoint(0, QString::fromStdString(m_checkpoint.string()));
+        // Two scales: the 64 px squares are the coarse pass, the 40 px ones refine it.
+        m_view->scalesEdit()->setText(QStringLiteral("40,64"));
+        m_view->gridEdit()->setText(QStringLiteral("6x4"));
+    }
+
+    void cleanupTestCase()
+    {
+        m_view.reset();
+        m_runner.reset();
+    }
+
+    void refusesWithoutAPicture()
+    {
+        QVERIFY(!m_view->compute());
+        QVERIFY2(m_view->status().contains(QLatin1String("No picture")),
+                 qPrintable(m_view->status()));
+    }
+
+    void coarsePassComesFirstAndPaints()
+    {
+        m_view->setSourceFrame(picture(160, 96, 0), QStringLiteral("P01_01"), 3);
+        const QImage before = m_view->canvas()->grab().toImage();
+        const auto shown = computeAndWait();
+        QVERIFY2(shown.size() >= 2, qPrintable(m_view->status()));
+        QCOMPARE(shown.first().at(0).toInt(), 0);      // layer A
+        QCOMPARE(shown.first().at(2).toBool(), false); // coarse first
+        QCOMPARE(shown.last().at(2).toBool(), true);   // final last
+        QCOMPARE(shown.last().at(3).toBool(), false);  // computed, not cached
+        QCOMPARE(cachedMaps(cacheDir()), 1);
+        const QImage after = m_view->canvas()->grab().toImage();
+        QVERIFY(differingPixels(before, after) > 1000);
+        // The final map is the exact average of 48 patches: it has values everywhere.
+        const QPointF centre(80, 48);
+        const double v = m_view->canvas()->valueAt(0, centre);
+        QVERIFY(v >= 0 && v <= 1);
+        QVERIFY(!m_view->property("hpLoading").toBool());
+    }
+
+    void secondRequestIsACacheHit()
+    {
+        const auto shown = computeAndWait();
+        QCOMPARE(shown.size(), 1);
+        QCOMPARE(shown.first().at(2).toBool(), true);
+        QCOMPARE(shown.first().at(3).toBool(), true);
+        QCOMPARE(cachedMaps(cacheDir()), 1);
+    }
+
+    void cancelCachesNothing()
+    {
+        m_view->setSourceFrame(picture(160, 96, 40), QStringLiteral("P01_01"), 5);
+        QSignalSpy ended(m_runner.get(), &JobRunner::jobFinished);
+        QVERIFY(m_view->compute());
+        const int job = m_view->computer()->job(0);
+        QVERIFY(job > 0);
+        m_view->cancel();
+        QVERIFY(!m_view->property("hpLoading").toBool());
+        QTRY_VERIFY_WITH_TIMEOUT(!ended.isEmpty() && ended.last().at(0).toInt() == job, kTimeoutMs);
+        QCOMPARE(cachedMaps(cacheDir()), 1);
+        // Computing the same frame again really computes it.
+        const auto shown = computeAndWait();
+        QVERIFY(!shown.isEmpty());
+        QCOMPARE(shown.last().at(3).toBool(), false);
+        QCOMPARE(cachedMaps(cacheDir()), 2);
+    }
+
+    void epicRoiTruthIsTheSecondMap()
+    {
+        m_view->setSourceFrame(picture(160, 96, 0), QStringLiteral("P01_01"), 7);
+        m_view->setSecond(HeatmapView::Second::EpicRoiTruth);
+        const auto shown = computeAndWait();
+        QVERIFY(!shown.isEmpty());
+        QCOMPARE(m_view->canvas()->valueAt(1, {40, 40}), 1.0);
+        QCOMPARE(m_view->canvas()->valueAt(1, {100, 80}), 0.0);
+        m_view->setSecond(HeatmapView::Second::None);
+    }
+
+    void requestIsRestored()
+    {
+        // The last successful request (frame 7) comes back as a cache hit in a new view.
+        HeatmapView again(*m_session);
+        again.computer()->setPredictorOptions({"cpu", 8, 1});
+        QSignalSpy shown(&again, &HeatmapView::mapShown);
+        m_view->hide(); // it restores too, but only once shown
+        Q_EMIT m_session->projectOpened();
+        again.resize(640, 420);
+        again.show();
+        QTRY_VERIFY_WITH_TIMEOUT(!shown.isEmpty(), kTimeoutMs);
+        QCOMPARE(shown.last().at(3).toBool(), true);
+        QCOMPARE(again.checkpoint(0), QString::fromStdString(m_checkpoint.string()));
+        QCOMPARE(again.scalesEdit()->text(), QStringLiteral("40,64"));
+        QTRY_VERIFY_WITH_TIMEOUT(!again.property("hpLoading").toBool(), kTimeoutMs);
+    }
+
+    void bigMapsRenderShrunk()
+    {
+        HeatmapImage big{2000, 1000, std::vector<float>(2000 * 1000, 0.25f)};
+        big.values[0] = NAN;
+        const HeatmapImage small = shrinkHeatmap(big, 1024);
+        QCOMPARE(small.width, 1024);
+        QCOMPARE(small.height, 512);
+        QVERIFY(std::isnan(small.at(0, 0)));
+        QCOMPARE(small.at(500, 300), 0.25f);
+        QCOMPARE(shrinkHeatmap(small, 1024).width, 1024); // fits: unchanged
+        // The canvas keeps the full map for hover values.
+        HeatmapCanvas canvas;
+        canvas.setHeatmap(0, big);
+        QCOMPARE(canvas.frameSize(), QSize(2000, 1000));
+        QCOMPARE(canvas.valueAt(0, {1999, 999}), 0.25);
+    }
+};
+
+QTEST_MAIN(TestHeatmapCompute)
+#include "tst_heatmapcompute.moc"

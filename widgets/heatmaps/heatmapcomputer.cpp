@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "widgets/heatmaps/heatmapcomputer.h"
+
+#include "core/base/feedback.h"
+#include "core/base/text.h"
+#include "ml/acp/graspclasses.h"
+
+#include <QFile>
+
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+#include <iterator>
+#include <mutex>
+
+namespace fs = std::filesystem;
+
+namespace hp::ui {
+namespace {
+
+constexpr int kDrainIntervalMs = 30;
+constexpr std::size_t kLoadedCheckpoints = 2; ///< A and B of a comparison
+
+} // namespace
+
+struct HeatmapComputer::Shared {
+    struct Pending {
+        int layer;
+        std::uint64_t token;
+        HeatmapDelivery delivery;
+    };
+    std::mutex mutex;
+    std::deque<Pending> pending;
+    ml::PredictorOptions options;
+
+    /// Compute thread only: the compute pool runs one job at a time.
+    struct Loaded {
+        std::string key;
+        std::unique_ptr<ml::HeatmapPredictor> predictor;
+    };
+    std::vector<Loaded> loaded; ///< least recently used first
+
+    void push(int layer, std::uint64_t token, HeatmapDelivery delivery)
+    {
+        std::lock_guard lock(mutex);
+        pending.push_back({layer, token, std::move(delivery)});
+    }
+
+    /// The predictor of `checkpoint` (loaded once per file version, options and cache folder).
+    ml::HeatmapPredictor& predictor(const fs::path& checkpoint, const fs::path& cacheDir,
+                                    const ml::PredictorOptions& options)
+    {
+        std::error_code ec;
+        const std::string key = core::str(
+            checkpoint.string(), "|", cacheDir.string(), "|", fs::file_size(checkpoint, ec), "|",
+            fs::last_write_time(checkpoint, ec).time_since_epoch().count(), "|", options.device,
+            "|", options.batch, "|", options.threads);
+        for (auto it = loaded.begin(); it != loaded.end(); ++it)
+            if (it->key == key) {
+                std::rotate(it, it + 1, loaded.end());
+                return *loaded.back().predictor;
+            }
+        auto predictor = std::make_unique<ml::HeatmapPredictor>(checkpoint, cacheDir, options);
+        if (loaded.size() >= kLoadedCheckpoints)
+            loaded.erase(loaded.begin());
+        loaded.push_back({key, std::move(predictor)});
+        return *loaded.back().predictor;
+    }
+};
+
+cv::Mat rgbMat(const QImage& image)
+{
+    const QImage rgb = image.convertToFormat(QImage::Format_RGB888);
+    if (rgb.isNull())
+        return {};
+    const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<uchar*>(rgb.constBits()),
+                       std::size_t(rgb.bytesPerLine()));
+    return view.clone();
+}
+
+HeatmapImage heatmapImage(const cv::Mat& map)
+{
+    if (map.empty() || map.type() != CV_32FC1)
+        return {};
+    HeatmapImage out{map.cols, map.rows, {}};
+    out.values.resize(map.total());
+    for (int y = 0; y < map.rows; ++y)
+        std::copy_n(map.ptr<float>(y), map.cols, out.values.data() + std::size_t(y) * map.cols);
+    return out;
+}
+
+std::vector<HeatmapImage> heatmapPlanes(const std::vector<float>& maps, int width, int height,
+                                        int channels)
+{
+    const std::size_t pixels = std::size_t(width) * std::size_t(height);
+    if (channels <= 0 || maps.size() != pixels * std::size_t(channels))
+        return {};
+    std::vector<HeatmapImage> planes(std::size_t(channels),
+                                     HeatmapImage{width, height, std::vector<float>(pixels)});
+    for (std::size_t i = 0; i < pixels; ++i)
+        for (std::size_t c = 0; c < std::size_t(channels); ++c)
+            planes[c].values[i] = maps[i * std::size_t(channels) + c];
+    return planes;
+}
+
+HeatmapComputer::HeatmapComputer(JobRunner& runner, QObject* parent)
+    : QObject(parent)
+    , m_runner(runner)
+    , m_shared(std::make_shared<Shared>())
+{
+    m_poll.setInterval(kDrainIntervalMs);
+    connect(&m_poll, &QTimer::timeout, this, &HeatmapComputer::drain);
+    connect(&m_runner, &JobRunner::jobFinished, this, &HeatmapComputer::onJobFinished);
+}
+
+HeatmapComputer::~HeatmapComputer()
+{
+    // The jobs hold the shared state, not this object; they stop at their next check.
+    cancel(0);
+    cancel(1);
+}
+
+void HeatmapComputer::setPredictorOptions(const ml::PredictorOptions& options)
+{
+    std::lock_guard lock(m_shared->mutex);
+    m_shared->options = options;
+}
+
+int HeatmapComputer::start(int layer, HeatmapRequest request)
+{
+    layer &= 1;
+    cancel(layer);
+    const std::uint64_t token = ++m_tokens[std::size_t(layer)];
+    const QString title =
+        tr("%1 heatmap %2 (%3)")
+            .arg(QString::fromLatin1(ml::heatmapKindName(request.settings.kind).data()))
+            .arg(layer ? QStringLiteral("B") : QStringLiteral("A"))
+            .arg(QFile::decodeName(fs::path(request.checkpoint.toStdString()).filename().c_str()));
+    const auto body = [shared = m_shared, layer, token,
+                       request = std::move(request)](core::Feedback& feedback) {
+        ml::PredictorOptions options;
+        {
+            std::lock_guard lock(shared->mutex);
+            options = shared->options;
+        }
+        feedback.setStage("loading the checkpoint");
+        ml::HeatmapPredictor& predictor =
+            shared->predictor(QFile::encodeName(request.checkpoint).toStdString(),
+                              QFile::encodeName(request.cacheDir).toStdString(), options);
+        feedback.throwIfCanceled();
+        const cv::Mat image = rgbMat(request.frame);
+        const ml::HeatmapResult result =
+            predictor.compute(image, request.frameId.toStdString(), request.settings, nullptr,
+                              feedback, [&](const ml::HeatmapUpdate& update) {
+                                  if (update.final) // delivered below, with the grasp maps
+                                      return;
+                                  HeatmapDelivery d{update.pass,     update.passes,  false, false,
+                                                    update.coverage, update.seconds, {}};
+                                  d.channels.push_back(heatmapImage(update.roi));
+                                  shared->push(layer, token, std::move(d));
+                              });
+        HeatmapDelivery d;
+        d.final = true;
+        d.fromCache = result.fromCache;
+        d.coverage = 1;
+        d.seconds = result.seconds;
+        if (const auto latest = predictor.latest()) {
+            d.pass = latest->pass;
+            d.passes = latest->passes;
+            d.coverage = latest->coverage;
+        }
+        d.channels.push_back(heatmapImage(result.roi));
+        if (request.settings.kind != ml::HeatmapKind::Roi) {
+            std::vector<HeatmapImage> planes =
+                heatmapPlanes(result.maps, image.cols, image.rows, ml::kGraspCount);
+            std::move(planes.begin(), planes.end(), std::back_inserter(d.channels));
+        }
+        shared->push(layer, token, std::move(d));
+    };
+    m_jobs[std::size_t(layer)] = m_runner.submit(title, body, JobRunner::Pool::Compute);
+    m_poll.start();
+    return m_jobs[std::size_t(layer)];
+}
+
+void HeatmapComputer::cancel(int layer)
+{
+    layer &= 1;
+    if (const int id = m_jobs[std::size_t(layer)]) {
+        m_runner.cancel(id);
+        m_jobs[std::size_t(layer)] = 0;
+        ++m_tokens[std::size_t(layer)]; // its queued passes are dropped
+    }
+    if (!busy())
+        m_poll.stop();
+}
+
+void HeatmapComputer::drain()
+{
+    std::deque<Shared::Pending> batch;
+    {
+        std::lock_guard lock(m_shared->mutex);
+        batch.swap(m_shared->pending);
+    }
+    for (Shared::Pending& p : batch)
+        if (p.token == m_tokens[std::size_t(p.layer)])
+            Q_EMIT updated(p.layer, p.delivery);
+}
+
+void HeatmapComputer::onJobFinished(int jobId, const JobOutcome& outcome)
+{
+    for (int layer = 0; layer < 2; ++layer) {
+        if (jobId != m_jobs[std::size_t(layer)])
+            continue;
+        drain();
+        m_jobs[std::size_t(layer)] = 0;
+        if (!busy())
+            m_poll.stop();
+        Q_EMIT finished(layer, outcome);
+    }
+}
+
+} // namespace hp::ui

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+
+#include "ml/acp/heatmappredictor.h"
+#include "widgets/heatmaps/heatmapimage.h"
+#include "widgets/jobs/jobrunner.h"
+
+#include <QImage>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace hp::ui {
+
+/// What to compute: the heatmap of `frame` with an ACP checkpoint.
+struct HeatmapRequest {
+    QString checkpoint; ///< ACP checkpoint file
+    QImage frame;       ///< the source picture, any format (converted to RGB on the worker)
+    QString frameId;    ///< the stable cache id of the picture ("P01_11:3279", "file:...")
+    ml::HeatmapSettings settings;
+    QString cacheDir; ///< `<project>.data/heatmaps/`; empty: no cache
+};
+
+/// One pass of a running computation, ready for the canvas.
+struct HeatmapDelivery {
+    int pass = 0;
+    int passes = 0;
+    bool final = false;
+    bool fromCache = false;
+    double coverage = 0; ///< fraction of the frame covered by computed squares
+    double seconds = 0;  ///< since the job's compute() started
+    /// The ROI map (previews of every kind: the ROI estimate so far); final for the grasp and
+    /// affordance kinds followed by the 33 maps (channel g for grasp g).
+    std::vector<HeatmapImage> channels;
+};
+
+/// Runs ml::HeatmapPredictor for the two layers of the heatmap view as compute jobs of the
+/// JobRunner (so they are serialized with every other compute job, show progress in the Jobs
+/// dock and cancel from there). Loaded checkpoints are kept between jobs (at most two), so a
+/// second request on the same checkpoint starts at once and a cache hit arrives within
+/// milliseconds. Each pass is converted to HeatmapImages on the worker and handed to the GUI
+/// thread through a queue drained by a 30 ms timer, so no job ever calls into a widget and
+/// the GUI thread only copies finished planes. GUI thread only (the jobs are internal).
+class HeatmapComputer : public QObject {
+    Q_OBJECT
+public:
+    explicit HeatmapComputer(JobRunner& runner, QObject* parent = nullptr);
+    ~HeatmapComputer() override;
+
+    /// Starts computing `request` for `layer` (0 or 1), cancelling the layer's previous job.
+    /// Returns the JobRunner job id.
+    int start(int layer, HeatmapRequest request);
+    /// Cancels the layer's job (nothing is cached for it).
+    void cancel(int layer);
+    /// The running job of `layer`, 0 when none.
+    int job(int layer) const noexcept { return m_jobs[std::size_t(layer & 1)]; }
+    bool busy() const noexcept { return m_jobs[0] || m_jobs[1]; }
+
+    /// Device, batch and threads of the checkpoints loaded from now on (tests: small batches).
+    void setPredictorOptions(const ml::PredictorOptions& options);
+
+Q_SIGNALS:
+    /// A pass of `layer` arrived (in order: coarse first, the final one last).
+    void updated(int layer, const hp::ui::HeatmapDelivery& delivery);
+    /// The job of `layer` ended; after its last updated().
+    void finished(int layer, const hp::ui::JobOutcome& outcome);
+
+private:
+    struct Shared;
+    void drain();
+    void onJobFinished(int jobId, const JobOutcome& outcome);
+
+    JobRunner& m_runner;
+    std::shared_ptr<Shared> m_shared;
+    std::array<int, 2> m_jobs{};
+    std::array<std::uint64_t, 2> m_tokens{}; ///< passes of older jobs are dropped
+    QTimer m_poll;
+};
+
+/// The RGB pixels of `image` as CV_8UC3 (a copy). Thread-safe.
+cv::Mat rgbMat(const QImage& image);
+
+/// A CV_32FC1 map as a HeatmapImage (a copy); other types give an empty one. Thread-safe.
+HeatmapImage heatmapImage(const cv::Mat& map);
+
+/// Splits an H x W x C interleaved array into C planes. Thread-safe.
+std::vector<HeatmapImage> heatmapPlanes(const std::vector<float>& maps, int width, int height,
+                                        int channels);
+
+} // namespace hp::ui
