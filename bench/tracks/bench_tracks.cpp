@@ -11,11 +11,11 @@
 // implementation of the same algorithm, run side by side on the same detections.
 //
 // Prints detection frames per CPU second for both (CPU time, so other processes on a busy
-// machine distort it less than wall time; wall time is shown too), the ratio, and the work
-// done (tracks,
-// entries, samples), which must agree between the two (exit status 1 otherwise). The Python
-// side runs on the first K videos (default: all) so a quick run stays quick; rates are per
-// frame either way. Peak memory is printed per video count to show it stays flat.
+// machine distort it less than wall time; wall time is shown too), the ratio, the CPU
+// nanoseconds per frame of each C++ stage (linking, hand matching, per-track mining), and the
+// work done (tracks, entries, samples), which must agree between the two (exit status 1
+// otherwise). The Python side runs on the first K videos (default: all) so a quick run stays
+// quick; rates are per frame either way. Peak memory is printed per video count to show it stays flat.
 //
 // --truth WORLD mines every video of a `handprobe synth` world (its HOA pickles) with the
 // reference quirks and with them fixed, and prints precision, recall (one-to-one matching at
@@ -31,6 +31,7 @@
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/sampling.h"
+#include "core/tracks/trackhands.h"
 #include "core/tracks/truthmatch.h"
 #include "core/tracks/videominer.h"
 #include "core/video/videoreader.h"
@@ -69,20 +70,34 @@ struct Work {
     long long tracks = 0;
     long long entries = 0;
     long long samples = 0;
+    /// CPU seconds per stage: linking, hand matching, per-track mining (smoothing, hands,
+    /// samples, segments).
+    double linkSeconds = 0;
+    double matchSeconds = 0;
+    double trackSeconds = 0;
 };
 
 /// Mines the object tracks of `frames` the way `handprobe mine --kind objects` does.
 void mineVideo(const std::vector<core::FrameDetections>& frames, double fps, Work& work)
 {
+    const double t0 = cpuSeconds();
     std::vector<core::ObjectTrack> tracks = core::linkObjectTracks(frames);
+    const double t1 = cpuSeconds();
     const int rate = core::objectSampleRate(fps);
+    const core::TrackHandOptions handOptions;
+    const core::VideoHandMatches handMatches(frames, handOptions.objectThreshold,
+                                             handOptions.handThreshold);
+    const double t2 = cpuSeconds();
+    work.linkSeconds += t1 - t0;
+    work.matchSeconds += t2 - t1;
     for (core::ObjectTrack& t : tracks) {
         work.entries += long(t.entries.size());
-        const core::MinedObjectTrack m =
-            core::mineObjectTrack(std::move(t), frames, rate, core::Quirks::reference());
+        const core::MinedObjectTrack m = core::mineObjectTrack(
+            std::move(t), frames, rate, core::Quirks::reference(), &handMatches);
         work.samples += long(m.samples.size());
         ++work.tracks;
     }
+    work.trackSeconds += cpuSeconds() - t2;
     work.frames += long(frames.size());
 }
 
@@ -256,7 +271,7 @@ int main(int argc, char** argv)
 
     // C++: the CPU time of mining only (not generating), best of `repeat` passes.
     double best = 1e300, bestWall = 1e300;
-    Work cpp, cppSubset;
+    Work cpp, cppSubset, stages; // stages: the best pass
     std::vector<long> rssAt;
     for (int r = 0; r < repeat; ++r) {
         Work w, subset;
@@ -273,7 +288,10 @@ int main(int argc, char** argv)
             if (r == 0 && (v + 1 == 1 || v + 1 == videos / 2 || v + 1 == videos))
                 rssAt.push_back(peakRssKiB());
         }
-        best = std::min(best, cpu);
+        if (cpu < best) {
+            best = cpu;
+            stages = w;
+        }
         bestWall = std::min(bestWall, wall);
         cpp = w;
         cppSubset = subset;
@@ -284,6 +302,11 @@ int main(int argc, char** argv)
     std::printf("C++      %12.0f frames/CPU-s  (%.3f CPU s, %.3f s wall, best of %d)  tracks %lld  "
                 "entries %lld  samples %lld\n",
                 cppRate, best, bestWall, repeat, cpp.tracks, cpp.entries, cpp.samples);
+    auto nsPerFrame = [&](double seconds) { return 1e9 * seconds / double(cpp.frames); };
+    std::printf("per frame (best pass): linking %.0f ns, hand matching %.0f ns, track mining %.0f "
+                "ns (smoothing, hands, samples, segments)\n",
+                nsPerFrame(stages.linkSeconds), nsPerFrame(stages.matchSeconds),
+                nsPerFrame(stages.trackSeconds));
     std::printf("peak RSS: %ld / %ld / %ld KiB after 1 / %d / %d videos mined\n",
                 rssAt.empty() ? 0 : rssAt[0], rssAt.size() > 1 ? rssAt[1] : 0,
                 rssAt.size() > 2 ? rssAt[2] : 0, videos / 2, videos);

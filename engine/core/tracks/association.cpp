@@ -13,12 +13,10 @@ Vec2 scaledCenter(const Box& b, double sx, double sy) noexcept
     return {(b.left * sx + b.right * sx) / 2, (b.top * sy + b.bottom * sy) / 2};
 }
 
-} // namespace
-
-void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, double handThreshold,
-                         double scaleX, double scaleY, std::vector<int>& matches)
+/// The matcher into `matches` (one slot per hand of `frame`, each -1 on entry).
+void matchInto(const FrameDetections& frame, double objectThreshold, double handThreshold,
+               double scaleX, double scaleY, int* matches) noexcept
 {
-    matches.assign(frame.hands.size(), -1);
     for (std::size_t h = 0; h < frame.hands.size(); ++h) {
         const HandDetection& hand = frame.hands[h];
         if (double(hand.score) <= handThreshold)
@@ -41,12 +39,36 @@ void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, d
     }
 }
 
+} // namespace
+
+void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, double handThreshold,
+                         double scaleX, double scaleY, std::vector<int>& matches)
+{
+    matches.assign(frame.hands.size(), -1);
+    matchInto(frame, objectThreshold, handThreshold, scaleX, scaleY, matches.data());
+}
+
 std::vector<int> matchHandsToObjects(const FrameDetections& frame, double objectThreshold,
                                      double handThreshold, double scaleX, double scaleY)
 {
     std::vector<int> matches;
     matchHandsToObjects(frame, objectThreshold, handThreshold, scaleX, scaleY, matches);
     return matches;
+}
+
+VideoHandMatches::VideoHandMatches(std::span<const FrameDetections> frames, double objectThreshold,
+                                   double handThreshold)
+    : m_objectThreshold(objectThreshold)
+    , m_handThreshold(handThreshold)
+{
+    m_begin.resize(frames.size() + 1);
+    m_begin[0] = 0;
+    for (std::size_t f = 0; f < frames.size(); ++f)
+        m_begin[f + 1] = m_begin[f] + frames[f].hands.size();
+    m_matches.assign(m_begin.back(), -1);
+    for (std::size_t f = 0; f < frames.size(); ++f)
+        matchInto(frames[f], objectThreshold, handThreshold, 1.0, 1.0,
+                  m_matches.data() + m_begin[f]);
 }
 
 } // namespace hp::core

@@ -3,6 +3,8 @@
 
 #include "core/geom/detections.h"
 
+#include <cstddef>
+#include <span>
 #include <vector>
 
 namespace hp::core {
@@ -29,5 +31,29 @@ std::vector<int> matchHandsToObjects(const FrameDetections& frame, double object
 /// The same into `matches` (resized to the hand count), for loops that reuse one buffer.
 void matchHandsToObjects(const FrameDetections& frame, double objectThreshold, double handThreshold,
                          double scaleX, double scaleY, std::vector<int>& matches);
+
+/// matchHandsToObjects (normalised coordinates) of every frame of a video, computed once: the
+/// object tracks of a video share their frames (about 2.5 entries per frame), and a frame's
+/// matches do not depend on the track. Memory: one int per hand and one offset per frame.
+/// Immutable after construction; thread-safe to read.
+class VideoHandMatches {
+public:
+    VideoHandMatches(std::span<const FrameDetections> frames, double objectThreshold,
+                     double handThreshold);
+
+    /// The matches of frame `f` (one per hand of it); `f` must be < the frame count.
+    std::span<const int> of(std::size_t f) const noexcept
+    {
+        return std::span<const int>(m_matches).subspan(m_begin[f], m_begin[f + 1] - m_begin[f]);
+    }
+    double objectThreshold() const noexcept { return m_objectThreshold; }
+    double handThreshold() const noexcept { return m_handThreshold; }
+
+private:
+    std::vector<int> m_matches;
+    std::vector<std::size_t> m_begin; ///< frames + 1 offsets into m_matches
+    double m_objectThreshold;
+    double m_handThreshold;
+};
 
 } // namespace hp::core

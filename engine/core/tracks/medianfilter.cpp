@@ -42,6 +42,15 @@ double medianOf(const std::vector<double>& sorted, EvenMedian even)
     return (sorted[mid - 1] + sorted[mid]) / 2;
 }
 
+/// The number of values of `sorted` below `v`: the position of the first one >= v.
+std::size_t countBelow(const std::vector<double>& sorted, double v) noexcept
+{
+    std::size_t n = 0;
+    for (const double x : sorted)
+        n += x < v ? 1 : 0;
+    return n;
+}
+
 /// Slides the window of scipy's placement over x, keeping its non-NaN values sorted (one
 /// removal and one insertion per step instead of a selection per element), and writes
 /// `medianOf` of each window, or NaN for a window with no value.
@@ -75,17 +84,21 @@ std::vector<double> slidingMedian(std::span<const double> x, int size, EvenMedia
                 window.insert(std::upper_bound(window.begin(), window.end(), entering), entering);
             continue;
         }
-        // The common case: replace one value and shift it into order (a few moves).
-        std::size_t p =
-            std::size_t(std::lower_bound(window.begin(), window.end(), leaving) - window.begin());
-        if (entering >= leaving) {
-            for (; p + 1 < window.size() && window[p + 1] < entering; ++p)
-                window[p] = window[p + 1];
+        // The common case: replace one value and shift the values between its old and new
+        // rank (found by counting, without unpredictable branches) by one place.
+        const std::size_t from = countBelow(window, leaving);
+        const std::size_t to = countBelow(window, entering);
+        // Plain loops: a library move costs more than the few values moved.
+        double* w = window.data();
+        if (to > from) {
+            for (std::size_t k = from; k + 1 < to; ++k)
+                w[k] = w[k + 1];
+            w[to - 1] = entering;
         } else {
-            for (; p > 0 && window[p - 1] > entering; --p)
-                window[p] = window[p - 1];
+            for (std::size_t k = from; k > to; --k)
+                w[k] = w[k - 1];
+            w[to] = entering;
         }
-        window[p] = entering;
     }
     return out;
 }

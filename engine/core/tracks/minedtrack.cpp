@@ -18,7 +18,8 @@ std::vector<int> MinedObjectTrack::handSamples() const
 }
 
 MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetections> frames,
-                                 int sampleRate, const Quirks& quirks)
+                                 int sampleRate, const Quirks& quirks,
+                                 const VideoHandMatches* handMatches)
 {
     const std::size_t n = track.entries.size();
     std::vector<Box> objectBoxes(n);
@@ -34,8 +35,11 @@ MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetecti
 
     TrackHandOptions handOptions;
     handOptions.quirks = quirks;
-    const std::vector<int> hands = associateTrackHands(track, frames, handOptions);
+    const std::vector<int> hands =
+        handMatches ? associateTrackHands(track, frames, *handMatches, handOptions)
+                    : associateTrackHands(track, frames, handOptions);
     std::vector<Box> handBoxes;
+    handBoxes.reserve(n);
     for (std::size_t e = 0; e < n; ++e)
         if (hands[e] >= 0)
             handBoxes.push_back(frames[std::size_t(track.entries[e].frame)].hands[hands[e]].box);

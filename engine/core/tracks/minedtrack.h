@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/geom/detections.h"
+#include "core/tracks/association.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/quirks.h"
 #include "core/tracks/sampling.h"
@@ -45,8 +46,11 @@ struct MinedObjectTrack {
 ///    smoothed as one compacted sequence with smoothAndDilate;
 /// 3. entries sampled every `sampleRate` (objectSampleRate(fps));
 /// 4. samples split with splitSegments.
-/// `frames` is the whole (sanitised) video. Pure; thread-safe.
+/// `frames` is the whole (sanitised) video; `handMatches`, when given, its VideoHandMatches
+/// with TrackHandOptions' thresholds (computed once for all tracks of the video; the result is
+/// the same). Pure; thread-safe.
 MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetections> frames,
-                                 int sampleRate, const Quirks& quirks);
+                                 int sampleRate, const Quirks& quirks,
+                                 const VideoHandMatches* handMatches = nullptr);
 
 } // namespace hp::core

@@ -1,113 +1,132 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/tracks/objecttracker.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace hp::core {
+namespace {
+
+/// A new track's entry buffer: most tracks are dropped young, so this covers them without
+/// regrowth (and their buffers are reused).
+constexpr std::size_t kInitialEntries = 64;
+
+/// iou() with a cheap exit for boxes that do not overlap, the common case across tracks. The
+/// test is one branch (`&` of the comparisons), as its outcome is hard to predict; a NaN
+/// coordinate fails it, and iou() would give 0 for it too.
+double overlapIou(const Box& a, const Box& b) noexcept
+{
+    const bool overlap =
+        (a.right > b.left) & (b.right > a.left) & (a.bottom > b.top) & (b.bottom > a.top);
+    return overlap ? iou(a, b) : 0.0;
+}
+
+} // namespace
 
 ObjectTracker::ObjectTracker(ObjectTrackerOptions options)
     : m_options(options)
 {
 }
 
-void ObjectTracker::keep(ObjectTrack&& track)
+void ObjectTracker::close(ObjectTrack&& track)
 {
     if (int(track.entries.size()) > m_options.minLength) {
         track.index = int(m_kept.size());
         m_kept.push_back(std::move(track));
+        return;
     }
+    track.entries.clear();
+    m_spareEntries.push_back(std::move(track.entries));
 }
 
-namespace {
-
-/// iou() with a cheap exit for boxes that do not overlap, the common case across tracks.
-double overlapIou(const Box& a, const Box& b) noexcept
+// The assignment of this frame's edges into m_assigned and m_pairCost.
+void ObjectTracker::assign(int rows, int cols)
 {
-    if (a.right <= b.left || b.right <= a.left || a.bottom <= b.top || b.bottom <= a.top)
-        return 0.0;
-    return iou(a, b);
+    m_assigned.resize(std::size_t(rows));
+    if (!m_sparse.solve(m_edges, rows, cols, m_assigned)) {
+        m_cost.assign(std::size_t(rows) * std::size_t(cols), 0.0);
+        for (const CostEdge& e : m_edges)
+            m_cost[std::size_t(e.row) * std::size_t(cols) + std::size_t(e.col)] = e.cost;
+        const std::span<const int> solved = m_solver.solve(m_cost, rows, cols);
+        std::copy(solved.begin(), solved.end(), m_assigned.begin());
+    }
+    // A pair without an edge costs 0 (an unconfident or disjoint object): never kept.
+    m_pairCost.assign(std::size_t(rows), 0.0);
+    for (const CostEdge& e : m_edges)
+        if (m_assigned[std::size_t(e.row)] == e.col)
+            m_pairCost[std::size_t(e.row)] = e.cost;
 }
-
-} // namespace
 
 void ObjectTracker::addFrame(std::span<const ObjectDetection> objects)
 {
     const int rows = int(m_active.size());
     const int cols = int(objects.size());
-    m_cost.assign(std::size_t(rows) * cols, 0.0);
-    m_rowNonZero.assign(std::size_t(rows), 0);
-    m_colNonZero.assign(std::size_t(cols), 0);
-    m_confident.clear();
-    for (int j = 0; j < cols; ++j)
-        if (double(objects[j].score) > m_options.scoreThreshold)
-            m_confident.push_back(j);
-    bool isolated = true; // at most one non-zero cost per row and per column
+    // Branch-free selection: whether a detection is confident is a coin toss to the CPU.
+    m_confident.resize(std::size_t(cols));
+    std::size_t confident = 0;
+    for (int j = 0; j < cols; ++j) {
+        m_confident[confident] = j;
+        confident += double(objects[j].score) > m_options.scoreThreshold ? 1 : 0;
+    }
+    m_confident.resize(confident);
+    m_edges.clear();
     for (int t = 0; t < rows; ++t) {
-        const Box& box = m_active[t].track.last.box;
+        const Box& box = m_active[std::size_t(t)].track.last.box;
         for (const int j : m_confident) {
             const double overlap = overlapIou(box, objects[j].box);
-            if (overlap == 0.0)
-                continue;
-            m_cost[std::size_t(t) * cols + j] = -overlap;
-            isolated = isolated && ++m_rowNonZero[t] == 1 && ++m_colNonZero[j] == 1;
+            if (overlap != 0.0)
+                m_edges.push_back({t, j, -overlap});
         }
     }
-    // When the non-zero costs form a partial matching, every optimal assignment contains all
-    // of those pairs (swapping one in only lowers the cost), and the zero-cost pairs are
-    // dropped below anyway: the kept pairs are the solver's without running it.
-    std::span<const int> assigned;
-    if (isolated) {
-        m_direct.assign(std::size_t(rows), -1);
-        for (int t = 0; t < rows; ++t)
-            for (int j = 0; j < cols && m_rowNonZero[t]; ++j)
-                if (m_cost[std::size_t(t) * cols + j] != 0.0)
-                    m_direct[t] = j;
-        assigned = m_direct;
-    } else {
-        assigned = m_solver.solve(m_cost, rows, cols);
-    }
+    assign(rows, cols);
 
+    // Survivors keep their order and move down over the closed tracks; new tracks follow.
     m_objectTaken.assign(std::size_t(cols), 0);
-    m_next.clear();
+    int survivors = 0;
     for (int t = 0; t < rows; ++t) {
-        Active& active = m_active[t];
-        const int j = assigned[t];
-        // The cost is 0 for unconfident objects, so this also requires a confident object.
-        if (j >= 0 && -m_cost[std::size_t(t) * cols + j] > m_options.iouThreshold) {
-            m_objectTaken[j] = 1;
+        Active& active = m_active[std::size_t(t)];
+        const int j = m_assigned[std::size_t(t)];
+        if (j >= 0 && -m_pairCost[std::size_t(t)] > m_options.iouThreshold) {
+            m_objectTaken[std::size_t(j)] = 1;
             active.track.last = objects[j];
             active.track.entries.push_back({m_frame, j});
             if (!m_options.quirks.cumulativeMissBuffer)
                 active.buffer = 0;
-            m_next.push_back(std::move(active));
-            continue;
+        } else {
+            ++active.buffer;
+            ++active.track.missCount;
+            if (active.buffer > m_options.frameBuffer) {
+                close(std::move(active.track));
+                continue;
+            }
         }
-        ++active.buffer;
-        ++active.track.missCount;
-        if (active.buffer > m_options.frameBuffer)
-            keep(std::move(active.track));
-        else
-            m_next.push_back(std::move(active));
+        if (survivors != t)
+            m_active[std::size_t(survivors)] = std::move(active);
+        ++survivors;
     }
+    m_active.resize(std::size_t(survivors));
     for (const int j : m_confident) {
-        if (m_objectTaken[j])
+        if (m_objectTaken[std::size_t(j)])
             continue;
-        Active started;
+        Active& started = m_active.emplace_back();
+        if (m_spareEntries.empty()) {
+            started.track.entries.reserve(kInitialEntries);
+        } else {
+            started.track.entries = std::move(m_spareEntries.back());
+            m_spareEntries.pop_back();
+        }
         started.track.entries.push_back({m_frame, j});
         started.track.last = objects[j];
-        m_next.push_back(std::move(started));
     }
-    std::swap(m_active, m_next);
     ++m_frame;
 }
 
 std::vector<ObjectTrack> ObjectTracker::finish()
 {
     for (Active& active : m_active)
-        keep(std::move(active.track));
+        close(std::move(active.track));
     std::vector<ObjectTrack> kept = std::move(m_kept);
     m_active.clear();
-    m_next.clear();
     m_kept.clear();
     m_frame = 0;
     return kept;

@@ -4,6 +4,7 @@
 #include "core/geom/detections.h"
 #include "core/tracks/assignmentsolver.h"
 #include "core/tracks/quirks.h"
+#include "core/tracks/sparseassignment.h"
 
 #include <cstdint>
 #include <span>
@@ -43,6 +44,8 @@ struct ObjectTrackerOptions {
 /// - Cost C[t][j] = -IoU(track t's last box, object j) when object j is confident, else 0,
 ///   over all objects of the frame; Hungarian assignment (AssignmentSolver); a pair is kept
 ///   when IoU > 0.4. A match appends [frame, j], replaces the box and increments `len`.
+///   Overlaps are sparse, so the pairs are first taken from SparseAssignment (the same pairs
+///   whenever it answers) and the dense matrix is solved only when it cannot.
 /// - An unmatched track's buffer grows by one; above 8 the track closes and is kept only
 ///   when len > 32. With Quirks::cumulativeMissBuffer (the reference) the buffer is never
 ///   reset, so 9 misses in total close a track even if never two in a row; fixed, a match
@@ -50,8 +53,10 @@ struct ObjectTrackerOptions {
 /// - Each unmatched confident object starts a track.
 ///
 /// Frame 0 needs no special case: with no active tracks every confident object starts one,
-/// as the reference's initialisation does. Memory holds only the active and kept tracks.
-/// Not thread-safe; one tracker per video.
+/// as the reference's initialisation does. Memory holds only the active and kept tracks (and
+/// the entry buffers of dropped tracks, reused by new ones: a frame allocates nothing once
+/// the buffers have grown). Not thread-safe; one tracker per video (or reused, video after
+/// video).
 class ObjectTracker {
 public:
     explicit ObjectTracker(ObjectTrackerOptions options = {});
@@ -61,7 +66,7 @@ public:
     void addFrame(std::span<const ObjectDetection> objects);
     /// Ends the video: keeps the active tracks with len > minLength and returns every kept
     /// track, numbered in completion order (closed tracks first, then the survivors in list
-    /// order). Resets the tracker for the next video.
+    /// order). Resets the tracker for the next video (its buffers are kept).
     std::vector<ObjectTrack> finish();
 
     int framesAdded() const noexcept { return m_frame; }
@@ -72,18 +77,21 @@ private:
         ObjectTrack track;
         int buffer = 0;
     };
-    void keep(ObjectTrack&& track);
+    /// Keeps a closed track when it is long enough, else recycles its entry buffer.
+    void close(ObjectTrack&& track);
+    void assign(int rows, int cols);
 
     ObjectTrackerOptions m_options;
     std::vector<Active> m_active;
-    std::vector<Active> m_next;
     std::vector<ObjectTrack> m_kept;
-    std::vector<double> m_cost;
+    std::vector<std::vector<TrackEntry>> m_spareEntries; ///< cleared buffers of dropped tracks
+    std::vector<CostEdge> m_edges;                       ///< this frame's non-zero costs, by track
+    std::vector<int> m_assigned;                         ///< per active track: its object or -1
+    std::vector<double> m_pairCost; ///< per active track: the cost of its pair (0: none)
+    std::vector<double> m_cost;     ///< the dense matrix, when SparseAssignment cannot answer
     std::vector<char> m_objectTaken;
-    std::vector<int> m_rowNonZero;
-    std::vector<int> m_colNonZero;
-    std::vector<int> m_direct;
     std::vector<int> m_confident; ///< this frame's objects with score > scoreThreshold
+    SparseAssignment m_sparse;
     AssignmentSolver m_solver;
     int m_frame = 0;
 };

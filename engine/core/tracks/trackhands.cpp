@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/tracks/trackhands.h"
 
+#include "core/base/error.h"
 #include "core/tracks/association.h"
 
 #include <algorithm>
@@ -9,20 +10,21 @@
 
 namespace hp::core {
 
-std::vector<int> associateTrackHands(const ObjectTrack& track,
-                                     std::span<const FrameDetections> frames,
-                                     const TrackHandOptions& options)
+namespace {
+
+/// associateTrackHands with `matchesOf(frameIndex)` giving the matches of a frame with hands.
+template <class MatchesOf>
+std::vector<int> associate(const ObjectTrack& track, std::span<const FrameDetections> frames,
+                           const TrackHandOptions& options, MatchesOf matchesOf)
 {
     std::vector<int> picked(track.entries.size(), -1);
     std::array<int, 2> sideCount{0, 0};
-    std::vector<int> matches;
     for (std::size_t e = 0; e < track.entries.size(); ++e) {
         const TrackEntry& entry = track.entries[e];
         const FrameDetections& frame = frames[std::size_t(entry.frame)];
         if (frame.hands.empty())
             continue;
-        matchHandsToObjects(frame, options.objectThreshold, options.handThreshold, 1.0, 1.0,
-                            matches);
+        const std::span<const int> matches = matchesOf(std::size_t(entry.frame));
 
         std::array<float, 2> sideMax{-std::numeric_limits<float>::infinity(),
                                      -std::numeric_limits<float>::infinity()};
@@ -53,6 +55,31 @@ std::vector<int> associateTrackHands(const ObjectTrack& track,
         }
     }
     return picked;
+}
+
+} // namespace
+
+std::vector<int> associateTrackHands(const ObjectTrack& track,
+                                     std::span<const FrameDetections> frames,
+                                     const TrackHandOptions& options)
+{
+    std::vector<int> matches;
+    return associate(track, frames, options, [&](std::size_t f) {
+        matchHandsToObjects(frames[f], options.objectThreshold, options.handThreshold, 1.0, 1.0,
+                            matches);
+        return std::span<const int>(matches);
+    });
+}
+
+std::vector<int> associateTrackHands(const ObjectTrack& track,
+                                     std::span<const FrameDetections> frames,
+                                     const VideoHandMatches& matches,
+                                     const TrackHandOptions& options)
+{
+    if (matches.objectThreshold() != options.objectThreshold ||
+        matches.handThreshold() != options.handThreshold)
+        throw InvalidArgument("hand matches", "were computed with other thresholds");
+    return associate(track, frames, options, [&](std::size_t f) { return matches.of(f); });
 }
 
 } // namespace hp::core

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/geom/detections.h"
+#include "core/tracks/association.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/quirks.h"
 
@@ -32,6 +33,13 @@ struct TrackHandOptions {
 /// `frames` is the whole video (entry frames index it). Pure; thread-safe.
 std::vector<int> associateTrackHands(const ObjectTrack& track,
                                      std::span<const FrameDetections> frames,
+                                     const TrackHandOptions& options = {});
+
+/// The same with the video's hand matches computed beforehand (`matches` of `frames`, with the
+/// thresholds of `options`; InvalidArgument otherwise), for the many tracks of one video.
+std::vector<int> associateTrackHands(const ObjectTrack& track,
+                                     std::span<const FrameDetections> frames,
+                                     const VideoHandMatches& matches,
                                      const TrackHandOptions& options = {});
 
 } // namespace hp::core

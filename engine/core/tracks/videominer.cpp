@@ -6,6 +6,7 @@
 #include "core/base/text.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/sampling.h"
+#include "core/tracks/trackhands.h"
 
 #include <chrono>
 #include <span>
@@ -122,9 +123,12 @@ VideoMiningResult mineVideo(VideoMiningInput input, const MiningSelection& selec
             tracker.addFrame(frames[f].objects);
         }
         const int rate = objectSampleRate(input.fps);
+        const TrackHandOptions handOptions;
+        const VideoHandMatches handMatches(video, handOptions.objectThreshold,
+                                           handOptions.handThreshold);
         for (ObjectTrack& track : tracker.finish())
             result.objectTracks.push_back(
-                mineObjectTrack(std::move(track), video, rate, options.quirks));
+                mineObjectTrack(std::move(track), video, rate, options.quirks, &handMatches));
     }
     if (selection.hands) {
         feedback.throwIfCanceled();

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/base/error.h"
 #include "core/tracks/assignmentsolver.h"
+#include "core/tracks/sparseassignment.h"
 
 #include "detectionsynth.h"
 #include "pythonoracle.h"
@@ -62,6 +63,17 @@ std::vector<double> randomMatrix(hp::bench::SynthRandom& rng, int rows, int cols
         }
     }
     return c;
+}
+
+/// The non-zero entries of a row-major matrix, by row (SparseAssignment's input).
+std::vector<CostEdge> edgesOf(const std::vector<double>& c, int rows, int cols)
+{
+    std::vector<CostEdge> edges;
+    for (int r = 0; r < rows; ++r)
+        for (int j = 0; j < cols; ++j)
+            if (c[std::size_t(r) * cols + j] != 0)
+                edges.push_back({r, j, c[std::size_t(r) * cols + j]});
+    return edges;
 }
 
 } // namespace
@@ -144,6 +156,77 @@ private Q_SLOTS:
         c[0] = value;
         AssignmentSolver solver;
         QVERIFY_THROWS_EXCEPTION(InvalidArgument, solver.solve(c, 2, 2));
+    }
+
+    // Whenever the sparse fast path answers, its pairs are the solver's non-zero pairs; it
+    // declines exact ties (where only the solver's tie-breaking decides) and big clusters.
+    void sparseAgreesWithSolver_data()
+    {
+        QTest::addColumn<QString>("kind");
+        QTest::addColumn<double>("density");
+        QTest::addColumn<int>("minAnswered"); // of 1500 trials
+        QTest::newRow("-IoU, sparse") << "iou" << 0.15 << 1400;
+        QTest::newRow("-IoU, denser (bigger clusters)") << "iou" << 0.35 << 1000;
+        QTest::newRow("costs -0.5 or -1: many exact ties") << "ties" << 0.3 << 700;
+    }
+    void sparseAgreesWithSolver()
+    {
+        QFETCH(QString, kind);
+        QFETCH(double, density);
+        QFETCH(int, minAnswered);
+        hp::bench::SynthRandom rng(11);
+        AssignmentSolver solver;
+        SparseAssignment sparse;
+        int answered = 0, declined = 0;
+        for (int trial = 0; trial < 1500; ++trial) {
+            const int rows = rng.below(9);
+            const int cols = rng.below(9);
+            std::vector<double> c(std::size_t(rows) * cols, 0.0);
+            for (double& v : c)
+                if (rng.uniform() < density)
+                    v = kind == "ties" ? -0.5 * double(1 + rng.below(2)) : -rng.uniform(0.01, 1);
+            const std::vector<CostEdge> edges = edgesOf(c, rows, cols);
+            std::vector<int> fast(std::size_t(rows), -2);
+            if (!sparse.solve(edges, rows, cols, fast)) {
+                ++declined;
+                continue;
+            }
+            ++answered;
+            const std::span<const int> a = solver.solve(c, rows, cols);
+            for (int r = 0; r < rows; ++r) {
+                const int expected = a[r] >= 0 && c[std::size_t(r) * cols + a[r]] != 0 ? a[r] : -1;
+                QVERIFY2(fast[std::size_t(r)] == expected,
+                         qPrintable(QStringLiteral("trial %1 (%2 x %3), row %4: %5, solver %6")
+                                        .arg(trial)
+                                        .arg(rows)
+                                        .arg(cols)
+                                        .arg(r)
+                                        .arg(fast[std::size_t(r)])
+                                        .arg(expected)));
+            }
+        }
+        QVERIFY2(answered >= minAnswered, qPrintable(QString::number(answered)));
+        QVERIFY(declined > 0);
+    }
+
+    void sparseDeclinesTiesAndBigClusters()
+    {
+        SparseAssignment sparse;
+        std::vector<int> out(8);
+        // One track overlapping two objects equally: the solver's tie-breaking decides.
+        const std::vector<CostEdge> tie{{0, 0, -0.5}, {0, 1, -0.5}};
+        QVERIFY(!sparse.solve(tie, 1, 2, out));
+        const std::vector<CostEdge> clear{{0, 0, -0.5}, {0, 1, -0.6}, {1, 3, -0.2}};
+        QVERIFY(sparse.solve(clear, 2, 4, out));
+        QCOMPARE(out[0], 1);
+        QCOMPARE(out[1], 3);
+        // 8 x 8 all overlapping: far more matchings than kMaxMatchings.
+        hp::bench::SynthRandom rng(3);
+        std::vector<CostEdge> dense;
+        for (int r = 0; r < 8; ++r)
+            for (int j = 0; j < 8; ++j)
+                dense.push_back({r, j, -rng.uniform(0.1, 1)});
+        QVERIFY(!sparse.solve(dense, 8, 8, out));
     }
 
     // Ties decide which track keeps which object; check the choice against scipy itself.

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
+#include "core/base/error.h"
 #include "core/tracks/association.h"
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/trackhands.h"
 
+#include "detectionsynth.h"
 #include "testsupport.h"
 #include "trackfixtures.h"
+
+#include <algorithm>
 
 using namespace hp::core;
 using hp::test::frame;
@@ -192,6 +196,33 @@ private Q_SLOTS:
         QCOMPARE(s.handSamples(), (std::vector<int>{2}));
         QCOMPARE(s.samples[2].handIndex, 0);
         QVERIFY(!s.samples[3].handCrop.has_value());
+    }
+
+    // The per-video match cache gives every track the hands the per-entry matching gives.
+    void videoHandMatchesGiveTheSameHands()
+    {
+        hp::bench::DetectionSynthOptions o;
+        o.frames = 300;
+        const std::vector<FrameDetections> frames = hp::bench::synthesizeDetections(o);
+        const std::vector<ObjectTrack> tracks = linkObjectTracks(frames);
+        QVERIFY(tracks.size() >= 2);
+        for (const Quirks& q : {Quirks::reference(), Quirks::fixed()}) {
+            const TrackHandOptions opts = options(q);
+            const VideoHandMatches matches(frames, opts.objectThreshold, opts.handThreshold);
+            int withHand = 0;
+            for (const ObjectTrack& t : tracks) {
+                const std::vector<int> cached = associateTrackHands(t, frames, matches, opts);
+                QCOMPARE(cached, associateTrackHands(t, frames, opts));
+                withHand +=
+                    int(std::count_if(cached.begin(), cached.end(), [](int h) { return h >= 0; }));
+                QCOMPARE(mineObjectTrack(t, frames, 6, q, &matches).samples,
+                         mineObjectTrack(t, frames, 6, q).samples);
+            }
+            QVERIFY(withHand > 0);
+        }
+        const VideoHandMatches other(frames, 0.5, 0.1);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument,
+                                 associateTrackHands(tracks[0], frames, other, options({})));
     }
 };
 
