@@ -6,8 +6,14 @@
 //      (1) (goal >= 0.9), seconds per frame; also the fast path;
 //   3. the progressive predictor's coarse preview: seconds from the request to the first
 //      heatmap (goal <= 3 s), with the model already loaded.
+// Rates are given per wall second and per process CPU second (with the load average): on a
+// shared machine the CPU rate is the one that compares between runs.
+// With --checkpoint and --image it instead compares the slow and fast paths of a trained model
+// on one image: max and mean |slow - fast| and the correlation of the maps (raw and after the
+// evaluator's smoothing, σ = 25 px at 1920 wide) over pixels both paths cover.
 // Usage: bench_acp_inference [--backbone resnet50] [--batch 256] [--threads 2] [--device cpu]
-//                            [--grid 80x50] [--skip-full] [--skip-fast]
+//                            [--grid 80x50] [--scales 30,50,80] [--skip-full] [--skip-fast]
+//                            [--checkpoint acp.pth --image frame.jpg]
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/text.h"
@@ -20,13 +26,18 @@
 #include "ml/models/detail/statedict.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
+#include <sys/resource.h>
+
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 using namespace hp;
@@ -38,6 +49,89 @@ namespace {
 double since(Clock::time_point t)
 {
     return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+/// User + system CPU seconds of the whole process (all threads).
+double cpuSeconds()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+std::string loadAverage()
+{
+    std::ifstream in("/proc/loadavg");
+    std::string one;
+    in >> one;
+    return one.empty() ? std::string("?") : one;
+}
+
+/// Wall and CPU seconds of one timed stage.
+struct Timer {
+    Clock::time_point wall = Clock::now();
+    double cpu = cpuSeconds();
+    double wallSeconds() const { return since(wall); }
+    double cpuSecondsSince() const { return cpuSeconds() - cpu; }
+};
+
+void printRate(const char* what, std::int64_t patches, const Timer& t, double bare)
+{
+    const double wall = t.wallSeconds(), cpu = t.cpuSecondsSince();
+    std::printf("%s: %lld patches in %.1f s wall (%.1f s CPU, load %s) = %.1f patches/s, %.2f "
+                "patches/CPU-s",
+                what, static_cast<long long>(patches), wall, cpu, loadAverage().c_str(),
+                patches / wall, patches / cpu);
+    if (bare > 0)
+        std::printf(", ratio to bare (per CPU-s) %.3f", patches / cpu / bare);
+    std::printf("\n");
+}
+
+/// Pearson correlation of a and b over the pixels where `where` is non-zero.
+double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& where)
+{
+    cv::Scalar ma, sa, mb, sb;
+    cv::meanStdDev(a, ma, sa, where);
+    cv::meanStdDev(b, mb, sb, where);
+    cv::Mat prod = (a - ma[0]).mul(b - mb[0]);
+    return cv::mean(prod, where)[0] / (sa[0] * sb[0]);
+}
+
+/// The trained-model check: slow and fast path of `checkpoint` on `imageFile`.
+int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
+                   const ml::InferenceGrid& grid, const ml::PredictorOptions& options)
+{
+    cv::Mat bgr = cv::imread(imageFile.string(), cv::IMREAD_COLOR);
+    if (bgr.empty())
+        throw core::FileError(imageFile, "not a readable image");
+    cv::Mat image;
+    cv::cvtColor(bgr, image, cv::COLOR_BGR2RGB);
+    ml::AcpPredictor predictor(checkpoint, options);
+    core::Feedback feedback;
+    Timer ts;
+    const ml::RoiResult slow = predictor.predictRoi(image, grid, nullptr, true, feedback);
+    printRate("slow path", slow.patches, ts, 0);
+    Timer tf;
+    const ml::RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, true, feedback);
+    printRate("fast path", fast.patches, tf, 0);
+    const cv::Mat both = (slow.count > 0) & (fast.count > 0);
+    cv::Mat diff;
+    cv::absdiff(slow.heatmap, fast.heatmap, diff);
+    double maxDiff = 0;
+    cv::minMaxLoc(diff, nullptr, &maxDiff, nullptr, nullptr, both);
+    const double sigma = 25.0 * image.cols / 1920;
+    cv::Mat slowSmooth, fastSmooth;
+    cv::GaussianBlur(slow.heatmap, slowSmooth, {0, 0}, sigma);
+    cv::GaussianBlur(fast.heatmap, fastSmooth, {0, 0}, sigma);
+    std::printf("%dx%d image, %.1f %% of pixels covered by both: max |slow - fast| %.4f, mean "
+                "%.4f, slow mean %.4f, fast mean %.4f; correlation %.4f raw, %.4f smoothed "
+                "(sigma %.1f px)\n",
+                image.cols, image.rows, 100.0 * cv::countNonZero(both) / double(both.total()),
+                maxDiff, cv::mean(diff, both)[0], cv::mean(slow.heatmap, both)[0],
+                cv::mean(fast.heatmap, both)[0], correlation(slow.heatmap, fast.heatmap, both),
+                correlation(slowSmooth, fastSmooth, both), sigma);
+    return 0;
 }
 
 /// A kitchen-like 1920x1080 test frame: smooth colour fields, edges and blobs.
@@ -59,7 +153,8 @@ cv::Mat testFrame()
 
 int main(int argc, char** argv)
 {
-    std::string backbone = "resnet50", device = "cpu", gridText = "80x50";
+    std::string backbone = "resnet50", device = "cpu", gridText = "80x50", scalesText;
+    std::string checkpoint, imageFile;
     int batch = 256, threads = 2;
     bool full = true, fast = true;
     for (int i = 1; i < argc; ++i) {
@@ -75,6 +170,12 @@ int main(int argc, char** argv)
             device = next();
         else if (a == "--grid")
             gridText = next();
+        else if (a == "--scales")
+            scalesText = next();
+        else if (a == "--checkpoint")
+            checkpoint = next();
+        else if (a == "--image")
+            imageFile = next();
         else if (a == "--skip-full")
             full = false;
         else if (a == "--skip-fast")
@@ -89,6 +190,13 @@ int main(int argc, char** argv)
         const ml::RuntimeInfo info = ml::runtimeInfo();
         std::printf("runtime: %s\n%s", ml::describeRuntime(info).c_str(),
                     ml::runtimeWarnings(info).c_str());
+        ml::InferenceGrid grid;
+        ml::parseGrid(gridText, grid.columns, grid.rows);
+        if (!scalesText.empty())
+            grid.scales = ml::parseScales(scalesText);
+        const ml::PredictorOptions options{device, batch, threads};
+        if (!checkpoint.empty() || !imageFile.empty())
+            return compareTrained(checkpoint, imageFile, grid, options);
 
         // A random network saved as a checkpoint, so the predictor path is the real one.
         torch::manual_seed(0);
@@ -104,45 +212,43 @@ int main(int argc, char** argv)
             ml::detail::writeModelCheckpoint(ckpt, c);
         }
 
-        // 1. Bare network rate.
+        // 1. Bare network rate: the module as trained, then the predictor's inference set-up.
         {
             const torch::Device d = ml::detail::parseDevice(device);
             net->to(d);
             net->eval();
-            torch::NoGradGuard noGrad;
             const torch::Tensor x = torch::randn({batch, 3, 128, 128}).to(d);
-            net->roiLogits(x); // warm-up
-            const int reps = 3;
-            const auto t0 = Clock::now();
+            const int reps = 2;
+            {
+                torch::NoGradGuard noGrad;
+                net->roiLogits(x); // warm-up
+                const Timer t;
+                for (int r = 0; r < reps; ++r)
+                    torch::sigmoid(net->roiLogits(x)).cpu();
+                printRate("bare trunk+decoder, module (eval)", reps * batch, t, 0);
+            }
+            ml::detail::AcpInference inference(net);
+            inference.forward(x, false); // warm-up
+            const Timer t0;
             for (int r = 0; r < reps; ++r)
-                torch::sigmoid(net->roiLogits(x)).cpu();
-            const double rate = reps * batch / since(t0);
-            std::printf("bare trunk+decoder (%s, batch %d): %.1f patches/s\n", backbone.c_str(),
-                        batch, rate);
+                torch::sigmoid(inference.forward(x, false).roi).cpu();
+            const double rate = reps * batch / t0.cpuSecondsSince();
+            printRate("bare trunk+decoder, inference set-up", reps * batch, t0, 0);
+            std::printf("(%s, batch %d)\n", backbone.c_str(), batch);
 
             const cv::Mat image = testFrame();
-            ml::InferenceGrid grid;
-            ml::parseGrid(gridText, grid.columns, grid.rows);
-            ml::PredictorOptions options{device, batch, threads};
             core::Feedback feedback;
             if (full) {
-                // 2. Full protocol, slow path.
+                // 2. Full protocol, slow path, then the fast path.
                 ml::AcpPredictor predictor(ckpt, options);
-                const auto t1 = Clock::now();
+                const Timer t1;
                 const ml::RoiResult r = predictor.predictRoi(image, grid, nullptr, true, feedback);
-                const double s = since(t1);
-                std::printf("full protocol (slow path): %lld patches in %.1f s = %.1f patches/s, "
-                            "ratio to bare %.3f\n",
-                            static_cast<long long>(r.patches), s, r.patches / s,
-                            r.patches / s / rate);
+                printRate("full protocol (slow path)", r.patches, t1, rate);
                 if (fast) {
-                    const auto t2 = Clock::now();
+                    const Timer t2;
                     const ml::RoiResult f =
                         predictor.predictRoiFast(image, grid, nullptr, true, feedback);
-                    const double sf = since(t2);
-                    std::printf(
-                        "full protocol (fast path): %lld patches in %.1f s = %.1f patches/s\n",
-                        static_cast<long long>(f.patches), sf, f.patches / sf);
+                    printRate("full protocol (fast path)", f.patches, t2, rate);
                 }
             }
             // 3. Coarse preview latency, model loaded.

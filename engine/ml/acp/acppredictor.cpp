@@ -21,6 +21,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -136,7 +137,7 @@ struct AcpPredictor::Impl {
     AcpTrainConfig config;
     bool graspTrained = false;
     torch::Device device{torch::kCPU};
-    detail::AcpNet net{nullptr};
+    std::optional<detail::AcpInference> net;
     int batch = 256;
 
     /// Runs `count` patches, `prepare(i, out)` writing patch i's normalised floats.
@@ -177,15 +178,11 @@ struct AcpPredictor::Impl {
             const std::int64_t n = std::min<std::int64_t>(batch, p.count - start);
             try {
                 const torch::Tensor x = p.input.slice(0, start, start + n).to(device, true);
-                torch::Tensor roi, scores;
-                if (grasp) {
-                    const detail::AcpOutput out = net->forward(x);
-                    roi = torch::sigmoid(out.roi);
+                const detail::AcpOutput out = net->forward(x, grasp);
+                const torch::Tensor roi = torch::sigmoid(out.roi).cpu().contiguous();
+                torch::Tensor scores;
+                if (grasp)
                     scores = torch::sigmoid(out.grasp).cpu().contiguous();
-                } else {
-                    roi = torch::sigmoid(net->roiLogits(x));
-                }
-                roi = roi.cpu().contiguous();
                 PatchOutputs outputs;
                 outputs.first = p.first + start;
                 outputs.count = int(n);
@@ -218,10 +215,10 @@ AcpPredictor::AcpPredictor(const fs::path& checkpoint, const PredictorOptions& o
         throw core::FileError(checkpoint, core::str("bad training config: ", e.what()));
     }
     m_impl->device = detail::parseDevice(options.device);
-    m_impl->net = detail::AcpNet(m_impl->config.backbone);
-    detail::loadModuleState(*m_impl->net, ckpt.model, checkpoint);
-    m_impl->net->to(m_impl->device);
-    m_impl->net->eval();
+    detail::AcpNet net(m_impl->config.backbone);
+    detail::loadModuleState(*net, ckpt.model, checkpoint);
+    net->to(m_impl->device);
+    m_impl->net.emplace(std::move(net));
     if (options.batch < 0 || options.batch > 65536)
         throw core::InvalidArgument("--batch", "must be 0..65536");
     m_impl->batch = options.batch > 0 ? options.batch : (m_impl->device.is_cuda() ? 512 : 256);

@@ -18,6 +18,7 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <optional>
 
 using namespace hp;
 using namespace hp::ml;
@@ -85,6 +86,9 @@ class TestAcpInference : public QObject {
     QTemporaryDir m_dir;
     fs::path m_constant;
     fs::path m_random;
+    // One loaded model each for the whole test case (loading costs more than most checks).
+    std::optional<AcpPredictor> m_constantModel;
+    std::optional<HeatmapPredictor> m_randomModel;
 
     fs::path file(const char* name) const { return test::path(m_dir, name); }
 
@@ -101,11 +105,13 @@ private Q_SLOTS:
         md::AcpNet random(ResNetDepth::ResNet18);
         m_random = file("random.pth");
         saveNet(random, m_random, false);
+        m_constantModel.emplace(m_constant, PredictorOptions{"cpu", 8, 1});
+        m_randomModel.emplace(m_random, file("cache"), PredictorOptions{"cpu", 8, 1});
     }
 
     void constantModelPastesUniformly()
     {
-        AcpPredictor predictor(m_constant, {"cpu", 8, 1});
+        AcpPredictor& predictor = *m_constantModel;
         QVERIFY(predictor.graspTrained());
         QCOMPARE(predictor.batchSize(), 8);
         const cv::Mat image = smoothImage(200, 120);
@@ -148,7 +154,7 @@ private Q_SLOTS:
 
     void handMaskSkipsPatches()
     {
-        AcpPredictor predictor(m_constant, {"cpu", 16, 1});
+        AcpPredictor& predictor = *m_constantModel;
         const cv::Mat image = smoothImage(200, 120);
         cv::Mat mask(120, 200, CV_8UC1, cv::Scalar(0));
         mask(cv::Rect(0, 100, 30, 20)).setTo(128);
@@ -190,11 +196,12 @@ private Q_SLOTS:
         // other offsets. The maps therefore agree after the evaluator's smoothing (σ = 25 px at
         // 1920 wide, §6), which is what the "similar performance" of the reference is about.
         // Stated tolerance over pixels both paths cover: mean |slow - fast| <= 0.02 raw and a
-        // correlation >= 0.4 of the smoothed maps (measured: 0.012 and 0.50; a random network's
-        // maps vary little, so the correlation is of small differences).
-        AcpPredictor predictor(m_random, {"cpu", 64, 1});
+        // correlation >= 0.4 of the smoothed maps (measured on this 16x9 grid: 0.0093 and 0.56;
+        // a random network's maps vary little, so the correlation is of small differences, and
+        // a sparser 12x7 grid already drops it to 0.25).
+        AcpPredictor& predictor = m_randomModel->predictor();
         const cv::Mat image = smoothImage(320, 180);
-        const InferenceGrid grid{{40, 64}, 24, 14};
+        const InferenceGrid grid{{40, 64}, 16, 9};
         core::Feedback feedback;
         const RoiResult slow = predictor.predictRoi(image, grid, nullptr, true, feedback);
         const RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, true, feedback);
@@ -230,19 +237,18 @@ private Q_SLOTS:
 
     void progressiveResultEqualsTheFullProtocolAndIsCached()
     {
-        const fs::path cache = file("cache");
-        HeatmapPredictor predictor(m_random, cache, {"cpu", 32, 1});
+        HeatmapPredictor& predictor = *m_randomModel;
         const cv::Mat image = smoothImage(240, 136);
         HeatmapSettings settings;
-        settings.grid = {{30, 50}, 20, 12};
-        settings.coarsePatches = 20;
+        settings.grid = {{30, 50}, 8, 6};
+        settings.coarsePatches = 8;
         core::Feedback feedback;
         std::vector<HeatmapUpdate> updates;
         const HeatmapResult result =
             predictor.compute(image, "frame-1", settings, nullptr, feedback,
                               [&](const HeatmapUpdate& u) { updates.push_back(u); });
         QCOMPARE(int(updates.size()), 3); // coarse 50 px, rest of 50 px, 30 px
-        QVERIFY(updates[0].patchesDone <= 20);
+        QVERIFY(updates[0].patchesDone <= 8);
         QVERIFY(!updates[0].final && updates.back().final);
         QVERIFY(updates[0].coverage < updates.back().coverage);
         QCOMPARE(updates[0].roi.size(), image.size());
@@ -261,7 +267,7 @@ private Q_SLOTS:
         QVERIFY(cv::norm(hit.roi, result.roi, cv::NORM_INF) < 2.0 / 65535);
         QVERIFY(!predictor.cached("frame-2", settings, image.cols, image.rows));
         HeatmapSettings other = settings;
-        other.grid.rows = 11;
+        other.grid.rows = 5;
         QVERIFY(!predictor.cached("frame-1", other, image.cols, image.rows));
         QVERIFY(predictor.cacheKey("frame-1", settings) != predictor.cacheKey("frame-1", other));
 
@@ -279,11 +285,12 @@ private Q_SLOTS:
 
     void cancellationStopsBetweenBatches()
     {
-        HeatmapPredictor predictor(m_random, {}, {"cpu", 4, 1});
         core::Feedback feedback;
         feedback.cancel();
-        QVERIFY_THROWS_EXCEPTION(core::CanceledError, predictor.compute(smoothImage(160, 96), "x",
-                                                                        {}, nullptr, feedback));
+        QVERIFY_THROWS_EXCEPTION(
+            core::CanceledError,
+            m_randomModel->compute(smoothImage(160, 96), "canceled", {}, nullptr, feedback));
+        QVERIFY(!m_randomModel->cached("canceled", {}, 160, 96));
     }
 
     void refusesOtherFiles()

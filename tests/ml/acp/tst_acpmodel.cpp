@@ -136,6 +136,39 @@ private Q_SLOTS:
         QVERIFY(!names.count("encoder.fc.weight"));
     }
 
+    void inferenceNetEqualsTheModule()
+    {
+        // AcpInference (channels-last encoder, BatchNorm folded into the decoder) against the
+        // module in eval mode, with BN statistics far from the identity so a wrong fold shows.
+        md::AcpNet net(ResNetDepth::ResNet18);
+        {
+            torch::NoGradGuard noGrad;
+            for (auto& item : net->named_buffers())
+                if (item.key().find("running_mean") != std::string::npos)
+                    item.value().uniform_(-0.5, 0.5);
+                else if (item.key().find("running_var") != std::string::npos)
+                    item.value().uniform_(0.5, 2.0);
+            for (auto& item : net->named_parameters())
+                if (item.key().rfind("decoder.", 0) == 0 && item.value().dim() == 1)
+                    item.value().uniform_(0.5, 1.5);
+        }
+        net->eval();
+        const torch::Tensor x = torch::randn({2, 3, 128, 128});
+        md::AcpOutput want;
+        {
+            torch::NoGradGuard noGrad;
+            want = net->forward(x);
+        }
+        md::AcpInference inference(net);
+        const md::AcpOutput got = inference.forward(x, true);
+        const double roiScale = want.roi.abs().max().item<double>();
+        QVERIFY(roiScale > 0.01);
+        const double roiDiff = (got.roi - want.roi).abs().max().item<double>();
+        QVERIFY2(roiDiff <= 1e-4 * std::max(1.0, roiScale), qPrintable(QString::number(roiDiff)));
+        QVERIFY(torch::allclose(got.grasp, want.grasp, 1e-4, 1e-5));
+        QVERIFY(!inference.forward(x, false).grasp.defined());
+    }
+
     void decoderPoolCountsZeroPadding()
     {
         // AvgPool2d(5, 1, 2) with count_include_pad: a constant 1 becomes 9/25 in a corner,

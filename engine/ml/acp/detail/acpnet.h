@@ -7,6 +7,8 @@
 
 #include <torch/torch.h>
 
+#include <vector>
+
 namespace hp::ml::detail {
 
 /// Both outputs of AcpNet for a batch.
@@ -34,6 +36,9 @@ public:
     torch::Tensor roiLogits(const torch::Tensor& x);
 
     ResNet& encoder() noexcept { return m_encoder; }
+    torch::nn::Sequential& decoder() noexcept { return m_decoder; }
+    torch::nn::AvgPool2d& pool() noexcept { return m_pool; }
+    torch::nn::Sequential& graspHead() noexcept { return m_grasp; }
     ResNetDepth backbone() const noexcept { return m_backbone; }
 
 private:
@@ -44,6 +49,29 @@ private:
     torch::nn::Sequential m_grasp{nullptr};
 };
 TORCH_MODULE(AcpNet);
+
+/// AcpNet set up for dense inference (eval mode, no autograd): the encoder's convolution
+/// weights and its inputs in channels-last layout (oneDNN then skips a reorder per layer,
+/// measured ~30 % less CPU for the ResNet-18 trunk) and every decoder BatchNorm folded into the
+/// transposed convolution before it (w' = w·γ/√(σ² + ε) per output channel, b' = (b - μ)·γ/√(σ²
+/// + ε) + β), with ReLU in place: one pass over each 256-channel map instead of three.
+/// The outputs equal AcpNet::forward in eval mode up to float rounding (~1e-5 on logits).
+/// Shares (and re-lays out) the net's parameters, so the net must not be trained afterwards.
+/// Not thread-safe.
+class AcpInference {
+public:
+    explicit AcpInference(AcpNet net);
+
+    /// N x 3 x 128 x 128 normalised inputs; the grasp logits only when `grasp`.
+    AcpOutput forward(const torch::Tensor& x, bool grasp);
+
+private:
+    struct Layer {
+        torch::Tensor weight, bias;
+    };
+    AcpNet m_net;
+    std::vector<Layer> m_decoder; ///< the four transposed convolutions, BN folded into 0..2
+};
 
 /// `SimCLRwGUN71` (§5.5): ResNet-18 trunk (512, pooled) -> `head` Linear(512,512) ->
 /// BatchNorm1d -> ReLU -> Linear(512,128) (the 128-d embedding), `classifier` Linear(128, 71)
