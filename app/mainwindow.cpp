@@ -250,7 +250,10 @@ QString MainWindow::currentViewName() const
 bool MainWindow::openProject(const QString& file, QString* error, bool quiet)
 {
     try {
-        auto project = std::make_unique<db::Project>(db::Project::open(file.toStdString()));
+        // The integrity check reads the whole file (a second for a large project): off the
+        // GUI thread, which keeps painting meanwhile.
+        m_statusProject->setText(tr("Opening %1…").arg(QFileInfo(file).fileName()));
+        std::unique_ptr<db::Project> project = ui::openProjectOffThread(file.toStdString());
         m_session->setProject(std::move(project));
         m_settings.addRecentProject(file);
         rebuildRecentMenu();
@@ -260,6 +263,7 @@ bool MainWindow::openProject(const QString& file, QString* error, bool quiet)
         if (error)
             *error = message;
         m_log->append(core::LogLevel::Error, QStringLiteral("project"), message);
+        refreshStatus();
         if (!quiet) {
             QMessageBox box(
                 QMessageBox::Critical, tr("Cannot open project"),

@@ -50,6 +50,22 @@ std::string integrityProblem(Connection& connection)
     return first;
 }
 
+/// The reason an SQLite error while opening gives: "damaged" only for what says the file's
+/// content is bad (SQLITE_CORRUPT, SQLITE_NOTADB, and SQLITE_IOERR_SHORT_READ, which is a file
+/// shorter than its own header says: truncated); anything else (a full disk creating the -shm
+/// or -wal file, permissions, a lock) is the file that "cannot be opened" now, for that reason.
+std::string openFailure(const Error& e)
+{
+    const int primary = e.code() & 0xff;
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+        return std::string("project file is damaged: ") + e.what();
+    if (e.code() == SQLITE_IOERR_SHORT_READ)
+        return std::string("project file is damaged (truncated: shorter than its header "
+                           "says): ") +
+               e.what();
+    return std::string("project file cannot be opened: ") + e.what();
+}
+
 std::int64_t count(Connection& c, const char* sql)
 {
     return c.queryInt(sql);
@@ -123,9 +139,7 @@ Project Project::open(const fs::path& file, bool readOnly)
         }
         return Project(std::move(connection), absolute);
     } catch (const Error& e) {
-        // SQLite reports truncated or overwritten files as SQLITE_CORRUPT / SQLITE_NOTADB.
-        throw core::FileError(file,
-                              std::string("project file is damaged or unreadable: ") + e.what());
+        throw core::FileError(file, openFailure(e));
     }
 }
 

@@ -48,7 +48,11 @@ public:
     /// Opens an existing project: checks that it is an SQLite file written by HandProbe,
     /// runs `PRAGMA integrity_check`, and migrates an older schema forward (not when
     /// `readOnly`). Throws core::FileError with one clear line when any check fails.
-    /// A read-only file or folder is refused with "is read-only" unless `readOnly`.
+    /// A read-only file or folder is refused with "is read-only" unless `readOnly`. The line
+    /// says "damaged" only when the content is bad (integrity check, SQLITE_CORRUPT/NOTADB, a
+    /// truncated file); an I/O error (a full disk creating the -shm file, SQLITE_IOERR_*,
+    /// SQLITE_CANTOPEN) says the file "cannot be opened" with SQLite's reason. Slow on a large
+    /// file (the check reads every page: about 1 s for 500 MB): call it off the GUI thread.
     static Project open(const std::filesystem::path& file, bool readOnly = false);
     /// Whether this process may write `file` and create its -wal/-shm files beside it.
     static bool isWritable(const std::filesystem::path& file);

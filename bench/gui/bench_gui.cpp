@@ -4,7 +4,9 @@
 // The video browser under load, in a real event loop (offscreen unless a display is set):
 //   * scrubbing: the mouse drags across the whole timeline of a 456x256 59.94 fps video and
 //     of a 1080p one (60 mouse moves a second, 4 s per sweep, forwards then back); for every
-//     frame that reaches the screen, the time from its request to its paint (p50, p95, max);
+//     requested frame that reaches the screen, the time from its drag event to its paint
+//     (p50, p95, max), and (rows "... 1st") the time to the first picture painted for a drag
+//     event, a stand-in (the nearest frame at hand, with its own number) or the exact frame;
 //   * playback at 1x and 4x: frames shown per second and request-to-paint latency;
 //   * opening a project with 100 videos and 50k object tracks: time until the browser shows
 //     its first frame and the track table holds every row;
@@ -231,13 +233,19 @@ std::int64_t patternNumber(const QImage& image)
 }
 
 /// Drags across the player's timeline from the first to the last frame and back, `sweepMs`
-/// each way, one mouse move every 16 ms; returns the request-to-paint latencies.
-Stats scrub(ui::VideoPlayer& player, const std::string& name, int sweepMs, bool& identityOk)
+/// each way, one mouse move every 16 ms. Returns two rows: the latencies from a drag event to
+/// its exact frame painted (`name`), and to the first picture painted for it, a stand-in or
+/// the exact frame (`name` + " 1st").
+std::vector<Stats> scrub(ui::VideoPlayer& player, const std::string& name, int sweepMs,
+                         bool& identityOk)
 {
     ui::TimelineView* timeline = player.timeline();
     std::vector<double> latencies;
+    std::vector<double> firstPictures;
     const auto connection = QObject::connect(&player, &ui::VideoPlayer::frameDisplayed,
                                              [&](qint64, double ms) { latencies.push_back(ms); });
+    const auto pictures = QObject::connect(&player, &ui::VideoPlayer::pictureDisplayed,
+                                           [&](qint64, double ms) { firstPictures.push_back(ms); });
     const int y = int(timeline->rowRect(0, 0).center().y());
     const double x0 = timeline->xOf(0) + 1;
     const double x1 = timeline->xOf(double(player.meta().info.frameCount)) - 1;
@@ -276,9 +284,12 @@ Stats scrub(ui::VideoPlayer& player, const std::string& name, int sweepMs, bool&
         identityOk = false;
     }
     QObject::disconnect(connection);
+    QObject::disconnect(pictures);
     Stats s = summarise(name, latencies, probe);
     s.seconds = double(clock.elapsed()) / 1000;
-    return s;
+    Stats first = summarise(name + " 1st", firstPictures, probe);
+    first.seconds = s.seconds;
+    return {s, first};
 }
 
 Stats play(ui::VideoPlayer& player, const std::string& name, double speed, int ms)
@@ -496,14 +507,15 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     spin(200);
 
     LoadResult result;
-    // Project::open (schema check, integrity check) is timed on its own: the views' part is
-    // what follows setProject().
-    QElapsedTimer fileClock;
-    fileClock.start();
-    auto project = std::make_unique<db::Project>(db::Project::open(file));
-    result.fileOpenMs = double(fileClock.nsecsElapsed()) / 1e6;
+    // Project::open (schema check, integrity check) runs off the GUI thread as the main
+    // window's does, under the stall probe; it is timed on its own: the views' part is what
+    // follows setProject().
     StallProbe probe;
     probe.start();
+    QElapsedTimer fileClock;
+    fileClock.start();
+    std::unique_ptr<db::Project> project = ui::openProjectOffThread(file);
+    result.fileOpenMs = double(fileClock.nsecsElapsed()) / 1e6;
     QElapsedTimer clock;
     clock.start();
     session.setProject(std::move(project));
@@ -613,8 +625,9 @@ int main(int argc, char** argv)
         spin(100);
         for (const auto& [spec, file] : {std::pair{small, smallFile}, std::pair{hd, hdFile}}) {
             rows.push_back(openVideo(*player, file, spec.name));
-            rows.push_back(
-                scrub(*player, std::string("scrub ") + spec.name, quick ? 2000 : 4000, identityOk));
+            for (Stats& s :
+                 scrub(*player, std::string("scrub ") + spec.name, quick ? 2000 : 4000, identityOk))
+                rows.push_back(std::move(s));
             rows.push_back(
                 play(*player, std::string("play 1x ") + spec.name, 1, quick ? 1500 : 4000));
             rows.push_back(
@@ -633,7 +646,8 @@ int main(int argc, char** argv)
     std::printf("%-28s %7s %9s %9s %9s %9s %10s %8s %8s %6s\n", "case", "frames", "p50 ms",
                 "p95 ms", "max ms", "fps", "stall ms", "its CPU", "queued", ">50ms");
     std::printf(
-        "(frames: frames painted; for the timeline rows, spans drawn per paint; its CPU: "
+        "(frames: frames painted (1st rows: drag events that got a picture); for the timeline "
+        "rows, spans drawn per paint; its CPU: "
         "GUI-thread CPU ms during the longest stall; queued: ms of it waiting for a core)\n");
     for (const Stats& s : rows)
         printRow(s);

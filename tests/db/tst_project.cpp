@@ -10,9 +10,14 @@
 #include <sqlite3.h>
 
 #include <atomic>
+#include <csignal>
 #include <fstream>
 #include <random>
 #include <thread>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace hp;
 namespace fs = std::filesystem;
@@ -38,6 +43,33 @@ std::string openError(const fs::path& file)
         return e.what();
     }
     return {};
+}
+
+/// openError() in a child process whose files cannot grow past `limitBytes` (RLIMIT_FSIZE:
+/// write() fails with EFBIG there as with ENOSPC on a full disk).
+std::string openErrorOnFullDisk(const fs::path& file, rlim_t limitBytes)
+{
+    int fds[2];
+    if (::pipe(fds) != 0)
+        return "pipe failed";
+    const pid_t child = ::fork();
+    if (child == 0) {
+        ::close(fds[0]);
+        ::signal(SIGXFSZ, SIG_IGN);
+        const rlimit limit{limitBytes, limitBytes};
+        ::setrlimit(RLIMIT_FSIZE, &limit);
+        const std::string message = openError(file);
+        (void)!::write(fds[1], message.data(), message.size());
+        ::_exit(0);
+    }
+    ::close(fds[1]);
+    std::string message;
+    char buffer[512];
+    for (ssize_t n; (n = ::read(fds[0], buffer, sizeof buffer)) > 0;)
+        message.append(buffer, std::size_t(n));
+    ::close(fds[0]);
+    ::waitpid(child, nullptr, 0);
+    return message;
 }
 
 } // namespace
@@ -120,6 +152,22 @@ private Q_SLOTS:
         QVERIFY2(message.find(expected.toStdString()) != std::string::npos, message.c_str());
         QVERIFY(message.starts_with(file.string() + ": "));
         QVERIFY(message.find('\n') == std::string::npos);
+    }
+
+    /// A full disk while SQLite creates the -shm file is an I/O error, not damage: the line
+    /// says the file cannot be opened and why, and the file opens once there is room.
+    void ioErrorOnOpenIsNotDamage()
+    {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "full.handprobe");
+        db::Project::create(file); // closed cleanly: no -wal or -shm left
+        QVERIFY(!fs::exists(file.string() + "-shm"));
+        const std::string message = openErrorOnFullDisk(file, 1024);
+        QVERIFY2(message.find("cannot be opened") != std::string::npos, message.c_str());
+        QVERIFY2(message.find("damaged") == std::string::npos, message.c_str());
+        QVERIFY(message.starts_with(file.string() + ": "));
+        QVERIFY(message.find('\n') == std::string::npos);
+        QCOMPARE(openError(file), std::string());
     }
 
     void migratesFromEveryOlderVersion()

@@ -3,7 +3,34 @@
 
 #include "db/project.h"
 
+#include <QEventLoop>
+#include <QThread>
+
+#include <exception>
+
 namespace hp::ui {
+
+std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file)
+{
+    std::unique_ptr<db::Project> project;
+    std::exception_ptr error;
+    std::unique_ptr<QThread> worker(QThread::create([&] {
+        try {
+            project = std::make_unique<db::Project>(db::Project::open(file));
+        } catch (...) {
+            error = std::current_exception();
+        }
+    }));
+    QEventLoop loop;
+    // Queued to this thread, so a worker that ends before exec() still ends the loop.
+    QObject::connect(worker.get(), &QThread::finished, &loop, &QEventLoop::quit);
+    worker->start();
+    loop.exec(QEventLoop::ExcludeUserInputEvents);
+    worker->wait();
+    if (error)
+        std::rethrow_exception(error);
+    return project;
+}
 
 ProjectSession::ProjectSession(JobRunner* jobs, LogModel* log, QObject* parent)
     : QObject(parent)

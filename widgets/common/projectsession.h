@@ -4,6 +4,7 @@
 #include <QObject>
 #include <QString>
 
+#include <filesystem>
 #include <memory>
 
 namespace hp::db {
@@ -49,5 +50,12 @@ private:
     JobRunner* m_jobs;
     LogModel* m_log;
 };
+
+/// db::Project::open(file) run on a worker thread while the calling thread's event loop keeps
+/// running (paints and timers go on; user input waits until it is done, so nothing re-enters
+/// the caller), for the GUI thread: the integrity check of a large project reads every page
+/// (about 1 s for 500 MB). The project's connection is then used by the calling thread only.
+/// Throws what Project::open throws (core::FileError with one line naming the file).
+std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file);
 
 } // namespace hp::ui

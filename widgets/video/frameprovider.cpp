@@ -40,6 +40,10 @@ std::size_t imageBytes(const QImage& image)
     return std::size_t(image.sizeInBytes());
 }
 
+/// A drag request that decodes more frames than this on the way gets a stand-in first (about
+/// the cost of one seek, see the reader).
+constexpr qint64 kStandInAfterFrames = 8;
+
 } // namespace
 
 double VideoMeta::timeOf(std::int64_t index) const noexcept
@@ -135,6 +139,56 @@ QImage FrameProvider::image(qint64 index)
     return converted;
 }
 
+int FrameProvider::framesFitting(std::size_t perFrame) const
+{
+    return int(std::min<std::size_t>(m_options.cacheBytes / 2 / std::max<std::size_t>(perFrame, 1),
+                                     1 << 20));
+}
+
+qint64 FrameProvider::nearestCached(qint64 index, qint64 radius) const
+{
+    for (qint64 d = 1; d <= radius; ++d) {
+        if (m_cache.contains(index - d))
+            return index - d;
+        if (m_cache.contains(index + d))
+            return index + d;
+    }
+    return -1;
+}
+
+QImage FrameProvider::decodeFor(const Request& request)
+{
+    const qint64 target = request.frame;
+    const bool scrubbing = m_scrubbing.load(std::memory_order_relaxed);
+    const qint64 start = m_reader->decodeFrom(target);
+    if (!scrubbing || target - start <= kStandInAfterFrames)
+        return image(target);
+
+    // The stand-in: the cached frame nearest to the target, if nearer than the run's first
+    // frame, else that first frame (decoded on the way anyway).
+    if (const qint64 near = nearestCached(target, target - start); near >= 0)
+        Q_EMIT framePreview(request.id, near, *m_cache.find(near));
+    else
+        Q_EMIT framePreview(request.id, start, image(start));
+
+    // Going backwards, the next requests fall between the run's start and this target: keep
+    // the frames on the way (RGB32, as far as half the cache holds).
+    const core::VideoInfo& info = m_reader->info();
+    const qint64 keep =
+        m_direction < 0 ? framesFitting(std::size_t(info.width) * std::size_t(info.height) * 4) : 1;
+    const qint64 first = std::max(start + 1, target - keep + 1);
+    for (qint64 k = first; k < target; ++k) {
+        {
+            std::lock_guard lock(m_mutex);
+            if (m_pending && m_pending->frame >= first && m_pending->frame <= target)
+                return {}; // the newer request is cached or on the way: serve it instead
+        }
+        if (!m_cache.contains(k))
+            image(k);
+    }
+    return image(target);
+}
+
 void FrameProvider::serve()
 {
     Request request;
@@ -155,26 +209,30 @@ void FrameProvider::serve()
                                     : tr("no video is open"));
         return;
     }
+    // The direction of travel: forwards unless the request stepped back.
+    if (m_lastServed >= 0 && request.frame != m_lastServed)
+        m_direction = request.frame > m_lastServed ? 1 : -1;
     QImage frame;
     try {
-        frame = image(request.frame);
+        if (const QImage* cached = m_cache.find(request.frame))
+            frame = *cached;
+        else
+            frame = decodeFor(request);
     } catch (const std::exception& e) {
         Q_EMIT frameFailed(request.id, request.frame, QString::fromUtf8(e.what()));
         return;
     }
+    if (frame.isNull())
+        return; // overtaken: the queued serve() answers the newer request
     Q_EMIT frameReady(request.id, request.frame, frame);
 
-    // Read ahead in the direction of travel: forwards unless the request stepped back.
-    if (m_lastServed >= 0 && request.frame != m_lastServed)
-        m_direction = request.frame > m_lastServed ? 1 : -1;
+    // Read ahead in the direction of travel.
     m_lastServed = request.frame;
     if (m_direction < 0 && m_scrubbing.load(std::memory_order_relaxed)) {
         m_aheadLeft = 0;
         return;
     }
-    const std::size_t perFrame = std::max<std::size_t>(imageBytes(frame), 1);
-    const int fits = int(std::min<std::size_t>(m_options.cacheBytes / 2 / perFrame, 1 << 20));
-    m_aheadLeft = std::min(m_options.framesAhead, fits);
+    m_aheadLeft = std::min(m_options.framesAhead, framesFitting(imageBytes(frame)));
     m_aheadNext = request.frame + m_direction;
     if (m_aheadLeft > 0 && !m_aheadQueued) {
         m_aheadQueued = true;

@@ -47,6 +47,14 @@ struct VideoMeta {
 /// ahead in the direction of travel into a bounded cache of converted images, so playback is
 /// served from memory; each read-ahead frame is one event, so a new request waits for at most
 /// one frame's decode.
+///
+/// A request that needs more than a few frames decoded (a seek into a long GOP) first answers
+/// framePreview() with a stand-in: the cached frame nearest to the target, or else the first
+/// frame of the decode run (the keyframe), which is decoded on the way anyway. While a timeline
+/// drag goes backwards, every frame decoded on the way to the target is kept (as far as half
+/// the cache holds), so the next steps back are served from memory; and a newer request for a
+/// frame between the run's first kept frame and the target stops the run at once (that frame
+/// is cached already or on the way), so the decoder does not finish a frame nobody waits for.
 class FrameProvider : public QObject {
     Q_OBJECT
 public:
@@ -70,7 +78,8 @@ public:
     /// While a timeline drag is on, nothing is read ahead backwards: a backward read-ahead step
     /// past the frames the reader keeps decodes the whole GOP before the next request can
     /// start. Forwards it goes on (those frames are decoded on the way to the next request
-    /// anyway). Thread-safe, never blocks.
+    /// anyway). A backward drag instead keeps the frames decoded on the way to each target
+    /// (see the class comment). Thread-safe, never blocks.
     void setScrubbing(bool scrubbing) noexcept
     {
         m_scrubbing.store(scrubbing, std::memory_order_relaxed);
@@ -94,6 +103,10 @@ Q_SIGNALS:
     /// 0..1 while the first open of a file scans its packets.
     void openProgress(quint64 openId, double fraction);
     void frameReady(quint64 requestId, qint64 frameIndex, const QImage& image);
+    /// A stand-in for request `requestId` while its frame decodes: the picture of frame
+    /// `frameIndex` (not the one asked for; show it with its own number). At most one per
+    /// request, always before its frameReady or frameFailed.
+    void framePreview(quint64 requestId, qint64 frameIndex, const QImage& image);
     void frameFailed(quint64 requestId, qint64 frameIndex, const QString& message);
 
 private:
@@ -107,6 +120,15 @@ private:
     void readAhead();
     /// Frame `index` converted, from the cache or decoded (and cached). Throws core::Error.
     QImage image(qint64 index);
+    /// Decodes up to `request`'s frame (not cached), answering framePreview first when that
+    /// takes more than a few frames. Returns the frame, or a null image when a newer request
+    /// made the rest of the run pointless. Throws core::Error.
+    QImage decodeFor(const Request& request);
+    /// The cached frame nearest to `index` within `radius` frames (not `index`), or -1.
+    qint64 nearestCached(qint64 index, qint64 radius) const;
+    /// Frames of the converted-image cache that read-ahead or a kept run may fill (half the
+    /// cache, at `perFrame` bytes a frame).
+    int framesFitting(std::size_t perFrame) const;
     /// Posts serve() unless one is already queued.
     void schedule();
 

@@ -98,6 +98,7 @@ VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
                 tr("Indexing %1… %2%").arg(m_source.code).arg(qRound(fraction * 100)));
     });
     connect(provider, &FrameProvider::frameReady, this, &VideoPlayer::onFrameReady);
+    connect(provider, &FrameProvider::framePreview, this, &VideoPlayer::onFramePreview);
     connect(provider, &FrameProvider::frameFailed, this,
             [this](quint64 requestId, qint64, const QString& message) {
                 if (requestId < m_firstRequestOfVideo)
@@ -425,10 +426,24 @@ void VideoPlayer::onFrameReady(quint64 requestId, qint64 frame, const QImage& im
     if (requestId < m_firstRequestOfVideo || requestId <= m_shownRequest)
         return; // an earlier video's frame, or overtaken by a newer one
     m_shownRequest = requestId;
-    m_shownRequestedAt = m_requestedAt.value(requestId, -1);
+    showPicture(requestId, frame, image, true);
     // Requests up to this one are answered or were replaced: forget them.
     for (auto it = m_requestedAt.begin(); it != m_requestedAt.end();)
         it = it.key() <= requestId ? m_requestedAt.erase(it) : std::next(it);
+}
+
+void VideoPlayer::onFramePreview(quint64 requestId, qint64 frame, const QImage& image)
+{
+    if (requestId < m_firstRequestOfVideo || requestId <= m_shownRequest)
+        return; // a stand-in for a request already answered (or overtaken)
+    showPicture(requestId, frame, image, false);
+}
+
+void VideoPlayer::showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact)
+{
+    m_paintRequest = requestId;
+    m_paintRequestedAt = m_requestedAt.value(requestId, -1);
+    m_paintExact = exact;
     m_view->setFrame(image, frame);
     setBusy(Busy::FirstFrame, false);
     refreshOverlay();
@@ -437,11 +452,16 @@ void VideoPlayer::onFrameReady(quint64 requestId, qint64 frame, const QImage& im
 
 void VideoPlayer::onFramePainted(qint64 frame)
 {
-    if (m_shownRequestedAt < 0)
+    if (m_paintRequestedAt < 0)
         return;
-    const double latency = double(m_clock.nsecsElapsed() - m_shownRequestedAt) / 1e6;
-    m_shownRequestedAt = -1;
-    Q_EMIT frameDisplayed(frame, latency);
+    const double latency = double(m_clock.nsecsElapsed() - m_paintRequestedAt) / 1e6;
+    m_paintRequestedAt = -1;
+    if (m_paintRequest > m_lastPictureRequest) {
+        m_lastPictureRequest = m_paintRequest;
+        Q_EMIT pictureDisplayed(frame, latency);
+    }
+    if (m_paintExact)
+        Q_EMIT frameDisplayed(frame, latency);
 }
 
 void VideoPlayer::setBusy(int what, bool on)

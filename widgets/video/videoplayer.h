@@ -106,6 +106,11 @@ Q_SIGNALS:
     void annotationsLoaded();
     /// A requested frame reached the screen, `latencyMs` after it was requested.
     void frameDisplayed(qint64 frame, double latencyMs);
+    /// The first picture for a request reached the screen, `latencyMs` after the request: a
+    /// stand-in (the nearest frame at hand, shown with its own number while the requested one
+    /// decodes, see FrameProvider::framePreview) or the requested frame itself. At most once
+    /// per request; requests overtaken before any picture get none.
+    void pictureDisplayed(qint64 frame, double latencyMs);
     /// The user picked a track on the timeline (row of annotations()->tracks).
     void trackSelected(int row);
 
@@ -115,6 +120,9 @@ private:
     void requestFrame(qint64 frame);
     void onOpened(quint64 openId, const VideoMeta& meta);
     void onFrameReady(quint64 requestId, qint64 frame, const QImage& image);
+    void onFramePreview(quint64 requestId, qint64 frame, const QImage& image);
+    /// Puts `image` (frame `frame`, for request `requestId`) on screen.
+    void showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact);
     void onFramePainted(qint64 frame);
     void refreshOverlay();
     void refreshLabels();
@@ -152,7 +160,12 @@ private:
     quint64 m_shownRequest = 0;
     QElapsedTimer m_clock;
     QHash<quint64, qint64> m_requestedAt; ///< request id -> m_clock ns
-    qint64 m_shownRequestedAt = -1;       ///< of the image on screen, until it is painted
+    /// The picture set on the view, until it is painted: its request, when that was made,
+    /// and whether it is the requested frame (not a stand-in).
+    quint64 m_paintRequest = 0;
+    qint64 m_paintRequestedAt = -1;
+    bool m_paintExact = false;
+    quint64 m_lastPictureRequest = 0; ///< the newest request that got pictureDisplayed
 };
 
 } // namespace hp::ui

@@ -78,6 +78,12 @@ double VideoReader::frameTime(std::int64_t index) const
     return timeOf(index);
 }
 
+std::int64_t VideoReader::decodeFrom(std::int64_t index) const
+{
+    checkIndex(index, m_info.frameCount);
+    return firstDecodedFor(index);
+}
+
 void VideoReader::checkIndex(std::int64_t index, std::int64_t end) const
 {
     if (index < 0 || index >= end)

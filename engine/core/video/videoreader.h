@@ -122,6 +122,14 @@ public:
     /// Throws InvalidArgument outside [0, frameCount).
     double frameTime(std::int64_t index) const;
 
+    /// The first frame that frame(index) would decode to reach `index`: `index` itself when
+    /// no other frame is decoded on the way (it is cached, or every frame is a keyframe as in
+    /// a frame folder), the frame after the current decode run's last one when the run goes
+    /// on, else the keyframe it seeks to. The frames from there up to `index` then decode in
+    /// order without a seek, so a caller can use them on the way (a scrub cache, showing the
+    /// keyframe first). Throws InvalidArgument outside [0, frameCount).
+    std::int64_t decodeFrom(std::int64_t index) const;
+
     virtual VideoReaderStats stats() const { return {}; }
 
 protected:
@@ -135,6 +143,8 @@ protected:
     virtual void readFrame(std::int64_t index, cv::Mat& out, Access access) = 0;
     /// Seconds from the first frame to frame `index` (already range-checked).
     virtual double timeOf(std::int64_t index) const = 0;
+    /// decodeFrom() of `index` (already range-checked); `index` unless overridden.
+    virtual std::int64_t firstDecodedFor(std::int64_t index) const { return index; }
 
     void checkIndex(std::int64_t index, std::int64_t end) const;
 

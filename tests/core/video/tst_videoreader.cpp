@@ -207,6 +207,28 @@ private Q_SLOTS:
         QCOMPARE(after.cacheHits - before.cacheHits, std::int64_t(33));
     }
 
+    void decodeFromSaysWhereDecodingStarts()
+    {
+        const Fixture& f = kFixtures[0]; // closed GOPs of 25 frames
+        const auto reader = VideoReader::open(file(f.name));
+        QCOMPARE(reader->decodeFrom(60), std::int64_t(50)); // a seek: its keyframe
+        QCOMPARE(reader->decodeFrom(50), std::int64_t(50));
+        reader->frame(60);
+        QCOMPARE(reader->decodeFrom(55), std::int64_t(55));   // kept on the way
+        QCOMPARE(reader->decodeFrom(64), std::int64_t(61));   // the run goes on
+        QCOMPARE(reader->decodeFrom(120), std::int64_t(100)); // far ahead: a seek again
+        // The frames from there decode in order without a seek.
+        const std::int64_t seeks = reader->stats().seeks;
+        for (std::int64_t k = 61; k <= 64; ++k)
+            reader->frame(k);
+        QCOMPARE(reader->stats().seeks, seeks);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, reader->decodeFrom(f.frames));
+
+        const fs::path folder = m_dir.filePath("decodefrom-frames").toStdString();
+        hp::test::writePatternFolder(folder, 64, 32, 3);
+        QCOMPARE(VideoReader::open(folder)->decodeFrom(2), std::int64_t(2)); // all keyframes
+    }
+
     void sparseForwardReadsDoNotSeek()
     {
         // Track mining reads every 6th frame: that must stay one sequential decode.

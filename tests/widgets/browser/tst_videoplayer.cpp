@@ -120,6 +120,54 @@ private Q_SLOTS:
             QVERIFY(delivered[i].id > delivered[i - 1].id);
     }
 
+    /// While dragging: a frame far from its keyframe first gets a stand-in, which is the picture
+    /// of the frame it names; going backwards the frames on the way are kept, so the next step
+    /// back is served at once without one.
+    void scrubbingShowsStandInsWithTheirOwnNumbers()
+    {
+        ui::FrameProviderThread thread;
+        ui::FrameProvider* provider = thread.provider();
+        QSignalSpy opened(provider, &ui::FrameProvider::opened);
+        QMetaObject::invokeMethod(provider, [&] { provider->open(1, source().path, {}); });
+        QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 10000);
+        std::vector<std::pair<bool, Delivered>> events; // (stand-in?, what came)
+        connect(provider, &ui::FrameProvider::frameReady, this,
+                [&](quint64 id, qint64 frame, const QImage& image) {
+                    events.push_back({false, {id, frame, image}});
+                });
+        connect(provider, &ui::FrameProvider::framePreview, this,
+                [&](quint64 id, qint64 frame, const QImage& image) {
+                    events.push_back({true, {id, frame, image}});
+                });
+        provider->setScrubbing(true);
+        // Keyframes every 12 frames: 47 and 35 lie 11 frames after theirs, 26 is kept on the
+        // way back to 35.
+        const std::pair<qint64, bool> steps[] = {{47, true}, {35, true}, {26, false}};
+        quint64 id = 0;
+        for (const auto& [frame, standIn] : steps) {
+            events.clear();
+            provider->requestFrame(++id, frame);
+            QTRY_VERIFY_WITH_TIMEOUT(!events.empty() && !events.back().first, 5000);
+            QCOMPARE(events.back().second.frame, frame);
+            QCOMPARE(test::patternNumber(events.back().second.image), frame);
+            QCOMPARE(events.size(), std::size_t(standIn ? 2 : 1));
+            if (standIn) {
+                const Delivered& preview = events.front().second;
+                QVERIFY(events.front().first);
+                QCOMPARE(preview.id, id);
+                QVERIFY(preview.frame != frame);
+                QCOMPARE(test::patternNumber(preview.image), preview.frame);
+            }
+        }
+        // Not dragging: no stand-ins.
+        provider->setScrubbing(false);
+        events.clear();
+        provider->requestFrame(++id, 83);
+        QTRY_VERIFY_WITH_TIMEOUT(!events.empty(), 5000);
+        QCOMPARE(events.size(), std::size_t(1));
+        QVERIFY(!events.front().first);
+    }
+
     void providerReportsBadInput()
     {
         ui::FrameProviderThread thread;

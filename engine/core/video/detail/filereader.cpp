@@ -292,6 +292,15 @@ void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out, Access access)
     }
 }
 
+std::int64_t FileVideoReader::firstDecodedFor(std::int64_t index) const
+{
+    if (m_cache.contains(index))
+        return index;
+    if (!shouldSeek(index))
+        return m_lastOutput + 1;
+    return m_index.seekPoints[m_index.seekPointFor(index)].firstFrame;
+}
+
 bool FileVideoReader::shouldSeek(std::int64_t target) const
 {
     if (!m_runValid || m_ended || target <= m_lastOutput)

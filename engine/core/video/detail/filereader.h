@@ -24,6 +24,7 @@ public:
 protected:
     void readFrame(std::int64_t index, cv::Mat& out, Access access) override;
     double timeOf(std::int64_t index) const override;
+    std::int64_t firstDecodedFor(std::int64_t index) const override;
 
 private:
     /// A decoded frame shared with the cache (the pixel buffers are reference-counted).
