@@ -2,7 +2,13 @@
 // Latency of the heatmap view's in-process computation, and its cost on the GUI thread.
 //
 //   bench_heatmap_preview CHECKPOINT IMAGE [--kind roi|grasp|affordance] [--threads N]
+//                         [--scales 30,50,80] [--grid 80x50] [--coarse 96] [--first-only]
+//                         [--cache DIR] [--frame-id ID]
 //
+// --first-only cancels each request once its first pass is shown (the coarse-preview latency
+// of the full §5.7 grid without waiting minutes for the final map on a CPU). --cache DIR and
+// --frame-id ID (e.g. a project's `<name>.data/heatmaps` and "P01_01:120") leave the maps in
+// that cache under the heatmap view's key for the warm frame.
 // Runs three requests through HeatmapComputer on a JobRunner, as the heatmap view does: cold
 // (the checkpoint is loaded in the job), warm (same checkpoint, another frame id: no load) and
 // a repeat of the warm one (a cache hit). For each it prints the time from the request to the
@@ -60,7 +66,17 @@ int main(int argc, char** argv)
                                                           : ml::HeatmapKind::Roi;
     if (settings.kind != ml::HeatmapKind::Roi)
         settings.grid = ml::InferenceGrid::gao();
-    QTemporaryDir cache;
+    if (const QString scales = option(args, QStringLiteral("--scales"), {}); !scales.isEmpty())
+        settings.grid.scales = ml::parseScales(scales.toStdString());
+    if (const QString grid = option(args, QStringLiteral("--grid"), {}); !grid.isEmpty())
+        ml::parseGrid(grid.toStdString(), settings.grid.columns, settings.grid.rows);
+    settings.grid.validate();
+    const bool firstOnly = args.contains(QStringLiteral("--first-only"));
+    settings.coarsePatches =
+        option(args, QStringLiteral("--coarse"), QString::number(settings.coarsePatches)).toInt();
+    QTemporaryDir scratch;
+    const QString cache = option(args, QStringLiteral("--cache"), scratch.path());
+    const QString frameId = option(args, QStringLiteral("--frame-id"), QStringLiteral("bench:2"));
 
     ui::JobRunner runner;
     ui::HeatmapComputer computer(runner);
@@ -103,6 +119,8 @@ int main(int argc, char** argv)
                 paste.start();
                 canvas.setHeatmap(0, d.channels.front());
                 maxPasteMs = std::max(maxPasteMs, paste.nsecsElapsed() / 1e6);
+                if (firstOnly)
+                    loop.quit();
             });
         const auto onFinish = QObject::connect(
             &computer, &ui::HeatmapComputer::finished, [&](int, const ui::JobOutcome& outcome) {
@@ -110,18 +128,32 @@ int main(int argc, char** argv)
                     std::fprintf(stderr, "%s: %s\n", label, qPrintable(outcome.message));
                 loop.quit();
             });
-        computer.start(0, {args[1], frame, frameId, settings, cache.path()});
+        computer.start(0, {args[1], frame, frameId, settings, cache});
         loop.exec();
+        if (firstOnly) { // the event loop keeps running (and timed) until the job stops
+            const int job = computer.job(0);
+            QEventLoop stopped;
+            const auto onStop = QObject::connect(&runner, &ui::JobRunner::jobFinished, [&](int id) {
+                if (id == job)
+                    stopped.quit();
+            });
+            computer.cancel(0);
+            stopped.exec();
+            QObject::disconnect(onStop);
+        }
         QObject::disconnect(onUpdate);
         QObject::disconnect(onFinish);
         std::printf("%-6s first pass %.2f s, final %.2f s, %d deliveries of %d passes%s\n", label,
                     first, t.elapsed() / 1000.0, deliveries, passes, cached ? " (cache hit)" : "");
     };
-    std::printf("%s on %s (%dx%d), %s\n", qPrintable(args[1]), qPrintable(args[2]), frame.width(),
-                frame.height(), qPrintable(kind));
+    std::printf("%s on %s (%dx%d), %s, %lld patches, coarse pass <= %d\n", qPrintable(args[1]),
+                qPrintable(args[2]), frame.width(), frame.height(), qPrintable(kind),
+                static_cast<long long>(settings.grid.patchCount(frame.width(), frame.height())),
+                settings.coarsePatches);
     run("cold", QStringLiteral("bench:1"));
-    run("warm", QStringLiteral("bench:2"));
-    run("cached", QStringLiteral("bench:2"));
+    run("warm", frameId);
+    if (!firstOnly)
+        run("cached", frameId);
     std::printf("GUI thread: largest event-loop gap %lld ms, largest paste of a pass %.1f ms\n",
                 static_cast<long long>(maxGap), maxPasteMs);
 

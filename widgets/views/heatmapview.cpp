@@ -46,6 +46,10 @@ constexpr int kPathRole = Qt::UserRole;
 constexpr int kEntryRole = Qt::UserRole + 1;
 enum Entry { kNone, kCheckpoint, kTruth, kBrowse };
 
+/// The first pass: 32 of the largest squares (§5.7's 80 px on 80x50: every 14th column and
+/// row), about 2.7 s on a loaded 2-core CPU for a warm checkpoint (docs/gui-research.md).
+constexpr int kCoarsePatches = 32;
+
 constexpr const char* kRequestFile = "view.json";       ///< the last request, in the cache
 constexpr const char* kRequestFrame = "view-frame.png"; ///< its source picture
 
@@ -389,6 +393,7 @@ bool HeatmapView::compute()
     }
     ml::HeatmapSettings settings;
     settings.kind = ml::HeatmapKind(std::clamp(m_kind->currentIndex(), 0, 2));
+    settings.coarsePatches = kCoarsePatches;
     try {
         settings.grid.scales = ml::parseScales(m_scales->text().toStdString());
         ml::parseGrid(m_gridEdit->text().toStdString(), settings.grid.columns, settings.grid.rows);
