@@ -12,7 +12,8 @@
 #undef foreach
 #undef signals
 
-#include <QVBoxLayout>
+#include <QGridLayout>
+#include <QLabel>
 
 #include <algorithm>
 #include <cmath>
@@ -53,19 +54,37 @@ void styleAxes(QCustomPlot* plot, const QString& yLabel)
         axis->setTickLabelFont(small);
         axis->setLabelFont(small);
     }
-    plot->legend->setVisible(true);
-    plot->legend->setFont(small);
-    plot->legend->setRowSpacing(-3);
-    plot->legend->setBrush(QColor(255, 255, 255, 210));
-    // The legend sits right of the axis rect, so it never hides the curves.
-    plot->axisRect()->insetLayout()->take(plot->legend);
-    plot->axisRect()->insetLayout()->simplify();
-    plot->plotLayout()->addElement(0, 1, plot->legend);
-    plot->plotLayout()->setColumnStretchFactor(1, 0.001);
-    plot->legend->setMargins(QMargins(4, 2, 4, 2));
     plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
     plot->axisRect()->setRangeDrag(Qt::Horizontal);
     plot->axisRect()->setRangeZoom(Qt::Horizontal);
+}
+
+/// A legend for `plot`'s graphs as a label beside it: a Qt layout gives it the room its text
+/// needs (QCustomPlot's own legend, laid out in the plot, overflowed the widget when the plot
+/// was short or narrow), and it never hides a curve.
+QLabel* legendFor(const QCustomPlot& plot)
+{
+    QString rows;
+    for (int i = 0; i < plot.graphCount(); ++i) {
+        const QCPGraph& graph = *plot.graph(i);
+        const QPen pen = graph.pen();
+        const QString swatch =
+            pen.style() == Qt::SolidLine
+                ? (graph.scatterStyle().isNone() ? QStringLiteral("━━") : QStringLiteral("─●─"))
+                : QStringLiteral("╍╍");
+        rows += QStringLiteral("<tr><td style=\"color:%1\">%2&nbsp;</td><td>%3</td></tr>")
+                    .arg(pen.color().name(), swatch, graph.name().toHtmlEscaped());
+    }
+    auto* label = new QLabel(
+        QStringLiteral("<table cellspacing=\"0\" cellpadding=\"0\">%1</table>").arg(rows));
+    QFont small = label->font();
+    small.setPixelSize(10);
+    label->setFont(small);
+    label->setTextFormat(Qt::RichText);
+    label->setAlignment(Qt::AlignLeft | Qt::AlignVCenter);
+    label->setContentsMargins(4, 0, 4, 0);
+    label->setSizePolicy(QSizePolicy::Fixed, QSizePolicy::Minimum);
+    return label;
 }
 
 QCPItemStraightLine* addCursor(QCustomPlot* plot)
@@ -114,11 +133,6 @@ TrackPlot::TrackPlot(QWidget* parent)
     , m_size(new QCustomPlot(this))
     , m_motion(new QCustomPlot(this))
 {
-    auto* layout = new QVBoxLayout(this);
-    layout->setContentsMargins(0, 0, 0, 0);
-    layout->setSpacing(0);
-    layout->addWidget(m_size, 1);
-    layout->addWidget(m_motion, 1);
     styleAxes(m_size, tr("box size (px)"));
     styleAxes(m_motion, tr("h^m"));
     addGraph(m_size, tr("width"), QColor(0x93, 0xc5, 0xfd), Qt::SolidLine, 1);
@@ -136,6 +150,16 @@ TrackPlot::TrackPlot(QWidget* parent)
     }
     m_sizeCursor = addCursor(m_size);
     m_motionCursor = addCursor(m_motion);
+    m_sizeLegend = legendFor(*m_size);
+    m_motionLegend = legendFor(*m_motion);
+    auto* layout = new QGridLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->setSpacing(0);
+    layout->addWidget(m_size, 0, 0);
+    layout->addWidget(m_sizeLegend, 0, 1);
+    layout->addWidget(m_motion, 1, 0);
+    layout->addWidget(m_motionLegend, 1, 1);
+    layout->setColumnStretch(0, 1);
     // One frame axis for both plots.
     connect(m_size->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
             [this](const QCPRange& range) {

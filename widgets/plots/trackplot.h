@@ -8,6 +8,7 @@
 
 class QCustomPlot;
 class QCPItemStraightLine;
+class QLabel;
 
 namespace hp::ui {
 
@@ -47,6 +48,8 @@ public:
     std::pair<int, int> graphCounts() const;
     /// Points in the size plot's first graph, for tests.
     int sizePointCount() const;
+    /// The legends beside the size plot and the motion plot, for tests.
+    std::pair<QLabel*, QLabel*> legends() const { return {m_sizeLegend, m_motionLegend}; }
 
 Q_SIGNALS:
     void frameClicked(qint64 frame);
@@ -56,6 +59,8 @@ private:
     QCustomPlot* m_motion;
     QCPItemStraightLine* m_sizeCursor;
     QCPItemStraightLine* m_motionCursor;
+    QLabel* m_sizeLegend;
+    QLabel* m_motionLegend;
 };
 
 } // namespace hp::ui

@@ -11,8 +11,9 @@
 #include "testsupport.h"
 
 #include <QAbstractItemModelTester>
+#include <QLabel>
+#include <QLabel>
 #include <QPainter>
-#include <QScrollBar>
 #include <QSignalSpy>
 
 using namespace hp;
@@ -310,6 +311,19 @@ private Q_SLOTS:
         plot.setSeries(series);
         QCOMPARE(plot.graphCounts(), std::make_pair(5, 4));
         QCOMPARE(plot.sizePointCount(), 90);
+        // The legends get all the room they need, inside the widget, at the inspector's
+        // smallest size for the plots.
+        plot.resize(420, 220);
+        plot.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&plot));
+        const auto [sizeLegend, motionLegend] = plot.legends();
+        QVERIFY(sizeLegend->text().contains(QStringLiteral("dilated square")));
+        QVERIFY(motionLegend->text().contains(QStringLiteral("H_h / H_o")));
+        for (const QLabel* legend : {sizeLegend, motionLegend}) {
+            QVERIFY(plot.rect().contains(legend->geometry()));
+            QVERIFY(legend->width() >= legend->sizeHint().width());
+            QVERIFY(legend->height() >= legend->sizeHint().height());
+        }
         plot.clear();
         QCOMPARE(plot.sizePointCount(), 0);
     }
