@@ -12,8 +12,8 @@
 
 #include <QAbstractItemModelTester>
 #include <QLabel>
-#include <QLabel>
 #include <QPainter>
+#include <QScrollBar>
 #include <QSignalSpy>
 
 using namespace hp;
