@@ -8,4 +8,5 @@ target_link_libraries(bench_gui_research PRIVATE handprobe::widgets handprobe::d
 # bench_heatmap_preview: coarse-preview and final latency of in-process heatmaps from an ACP
 # checkpoint (cold, warm, cache hit), GUI-thread cost of pasting and colour-mapping a map.
 add_executable(bench_heatmap_preview bench_heatmap_preview.cpp)
-target_link_libraries(bench_heatmap_preview PRIVATE handprobe::widgets Qt6::Widgets)
+target_link_libraries(bench_heatmap_preview PRIVATE handprobe::widgets handprobe::db Qt6::Widgets
+    Qt6::Test)

@@ -4,6 +4,10 @@
 //   bench_heatmap_preview CHECKPOINT IMAGE [--kind roi|grasp|affordance] [--threads N]
 //                         [--scales 30,50,80] [--grid 80x50] [--coarse 96] [--first-only]
 //                         [--cache DIR] [--frame-id ID]
+//   bench_heatmap_preview --view-screenshot OUT.png PROJECT
+//
+// The second form opens PROJECT in a HeatmapView of 1280x640 (what the main window gives the
+// view at 1280x720), lets it restore and compute its last request, and saves the view.
 //
 // --first-only cancels each request once its first pass is shown (the coarse-preview latency
 // of the full §5.7 grid without waiting minutes for the final map on a CPU). --cache DIR and
@@ -16,17 +20,22 @@
 // timer records the event-loop gaps over the whole run, and each delivery is pasted into a
 // HeatmapCanvas (shrink + colour map on the GUI thread) and timed. Finally the colour mapping
 // of a 1920x1080 map, at full size and through the canvas's display-size path.
+#include "db/project.h"
 #include "ml/acp/heatmappredictor.h"
+#include "widgets/common/projectsession.h"
 #include "widgets/heatmaps/heatmapcanvas.h"
 #include "widgets/heatmaps/heatmapcomputer.h"
 #include "widgets/heatmaps/overlayrenderer.h"
 #include "widgets/jobs/jobrunner.h"
+#include "widgets/log/logmodel.h"
+#include "widgets/views/heatmapview.h"
 
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QEventLoop>
 #include <QImage>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QTimer>
 
 #include <algorithm>
@@ -43,12 +52,37 @@ QString option(const QStringList& args, const QString& name, const QString& fall
     return i >= 0 && i + 1 < args.size() ? args[i + 1] : fallback;
 }
 
+/// Opens `project` in a HeatmapView, waits for its restored request, saves the view.
+int viewScreenshot(const QString& out, const QString& project)
+{
+    ui::JobRunner runner;
+    ui::LogModel log;
+    ui::ProjectSession session(&runner, &log);
+    session.setProject(std::make_unique<db::Project>(db::Project::open(project.toStdString())));
+    ui::HeatmapView view(session);
+    Q_EMIT session.projectOpened();
+    view.resize(1280, 640);
+    view.show();
+    QElapsedTimer waited;
+    waited.start();
+    do
+        QTest::qWait(100);
+    while (view.property("hpLoading").toBool() && waited.elapsed() < 120000);
+    QTest::qWait(200);
+    const bool ok = view.grab().save(out);
+    std::printf("%s: %s after %.1f s (%s)\n", qPrintable(out), ok ? "written" : "NOT written",
+                waited.elapsed() / 1000.0, qPrintable(view.status()));
+    return ok ? 0 : 1;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
     QApplication app(argc, argv);
     const QStringList args = app.arguments();
+    if (args.size() == 4 && args[1] == QLatin1String("--view-screenshot"))
+        return viewScreenshot(args[2], args[3]);
     if (args.size() < 3) {
         std::fprintf(stderr, "usage: bench_heatmap_preview CHECKPOINT IMAGE [--kind roi|grasp|"
                              "affordance] [--threads N]\n");
