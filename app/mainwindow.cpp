@@ -11,9 +11,12 @@
 #include "widgets/log/logmodel.h"
 #include "widgets/models/projectbrowsermodel.h"
 #include "widgets/overview/projectoverview.h"
+#include "widgets/tracks/trackfilmstrip.h"
 #include "widgets/views/browserview.h"
 #include "widgets/views/embeddingview.h"
+#include "widgets/views/evalview.h"
 #include "widgets/views/heatmapview.h"
+#include "widgets/views/neighboursview.h"
 #include "widgets/views/roiview.h"
 #include "widgets/views/statesview.h"
 #include "widgets/views/trainingview.h"
@@ -97,6 +100,28 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
             });
     addView(QStringLiteral("embedding"), tr("&Embedding map"), QStringLiteral("Ctrl+8"),
             new ui::EmbeddingView(*m_session, this));
+    auto* neighboursView = new ui::NeighboursView(*m_session, this);
+    addView(QStringLiteral("neighbours"), tr("&Neighbours"), QStringLiteral("Ctrl+9"),
+            neighboursView);
+    connect(neighboursView, &ui::NeighboursView::browseRequested, this,
+            [this, browserView](qint64 video, qint64 frame, qint64 track) {
+                if (browserView->openVideo(video, frame, track))
+                    showView(QStringLiteral("browser"));
+            });
+    // A right-click on a filmstrip crop shows its neighbours (strips are named by segment).
+    connect(tracksView->filmstrip(), &ui::TrackFilmstrip::cropRequested, this,
+            [this, neighboursView](const QString& objectPath, int position) {
+                if (neighboursView->showNeighbours(
+                        {QFileInfo(objectPath).completeBaseName(), position}))
+                    showView(QStringLiteral("neighbours"));
+            });
+    connect(statesView, &ui::StatesView::neighboursRequested, this,
+            [this, neighboursView](const QString& file) {
+                neighboursView->showNeighboursOfId(file);
+                showView(QStringLiteral("neighbours")); // the status line says when it is absent
+            });
+    addView(QStringLiteral("eval"), tr("E&valuation"), QStringLiteral("Ctrl+0"),
+            new ui::EvalView(*m_session, this));
 
     statusBar()->addPermanentWidget(m_statusProject);
     connect(m_session, &ui::ProjectSession::projectOpened, this, &MainWindow::onProjectOpened);

@@ -91,7 +91,10 @@ EmbeddingSet loadEmbeddingSet(const QString& npyPath)
     }
 
     const QFileInfo info(npyPath);
-    const QString csvPath = info.dir().filePath(info.completeBaseName() + QStringLiteral(".csv"));
+    // X.csv, else the X.index.csv that `handprobe embed` writes.
+    QString csvPath = info.dir().filePath(info.completeBaseName() + QStringLiteral(".csv"));
+    if (!QFileInfo::exists(csvPath))
+        csvPath = info.dir().filePath(info.completeBaseName() + QStringLiteral(".index.csv"));
     QFile csv(csvPath);
     if (!csv.open(QIODevice::ReadOnly | QIODevice::Text))
         return set;

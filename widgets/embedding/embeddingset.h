@@ -10,9 +10,9 @@
 namespace hp::ui {
 
 /// Embeddings to map: rows x dim float32 features (from `handprobe embed`, a .npy) and, from
-/// an optional CSV beside it (same name, .csv; a header row, one row per embedding), label
-/// columns to colour by (state, category, participant, track, ...) and the crop image of each
-/// row (column "image" or "file", relative to the CSV's folder) for thumbnails.
+/// an optional CSV beside it (same name, .csv, else embed's .index.csv; a header row, one row per
+/// embedding), label columns to colour by (state, category, participant, track, ...) and the crop
+/// image of each row (column "image" or "file", relative to the CSV's folder) for thumbnails.
 struct EmbeddingSet {
     QString source;
     std::vector<float> features;

@@ -76,6 +76,7 @@ void EvalPlot::clear()
         0, 0, new QCPTextElement(m_plot, QString(), smallFont(m_plot->font(), 15)));
     m_plot->plotLayout()->setRowStretchFactor(0, 0.01);
     m_series.clear();
+    m_plot->replot(QCustomPlot::rpQueuedReplot);
 }
 
 void EvalPlot::setTitle(const QString& title)
@@ -100,6 +101,7 @@ void EvalPlot::addCurvePanel(const QString& title, const QString& xLabel, const 
     rect->axis(QCPAxis::atBottom)->setRange(0, 1);
     rect->axis(QCPAxis::atLeft)->setRange(0, 1.02);
     m_series.append(int(curves.size()));
+    m_plot->replot(QCustomPlot::rpQueuedReplot); // on screen; save() draws by itself
 }
 
 void EvalPlot::addBarPanel(const QString& title, const QString& yLabel,
@@ -142,6 +144,7 @@ void EvalPlot::addBarPanel(const QString& title, const QString& yLabel,
     }
     rect->axis(QCPAxis::atLeft)->setRange(0, maximum > 0 ? maximum : std::max(largest * 1.1, 1e-9));
     m_series.append(int(series.size()));
+    m_plot->replot(QCustomPlot::rpQueuedReplot);
 }
 
 int EvalPlot::panelCount() const

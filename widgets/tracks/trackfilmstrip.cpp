@@ -302,6 +302,9 @@ void TrackFilmstrip::mousePressEvent(QMouseEvent* event)
     const int sample = sampleAt(event->position().toPoint());
     if (sample >= 0 && event->button() == Qt::LeftButton)
         Q_EMIT sampleActivated(sample, m_samples[std::size_t(sample)].frame);
+    if (sample >= 0 && event->button() == Qt::RightButton)
+        if (const auto [strip, crop] = stripOf(sample); strip >= 0)
+            Q_EMIT cropRequested(m_strips[std::size_t(strip)].objectPath, crop);
 }
 
 void TrackFilmstrip::wheelEvent(QWheelEvent* event)

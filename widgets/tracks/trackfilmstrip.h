@@ -57,6 +57,9 @@ public:
 
 Q_SIGNALS:
     void sampleActivated(int sample, int frame);
+    /// A right-click on a crop: crop `position` of the object strip `objectPath` (its file is
+    /// named after the track segment), e.g. to show its nearest neighbours.
+    void cropRequested(const QString& objectPath, int position);
     /// Every strip image of the current track has loaded (or failed).
     void stripsLoaded();
 

@@ -84,6 +84,17 @@ StatesView::StatesView(ProjectSession& session, QWidget* parent)
     bar->addWidget(m_grid);
     bar->addWidget(undoButton);
     bar->addWidget(redoButton);
+    auto* neighbours = new QToolButton(this);
+    neighbours->setText(tr("Neighbours"));
+    neighbours->setToolTip(tr("Show the nearest neighbours of the current crop"));
+    bar->addWidget(neighbours);
+    connect(neighbours, &QToolButton::clicked, this, [this] {
+        if (!m_labeller || !m_session.project())
+            return;
+        if (const auto crop = db::LabelRepository(m_session.project()->connection())
+                                  .crop(m_labeller->currentCrop()))
+            Q_EMIT neighboursRequested(QString::fromStdString(crop->file));
+    });
 
     m_progress->setHeaderLabels(
         {tr("Category / state"), tr("Crops"), tr("Labelled"), tr("Accepted"), tr("Rejected")});

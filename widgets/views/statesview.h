@@ -41,6 +41,11 @@ public:
     /// Re-reads the queue with the filter controls' values.
     void applyFilter();
 
+Q_SIGNALS:
+    /// "Neighbours" was pressed: show the nearest neighbours of the current crop (its file
+    /// name, as `handprobe embed --images` indexes it).
+    void neighboursRequested(const QString& cropFile);
+
 private:
     void onProjectOpened();
     void onProjectClosed();
