@@ -88,14 +88,19 @@ void printRate(const char* what, std::int64_t patches, const Timer& t, double ba
     std::printf("\n");
 }
 
-/// Pearson correlation of a and b over the pixels where `where` is non-zero.
+/// Pearson correlation of a and b (CV_32FC1) over the pixels where `where` is non-zero.
 double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& where)
 {
-    cv::Scalar ma, sa, mb, sb;
-    cv::meanStdDev(a, ma, sa, where);
-    cv::meanStdDev(b, mb, sb, where);
-    cv::Mat prod = (a - ma[0]).mul(b - mb[0]);
-    return cv::mean(prod, where)[0] / (sa[0] * sb[0]);
+    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
+    for (int y = 0; y < a.rows; ++y)
+        for (int x = 0; x < a.cols; ++x) {
+            if (!where.at<std::uint8_t>(y, x))
+                continue;
+            const double u = a.at<float>(y, x), v = b.at<float>(y, x);
+            sa += u, sb += v, saa += u * u, sbb += v * v, sab += u * v, n += 1;
+        }
+    const double cov = sab / n - sa / n * sb / n;
+    return cov / std::sqrt((saa / n - sa / n * sa / n) * (sbb / n - sb / n * sb / n));
 }
 
 /// The trained-model check: slow and fast path of `checkpoint` on `imageFile`.
@@ -110,10 +115,12 @@ int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
     ml::AcpPredictor predictor(checkpoint, options);
     core::Feedback feedback;
     Timer ts;
-    const ml::RoiResult slow = predictor.predictRoi(image, grid, nullptr, true, feedback);
+    // Without the red rule: it zeroes the same pixels in both maps, and on a textured frame
+    // those scattered zeros alone make the raw maps correlate.
+    const ml::RoiResult slow = predictor.predictRoi(image, grid, nullptr, false, feedback);
     printRate("slow path", slow.patches, ts, 0);
     Timer tf;
-    const ml::RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, true, feedback);
+    const ml::RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, false, feedback);
     printRate("fast path", fast.patches, tf, 0);
     const cv::Mat both = (slow.count > 0) & (fast.count > 0);
     cv::Mat diff;
@@ -124,12 +131,15 @@ int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
     cv::Mat slowSmooth, fastSmooth;
     cv::GaussianBlur(slow.heatmap, slowSmooth, {0, 0}, sigma);
     cv::GaussianBlur(fast.heatmap, fastSmooth, {0, 0}, sigma);
-    std::printf("%dx%d image, %.1f %% of pixels covered by both: max |slow - fast| %.4f, mean "
-                "%.4f, slow mean %.4f, fast mean %.4f; correlation %.4f raw, %.4f smoothed "
-                "(sigma %.1f px)\n",
+    cv::Scalar slowMean, slowStd, fastMean, fastStd;
+    cv::meanStdDev(slow.heatmap, slowMean, slowStd, both);
+    cv::meanStdDev(fast.heatmap, fastMean, fastStd, both);
+    std::printf("%dx%d image, %.1f %% of pixels covered by both (no red rule): max |slow - fast| "
+                "%.4f, mean %.4f; slow %.4f +- %.4f, fast %.4f +- %.4f; correlation %.4f raw, "
+                "%.4f smoothed (sigma %.1f px)\n",
                 image.cols, image.rows, 100.0 * cv::countNonZero(both) / double(both.total()),
-                maxDiff, cv::mean(diff, both)[0], cv::mean(slow.heatmap, both)[0],
-                cv::mean(fast.heatmap, both)[0], correlation(slow.heatmap, fast.heatmap, both),
+                maxDiff, cv::mean(diff, both)[0], slowMean[0], slowStd[0], fastMean[0], fastStd[0],
+                correlation(slow.heatmap, fast.heatmap, both),
                 correlation(slowSmooth, fastSmooth, both), sigma);
     return 0;
 }
@@ -153,6 +163,7 @@ cv::Mat testFrame()
 
 int main(int argc, char** argv)
 {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0); // each result as it comes, also into a pipe
     std::string backbone = "resnet50", device = "cpu", gridText = "80x50", scalesText;
     std::string checkpoint, imageFile;
     int batch = 256, threads = 2;
@@ -258,17 +269,19 @@ int main(int argc, char** argv)
             double first = -1;
             ml::HeatmapSettings settings;
             settings.grid = grid;
-            const auto t3 = Clock::now();
+            const Timer t3;
             struct Stop {};
             try {
                 progressive.compute(
                     image, "bench", settings, nullptr, feedback, [&](const ml::HeatmapUpdate& u) {
                         if (first < 0) {
-                            first = since(t3);
+                            first = t3.wallSeconds();
                             std::printf("coarse preview: pass 1 of %d, %lld patches, "
-                                        "coverage %.0f %%, after %.2f s (model load %.2f s)\n",
+                                        "coverage %.0f %%, after %.2f s wall (%.2f s CPU, load "
+                                        "%s; model load %.2f s)\n",
                                         u.passes, static_cast<long long>(u.patchesDone),
-                                        100 * u.coverage, first, load);
+                                        100 * u.coverage, first, t3.cpuSecondsSince(),
+                                        loadAverage().c_str(), load);
                             throw Stop{};
                         }
                     });
