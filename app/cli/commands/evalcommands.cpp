@@ -15,6 +15,7 @@
 #include "core/imaging/pngreader.h"
 #include "core/roi/greypng.h"
 #include "db/connection.h"
+#include "db/evalrunrepository.h"
 #include "db/project.h"
 #include "widgets/plots/benchmarkplots.h"
 #include "widgets/plots/evalplot.h"
@@ -80,14 +81,8 @@ void storeRun(const std::string& projectFile, std::string_view benchmark, const 
               const nlohmann::json& inputs, const nlohmann::json& result, CommandContext& ctx)
 {
     db::Project project = db::Project::open(projectFile);
-    std::int64_t id = 0;
-    db::writeTransaction(project.connection(), [&] {
-        project.connection()
-            .prepare("INSERT INTO eval_runs (benchmark, split, inputs, result) VALUES (?, ?, ?, ?)")
-            .bindAll(benchmark, s, inputs.dump(), result.dump())
-            .run();
-        id = project.connection().lastInsertId();
-    });
+    const std::int64_t id = db::EvalRunRepository(project.connection())
+                                .add({std::string(benchmark), s, inputs.dump(), result.dump()});
     ctx.err << "stored as evaluation run " << id << " in " << project.file().string() << "\n";
 }
 
@@ -145,8 +140,12 @@ void finishRoi(const Args& args, CommandContext& ctx, const core::RoiReport& rep
                 << "\n";
     if (args.has("curves"))
         core::writeFileAtomic(args.value("curves"), core::roiCurvesJson(report).dump(1) + "\n");
+    // The stored run names its curves file, so the dashboard can draw them.
+    nlohmann::json stored = inputs;
+    if (args.has("curves"))
+        stored["curves"] = absolutePath(args.value("curves"));
     finish(
-        args, ctx, "roi", report.split, inputs, core::roiReportJson(report),
+        args, ctx, "roi", report.split, stored, core::roiReportJson(report),
         [&] {
             // Table 2 of the paper: one row per method, AP (%) per category at 0 % / 1 % slack.
             ctx.out << "method,split";
@@ -596,9 +595,9 @@ void demoEvaluate(DemoContext& demo)
                   percent(ap["20"].is_number() ? ap["20"].get<double>() : NAN),
                   " at 0 % / 1 % slack over ", names.size(), " frames -> ",
                   (out / "roi.png").string()));
-    demo.summary.emplace_back("evaluation runs", core::str(demo.project.connection().queryInt(
-                                                               "SELECT count(*) FROM eval_runs"),
-                                                           " stored in the project (eval_runs)"));
+    demo.summary.emplace_back("evaluation runs",
+                              core::str(db::EvalRunRepository(demo.project.connection()).count(),
+                                        " stored in the project (eval_runs)"));
     demo.json["evaluate"] = {{"roi", result}, {"plot", (out / "roi.png").string()}};
 }
 

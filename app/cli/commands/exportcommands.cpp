@@ -17,6 +17,7 @@
 #include "core/io/csv.h"
 #include "core/video/videoreader.h"
 #include "db/connection.h"
+#include "db/evalrunrepository.h"
 #include "db/project.h"
 #include "db/roirepository.h"
 #include "db/trackrepository.h"
@@ -696,10 +697,6 @@ struct EvalRun {
 void forEachEvalRun(db::Connection& c, core::Feedback& feedback,
                     const std::function<void(const EvalRun&)>& visit)
 {
-    db::Statement st = c.prepare(
-        "SELECT r.id, r.benchmark, r.split, r.model_id, r.job_id, r.inputs, r.result, "
-        "r.created_at, m.name, m.path FROM eval_runs r LEFT JOIN models m ON m.id = r.model_id "
-        "ORDER BY r.id");
     const auto parse = [&](const std::string& text, std::int64_t id, const char* column) {
         json j = json::parse(text, nullptr, /*allow_exceptions=*/false);
         if (j.is_discarded()) {
@@ -709,20 +706,20 @@ void forEachEvalRun(db::Connection& c, core::Feedback& feedback,
         }
         return j;
     };
-    while (st.step()) {
+    db::EvalRunRepository(c).forEach([&](const db::EvalRunRecord& row) {
         EvalRun r;
-        r.id = st.columnInt(0);
-        r.benchmark = st.columnText(1);
-        r.split = st.columnText(2);
-        r.modelId = st.columnOptionalInt(3);
-        r.jobId = st.columnOptionalInt(4);
-        r.inputs = parse(st.columnText(5), r.id, "inputs");
-        r.result = parse(st.columnText(6), r.id, "result");
-        r.createdAt = st.columnText(7);
-        r.model = st.isNull(8) ? "" : st.columnText(8);
-        r.modelPath = st.isNull(9) ? "" : st.columnText(9);
+        r.id = row.id;
+        r.benchmark = row.benchmark;
+        r.split = row.split;
+        r.modelId = row.modelId;
+        r.jobId = row.jobId;
+        r.inputs = parse(row.inputs, r.id, "inputs");
+        r.result = parse(row.result, r.id, "result");
+        r.createdAt = row.createdAt;
+        r.model = row.modelName;
+        r.modelPath = row.modelPath;
         visit(r);
-    }
+    });
 }
 
 /// Where a run's scores came from: the prediction folder, the scores file, or the mode.
