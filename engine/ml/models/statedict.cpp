@@ -78,4 +78,37 @@ void loadResNetWeights(ResNetImpl& model, const std::filesystem::path& file)
     loadModuleState(model, readStateDict(file), file, options);
 }
 
+std::string optimizerState(const torch::optim::Optimizer& optimizer)
+{
+    torch::serialize::OutputArchive archive;
+    optimizer.save(archive);
+    // Sized first, then written once: appending hundreds of MB to a growing string cost more
+    // than the serialisation itself (reallocation copies and fresh pages).
+    std::size_t total = 0;
+    archive.save_to([&total](const void*, std::size_t size) {
+        total += size;
+        return size;
+    });
+    std::string bytes;
+    bytes.reserve(total);
+    archive.save_to([&bytes](const void* data, std::size_t size) {
+        bytes.append(static_cast<const char*>(data), size);
+        return size;
+    });
+    return bytes;
+}
+
+void loadOptimizerState(torch::optim::Optimizer& optimizer, std::string_view bytes,
+                        const std::filesystem::path& source)
+{
+    try {
+        torch::serialize::InputArchive archive;
+        archive.load_from(bytes.data(), bytes.size());
+        optimizer.load(archive);
+    } catch (const c10::Error& e) {
+        throw core::FileError(source, core::str("optimiser state does not load: ",
+                                                core::printable(e.what_without_backtrace(), 160)));
+    }
+}
+
 } // namespace hp::ml::detail

@@ -5,11 +5,20 @@
 #include "core/base/files.h"
 #include "core/base/text.h"
 
+#include <caffe2/serialize/inline_container.h>
+#include <torch/csrc/jit/serialization/export.h>
+#include <torch/csrc/jit/serialization/pickler.h>
+
+#include <cerrno>
 #include <cstring>
 #include <map>
 #include <optional>
 #include <string_view>
 #include <unordered_map>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -44,16 +53,122 @@ std::uint64_t le64(const char* p)
 
 // ---- zip container (torch.save writes every record uncompressed) --------------------------
 
+} // namespace
+
+/// The bytes of a torch.save file, in memory (decodeTorchFile) or read piecewise from the
+/// file (readTorchFile), so a caller that wants the pickled values reads no tensor data.
+class ByteSource {
+public:
+    explicit ByteSource(fs::path path)
+        : m_path(std::move(path))
+    {
+    }
+    virtual ~ByteSource() = default;
+    virtual std::uint64_t size() const noexcept = 0;
+    /// Copies [offset, offset + n), which the caller checked lies inside size(), to `out`.
+    virtual void read(std::uint64_t offset, std::size_t n, char* out) const = 0;
+    const fs::path& path() const noexcept { return m_path; }
+
+    std::string readString(std::uint64_t offset, std::size_t n) const
+    {
+        std::string out(n, '\0');
+        read(offset, n, out.data());
+        return out;
+    }
+
+private:
+    fs::path m_path;
+};
+
+namespace {
+
+class MemorySource final : public ByteSource {
+public:
+    MemorySource(std::string bytes, const fs::path& path)
+        : ByteSource(path)
+        , m_bytes(std::move(bytes))
+    {
+    }
+    std::uint64_t size() const noexcept override { return m_bytes.size(); }
+    void read(std::uint64_t offset, std::size_t n, char* out) const override
+    {
+        if (n > 0)
+            std::memcpy(out, m_bytes.data() + offset, n);
+    }
+    const std::string& bytes() const noexcept { return m_bytes; }
+
+private:
+    std::string m_bytes;
+};
+
+class FileSource final : public ByteSource {
+public:
+    FileSource(const fs::path& path, std::uint64_t maxBytes)
+        : ByteSource(path)
+    {
+        m_fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (m_fd < 0) {
+            std::error_code ec;
+            if (!fs::exists(path, ec))
+                throw core::FileError(path, "no such file");
+            throw core::FileError(path, "cannot open: " + std::string(std::strerror(errno)));
+        }
+        struct stat st {};
+        if (::fstat(m_fd, &st) != 0) {
+            const std::string reason = std::string(std::strerror(errno));
+            ::close(m_fd);
+            throw core::FileError(path, "cannot read size: " + reason);
+        }
+        if (S_ISDIR(st.st_mode)) {
+            ::close(m_fd);
+            throw core::FileError(path, "is a folder, expected a file");
+        }
+        m_size = std::uint64_t(st.st_size);
+        if (m_size > maxBytes) {
+            ::close(m_fd);
+            throw core::FileError(path, core::str("file is ", core::formatBytes(double(m_size)),
+                                                  ", over the limit of ",
+                                                  core::formatBytes(double(maxBytes))));
+        }
+    }
+    ~FileSource() override { ::close(m_fd); }
+    FileSource(const FileSource&) = delete;
+    FileSource& operator=(const FileSource&) = delete;
+
+    std::uint64_t size() const noexcept override { return m_size; }
+    void read(std::uint64_t offset, std::size_t n, char* out) const override
+    {
+        while (n > 0) {
+            const ssize_t got = ::pread(m_fd, out, n, off_t(offset));
+            if (got < 0 && errno == EINTR)
+                continue;
+            if (got < 0)
+                throw core::FileError(path(), "read failed: " + std::string(std::strerror(errno)));
+            if (got == 0)
+                throw core::FileError(path(), "the file became shorter while being read");
+            out += got;
+            offset += std::uint64_t(got);
+            n -= std::size_t(got);
+        }
+    }
+
+private:
+    int m_fd = -1;
+    std::uint64_t m_size = 0;
+};
+
+// ---- zip container (torch.save writes every record uncompressed) --------------------------
+
 struct ZipRecord {
-    std::string_view data;
+    std::uint64_t offset = 0; ///< of the record's data in the file
+    std::uint64_t size = 0;
     unsigned method = 0; ///< 0 = stored; anything else is refused when the record is read
 };
 
 class ZipArchive {
 public:
-    ZipArchive(std::string_view bytes, const fs::path& path)
-        : m_bytes(bytes)
-        , m_path(path)
+    explicit ZipArchive(const ByteSource& source)
+        : m_source(source)
     {
         parse();
     }
@@ -62,7 +177,8 @@ public:
 
     bool has(const std::string& name) const { return m_records.count(name) > 0; }
 
-    std::optional<std::string_view> record(const std::string& name) const
+    /// Where a stored record's data is, or nullopt when there is no record `name`.
+    std::optional<ZipRecord> record(const std::string& name) const
     {
         const auto it = m_records.find(name);
         if (it == m_records.end())
@@ -70,54 +186,70 @@ public:
         if (it->second.method != 0)
             fail(core::str("record ", core::printable(name), " is compressed (method ",
                            it->second.method, "); torch.save writes stored records"));
-        return it->second.data;
+        return it->second;
+    }
+
+    /// The data of record `name` (a small one: data.pkl, byteorder), or nullopt.
+    std::optional<std::string> read(const std::string& name) const
+    {
+        const auto r = record(name);
+        if (!r)
+            return std::nullopt;
+        return m_source.readString(r->offset, std::size_t(r->size));
     }
 
 private:
     [[noreturn]] void fail(const std::string& reason) const
     {
-        throw core::FileError(m_path, "damaged zip container: " + reason);
+        throw core::FileError(m_source.path(), "damaged zip container: " + reason);
     }
 
-    const char* at(std::uint64_t offset, std::uint64_t size) const
+    void check(std::uint64_t offset, std::uint64_t size) const
     {
-        if (offset > m_bytes.size() || size > m_bytes.size() - offset)
+        if (offset > m_source.size() || size > m_source.size() - offset)
             fail(core::str("reads ", size, " bytes at offset ", offset, " past the end (",
-                           m_bytes.size(), " bytes)"));
-        return m_bytes.data() + offset;
+                           m_source.size(), " bytes)"));
+    }
+
+    std::string at(std::uint64_t offset, std::uint64_t size) const
+    {
+        check(offset, size);
+        return m_source.readString(offset, std::size_t(size));
     }
 
     void parse()
     {
         constexpr std::size_t kEocdSize = 22;
-        if (m_bytes.size() < kEocdSize)
+        const std::uint64_t total = m_source.size();
+        if (total < kEocdSize)
             fail("too short");
         // The end-of-central-directory record sits at the end, before an optional comment.
-        std::size_t eocd = std::string_view::npos;
-        const std::size_t lowest =
-            m_bytes.size() > kEocdSize + 65535 ? m_bytes.size() - kEocdSize - 65535 : 0;
-        for (std::size_t pos = m_bytes.size() - kEocdSize + 1; pos-- > lowest;) {
-            if (le32(m_bytes.data() + pos) == 0x06054b50) {
+        const std::uint64_t tailStart = total > kEocdSize + 65535 ? total - kEocdSize - 65535 : 0;
+        const std::string tail = at(tailStart, total - tailStart);
+        std::size_t eocd = std::string::npos;
+        for (std::size_t pos = tail.size() - kEocdSize + 1; pos-- > 0;) {
+            if (le32(tail.data() + pos) == 0x06054b50) {
                 eocd = pos;
                 break;
             }
         }
-        if (eocd == std::string_view::npos)
+        if (eocd == std::string::npos)
             fail("no end-of-central-directory record (truncated file?)");
-        const char* e = m_bytes.data() + eocd;
+        const char* e = tail.data() + eocd;
         std::uint64_t count = le16(e + 10);
         std::uint64_t cdSize = le32(e + 12);
         std::uint64_t cdOffset = le32(e + 16);
-        if (eocd >= 20 && le32(m_bytes.data() + eocd - 20) == 0x07064b50) {
-            const std::uint64_t z64 = le64(m_bytes.data() + eocd - 20 + 8);
-            const char* z = at(z64, 56);
-            if (le32(z) != 0x06064b50)
+        if (eocd >= 20 && le32(tail.data() + eocd - 20) == 0x07064b50) {
+            const std::uint64_t z64 = le64(tail.data() + eocd - 20 + 8);
+            const std::string z = at(z64, 56);
+            if (le32(z.data()) != 0x06064b50)
                 fail("bad zip64 end-of-central-directory record");
-            count = le64(z + 32);
-            cdSize = le64(z + 40);
-            cdOffset = le64(z + 48);
+            count = le64(z.data() + 32);
+            cdSize = le64(z.data() + 40);
+            cdOffset = le64(z.data() + 48);
         }
-        const char* cd = at(cdOffset, cdSize);
+        const std::string directory = at(cdOffset, cdSize);
+        const char* cd = directory.data();
         std::uint64_t pos = 0;
         for (std::uint64_t i = 0; i < count; ++i) {
             if (pos + 46 > cdSize || le32(cd + pos) != 0x02014b50)
@@ -136,14 +268,15 @@ private:
             readZip64Extra(std::string_view(h + 46 + nameLen, extraLen), size, compSize,
                            localOffset);
             pos += 46 + nameLen + extraLen + commentLen;
-            const char* local = at(localOffset, 30);
-            if (le32(local) != 0x04034b50)
+            const std::string local = at(localOffset, 30);
+            if (le32(local.data()) != 0x04034b50)
                 fail(core::str("record ", core::printable(name), " has no local header"));
-            const std::uint64_t dataOffset = localOffset + 30 + le16(local + 26) + le16(local + 28);
+            const std::uint64_t dataOffset =
+                localOffset + 30 + le16(local.data() + 26) + le16(local.data() + 28);
             if (method == 0 && compSize != size)
                 fail(core::str("record ", core::printable(name), " has inconsistent sizes"));
-            m_records[std::move(name)] =
-                ZipRecord{std::string_view(at(dataOffset, compSize), compSize), method};
+            check(dataOffset, compSize);
+            m_records[std::move(name)] = ZipRecord{dataOffset, compSize, method};
         }
     }
 
@@ -173,8 +306,7 @@ private:
         }
     }
 
-    std::string_view m_bytes;
-    const fs::path& m_path;
+    const ByteSource& m_source;
     std::map<std::string, ZipRecord> m_records;
 };
 
@@ -657,20 +789,25 @@ private:
     std::unordered_map<std::uint64_t, PickleValue> m_memo;
 };
 
-void fillStorage(PickleStorage& storage, std::string_view bytes, const fs::path& path)
+/// Records where `storage`'s bytes are; they are read when a tensor first needs them.
+void locateStorage(PickleStorage& storage, std::uint64_t offset, std::uint64_t size,
+                   const std::shared_ptr<const ByteSource>& source)
 {
-    const std::size_t expected = std::size_t(storage.numel) * c10::elementSize(storage.dtype);
-    if (bytes.size() != expected)
-        throw core::FileError(path, core::str("storage ", core::printable(storage.key), " has ",
-                                              bytes.size(), " bytes, expected ", expected));
-    storage.data = torch::empty({storage.numel}, torch::TensorOptions().dtype(storage.dtype));
-    if (expected > 0)
-        std::memcpy(storage.data.data_ptr(), bytes.data(), expected);
+    const std::uint64_t element = c10::elementSize(storage.dtype);
+    if (std::uint64_t(storage.numel) > size / element ||
+        std::uint64_t(storage.numel) * element != size)
+        throw core::FileError(source->path(),
+                              core::str("storage ", core::printable(storage.key), " has ", size,
+                                        " bytes, expected ", storage.numel, " elements of ",
+                                        element, " bytes"));
+    storage.source = source;
+    storage.offset = offset;
 }
 
-TorchFile decodeZip(const std::string& bytes, const fs::path& path)
+TorchFile decodeZip(const std::shared_ptr<const ByteSource>& source)
 {
-    ZipArchive zip(bytes, path);
+    const fs::path& path = source->path();
+    ZipArchive zip(*source);
     std::string prefix;
     for (const auto& [name, record] : zip.records()) {
         if (name.ends_with("data.pkl") && (name == "data.pkl" || name.ends_with("/data.pkl"))) {
@@ -686,9 +823,9 @@ TorchFile decodeZip(const std::string& bytes, const fs::path& path)
                                     "dict; save model.state_dict() with torch.save");
     if (!zip.has(prefix + "data.pkl"))
         throw core::FileError(path, "zip file without data.pkl: not written by torch.save");
-    if (const auto order = zip.record(prefix + "byteorder"); order && *order != "little")
+    if (const auto order = zip.read(prefix + "byteorder"); order && *order != "little")
         throw core::FileError(path, "big-endian tensors are not supported");
-    const std::string_view pickle = *zip.record(prefix + "data.pkl");
+    const std::string pickle = *zip.read(prefix + "data.pkl");
     std::map<std::string, std::shared_ptr<PickleStorage>> storages;
     Unpickler unpickler(pickle, 0, path, storages);
     TorchFile file{path, unpickler.run()};
@@ -696,13 +833,15 @@ TorchFile decodeZip(const std::string& bytes, const fs::path& path)
         const auto data = zip.record(prefix + "data/" + key);
         if (!data)
             throw core::FileError(path, "missing tensor record data/" + core::printable(key));
-        fillStorage(*storage, *data, path);
+        locateStorage(*storage, data->offset, data->size, source);
     }
     return file;
 }
 
-TorchFile decodeLegacy(const std::string& bytes, const fs::path& path)
+TorchFile decodeLegacy(const std::shared_ptr<const MemorySource>& source)
 {
+    const fs::path& path = source->path();
+    const std::string& bytes = source->bytes();
     // magic number, protocol version, system info, the object, the storage keys, then each
     // storage as int64 element count + raw bytes (torch/serialization.py, _legacy_save).
     std::map<std::string, std::shared_ptr<PickleStorage>> storages;
@@ -744,7 +883,7 @@ TorchFile decodeLegacy(const std::string& bytes, const fs::path& path)
         const std::size_t n = std::size_t(numel) * c10::elementSize(storage.dtype);
         if (bytes.size() - pos < n)
             throw core::FileError(path, "truncated in storage " + core::printable(key.text));
-        fillStorage(storage, std::string_view(bytes).substr(pos, n), path);
+        locateStorage(storage, pos, n, source);
         pos += n;
     }
     return file;
@@ -762,29 +901,139 @@ const PickleValue* PickleValue::find(std::string_view key) const
     return nullptr;
 }
 
-torch::Tensor TorchFile::tensor(const PickleValue& value, std::string_view what) const
+namespace {
+
+const PickleTensor& located(const fs::path& path, const PickleValue& value, std::string_view what)
 {
     if (value.kind != Kind::Tensor)
         throw core::FileError(path, core::str(what, " is not a tensor"));
-    const PickleTensor& t = *value.tensor;
-    if (!t.storage->data.defined())
+    if (!value.tensor->storage->source)
         throw core::FileError(path, core::str(what, ": tensor data missing"));
-    return t.storage->data.as_strided(t.sizes, t.strides, t.offset)
+    return *value.tensor;
+}
+
+/// True when the view is its whole storage in row-major order (a saved parameter).
+bool coversStorage(const PickleTensor& t)
+{
+    std::int64_t expected = 1;
+    for (std::size_t d = t.sizes.size(); d-- > 0;) {
+        if (t.sizes[d] != 1 && t.strides[d] != expected)
+            return false;
+        expected *= t.sizes[d];
+    }
+    return t.offset == 0 && expected == t.storage->numel;
+}
+
+} // namespace
+
+torch::Tensor TorchFile::tensor(const PickleValue& value, std::string_view what) const
+{
+    const PickleTensor& t = located(path, value, what);
+    PickleStorage& storage = *t.storage;
+    const auto options = torch::TensorOptions().dtype(storage.dtype);
+    const std::size_t bytes = std::size_t(storage.numel) * c10::elementSize(storage.dtype);
+    if (!storage.data.defined() && coversStorage(t)) {
+        // The common case reads the record straight into the result: one copy.
+        torch::Tensor out = torch::empty(t.sizes, options);
+        storage.source->read(storage.offset, bytes, static_cast<char*>(out.data_ptr()));
+        return out;
+    }
+    if (!storage.data.defined()) {
+        storage.data = torch::empty({storage.numel}, options);
+        storage.source->read(storage.offset, bytes, static_cast<char*>(storage.data.data_ptr()));
+    }
+    return storage.data.as_strided(t.sizes, t.strides, t.offset)
         .clone(torch::MemoryFormat::Contiguous);
+}
+
+std::string TorchFile::blob(const PickleValue& value, std::string_view what) const
+{
+    const PickleTensor& t = located(path, value, what);
+    if (t.storage->dtype != torch::kUInt8 || t.sizes.size() != 1 ||
+        (t.sizes[0] > 1 && t.strides[0] != 1))
+        throw core::FileError(path, core::str(what, " is not a byte tensor"));
+    return t.storage->source->readString(t.storage->offset + std::uint64_t(t.offset),
+                                         std::size_t(t.sizes[0]));
 }
 
 TorchFile decodeTorchFile(std::string bytes, const fs::path& path)
 {
-    if (bytes.size() >= 4 && bytes.compare(0, 4, "PK\x03\x04") == 0)
-        return decodeZip(bytes, path);
-    if (bytes.size() >= 2 && std::uint8_t(bytes[0]) == 0x80 && std::uint8_t(bytes[1]) == 0x02)
-        return decodeLegacy(bytes, path);
+    const auto source = std::make_shared<const MemorySource>(std::move(bytes), path);
+    const std::string& b = source->bytes();
+    if (b.size() >= 4 && b.compare(0, 4, "PK\x03\x04") == 0)
+        return decodeZip(source);
+    if (b.size() >= 2 && std::uint8_t(b[0]) == 0x80 && std::uint8_t(b[1]) == 0x02)
+        return decodeLegacy(source);
     throw core::FileError(path, "not a PyTorch file (expected the output of torch.save)");
 }
 
 TorchFile readTorchFile(const fs::path& path, std::uint64_t maxBytes)
 {
+    auto file = std::make_shared<const FileSource>(path, maxBytes);
+    char magic[4] = {};
+    if (file->size() >= 4)
+        file->read(0, 4, magic);
+    if (std::memcmp(magic, "PK\x03\x04", 4) == 0)
+        return decodeZip(file);
+    // The legacy stream is read whole (only old Python files use it).
     return decodeTorchFile(core::readFile(path, maxBytes), path);
+}
+
+void writeTorchFile(const fs::path& file, const c10::IValue& value)
+{
+    std::string pickle;
+    torch::jit::Pickler pickler(
+        [&pickle](const char* data, std::size_t size) { pickle.append(data, size); });
+    pickler.protocol();
+    pickler.pushIValue(value);
+    pickler.stop();
+
+    core::AtomicFileWriter out(file);
+    // No exception may cross the zip writer (C code inside LibTorch): the first failure is
+    // kept, later writes are dropped, and it is rethrown once the writer is done.
+    std::exception_ptr failure;
+    caffe2::serialize::PyTorchStreamWriter writer(
+        [&out, &failure](const void* data, std::size_t size) -> std::size_t {
+            if (!failure) {
+                try {
+                    out.write(std::string_view(static_cast<const char*>(data), size));
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+            }
+            return size;
+        });
+    torch::jit::writeArchiveAndTensors("data", pickle.data(), pickle.size(), pickler.tensorData(),
+                                       writer);
+    if (!writer.finalized())
+        writer.writeEndOfFile();
+    if (failure)
+        std::rethrow_exception(failure);
+    out.commit();
+}
+
+c10::impl::GenericDict tensorDict(const NamedTensors& tensors)
+{
+    c10::impl::GenericDict dict(c10::StringType::get(), c10::TensorType::get());
+    for (const auto& [name, tensor] : tensors)
+        dict.insert(name, tensor.detach().cpu().contiguous());
+    return dict;
+}
+
+const PickleValue& requiredField(const TorchFile& file, std::string_view key,
+                                 PickleValue::Kind kind)
+{
+    const PickleValue* v = file.root.find(key);
+    if (!v || v->kind != kind)
+        throw core::FileError(
+            file.path, core::str("checkpoint field '", key, "' is missing or has the wrong type"));
+    return *v;
+}
+
+torch::Tensor byteView(std::string_view bytes)
+{
+    return torch::from_blob(const_cast<char*>(bytes.data()), {std::int64_t(bytes.size())},
+                            torch::kUInt8);
 }
 
 NamedTensors namedTensors(const TorchFile& file, const PickleValue& dict, std::string_view what)

@@ -5,8 +5,6 @@
 #include "core/base/files.h"
 #include "core/base/text.h"
 
-#include <torch/csrc/jit/serialization/pickle.h>
-
 #include <cmath>
 
 namespace fs = std::filesystem;
@@ -19,41 +17,10 @@ constexpr std::int64_t kVersion = 1;
 
 using Kind = detail::PickleValue::Kind;
 
-c10::impl::GenericDict tensorDict(const detail::NamedTensors& tensors)
-{
-    c10::impl::GenericDict dict(c10::StringType::get(), c10::TensorType::get());
-    for (const auto& [name, tensor] : tensors)
-        dict.insert(name, tensor.detach().cpu().contiguous());
-    return dict;
-}
-
-torch::Tensor bytesTensor(const std::string& bytes)
-{
-    torch::Tensor t = torch::empty({std::int64_t(bytes.size())}, torch::kUInt8);
-    if (!bytes.empty())
-        std::memcpy(t.data_ptr(), bytes.data(), bytes.size());
-    return t;
-}
-
-std::string tensorBytes(const torch::Tensor& t)
-{
-    const torch::Tensor c = t.contiguous().to(torch::kUInt8);
-    return std::string(static_cast<const char*>(c.data_ptr()), std::size_t(c.numel()));
-}
-
 std::vector<double> doubles(const torch::Tensor& t)
 {
     const torch::Tensor c = t.to(torch::kDouble).contiguous();
     return std::vector<double>(c.data_ptr<double>(), c.data_ptr<double>() + c.numel());
-}
-
-const detail::PickleValue& field(const detail::TorchFile& file, std::string_view key, Kind kind)
-{
-    const detail::PickleValue* v = file.root.find(key);
-    if (!v || v->kind != kind)
-        throw core::FileError(
-            file.path, core::str("checkpoint field '", key, "' is missing or has the wrong type"));
-    return *v;
 }
 
 CheckpointInfo infoOf(const detail::TorchFile& file)
@@ -67,19 +34,22 @@ CheckpointInfo infoOf(const detail::TorchFile& file)
                                              "state-feature checkpoint");
         throw core::FileError(file.path, "not a state-feature checkpoint (no format tag)");
     }
-    if (field(file, "version", Kind::Int).integer != kVersion)
+    if (detail::requiredField(file, "version", Kind::Int).integer != kVersion)
         throw core::FileError(file.path, "checkpoint version is not supported");
     CheckpointInfo info;
     try {
-        info.config = TrainConfig::fromJson(field(file, "config", Kind::String).text);
+        info.config =
+            TrainConfig::fromJson(detail::requiredField(file, "config", Kind::String).text);
     } catch (const core::InvalidArgument& e) {
         throw core::FileError(file.path, std::string("bad config: ") + e.what());
     }
-    info.epoch = int(field(file, "epoch", Kind::Int).integer);
-    info.step = field(file, "step", Kind::Int).integer;
+    info.epoch = int(detail::requiredField(file, "epoch", Kind::Int).integer);
+    info.step = detail::requiredField(file, "step", Kind::Int).integer;
     info.hasHandNetwork = file.root.find("hand") != nullptr;
-    info.trainLoss = doubles(file.tensor(field(file, "train_loss", Kind::Tensor), "train_loss"));
-    info.validationLoss = doubles(file.tensor(field(file, "val_loss", Kind::Tensor), "val_loss"));
+    info.trainLoss =
+        doubles(file.tensor(detail::requiredField(file, "train_loss", Kind::Tensor), "train_loss"));
+    info.validationLoss =
+        doubles(file.tensor(detail::requiredField(file, "val_loss", Kind::Tensor), "val_loss"));
     if (info.epoch < 0 || info.trainLoss.size() != std::size_t(info.epoch) ||
         info.validationLoss.size() != std::size_t(info.epoch))
         throw core::FileError(file.path, "checkpoint epoch and loss history disagree");
@@ -152,14 +122,13 @@ void writeCheckpoint(const fs::path& file, const CheckpointData& data)
     root.insert("object", tensorDict(data.object));
     if (!data.hand.empty())
         root.insert("hand", tensorDict(data.hand));
-    root.insert("optimizer", bytesTensor(data.optimizer));
+    root.insert("optimizer", byteView(data.optimizer));
     root.insert("rng_cpu", data.rngCpu.cpu());
     if (data.rngCuda.defined())
         root.insert("rng_cuda", data.rngCuda.cpu());
     root.insert("train_loss", torch::tensor(info.trainLoss, torch::kDouble));
     root.insert("val_loss", torch::tensor(info.validationLoss, torch::kDouble));
-    const std::vector<char> bytes = torch::pickle_save(c10::IValue(root));
-    core::writeFileAtomic(file, std::string_view(bytes.data(), bytes.size()));
+    writeTorchFile(file, c10::IValue(root));
 }
 
 CheckpointData readCheckpoint(const fs::path& file)
@@ -167,11 +136,11 @@ CheckpointData readCheckpoint(const fs::path& file)
     const TorchFile f = readTorchFile(file);
     CheckpointData data;
     data.info = infoOf(f);
-    data.object = namedTensors(f, field(f, "object", Kind::Dict), "object");
+    data.object = namedTensors(f, requiredField(f, "object", Kind::Dict), "object");
     if (const PickleValue* hand = f.root.find("hand"))
         data.hand = namedTensors(f, *hand, "hand");
-    data.optimizer = tensorBytes(f.tensor(field(f, "optimizer", Kind::Tensor), "optimizer"));
-    data.rngCpu = f.tensor(field(f, "rng_cpu", Kind::Tensor), "rng_cpu");
+    data.optimizer = f.blob(requiredField(f, "optimizer", Kind::Tensor), "optimizer");
+    data.rngCpu = f.tensor(requiredField(f, "rng_cpu", Kind::Tensor), "rng_cpu");
     if (const PickleValue* cuda = f.root.find("rng_cuda"))
         data.rngCuda = f.tensor(*cuda, "rng_cuda");
     return data;

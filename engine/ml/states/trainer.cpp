@@ -59,26 +59,6 @@ void checkResumable(const TrainConfig& saved, const TrainConfig& requested, cons
                                               "; the resumed run must use the same settings"));
 }
 
-std::string archiveBytes(const torch::optim::Optimizer& optimizer)
-{
-    torch::serialize::OutputArchive archive;
-    optimizer.save(archive);
-    std::ostringstream out;
-    archive.save_to(out);
-    return out.str();
-}
-
-void loadArchive(torch::optim::Optimizer& optimizer, const std::string& bytes, const fs::path& file)
-{
-    try {
-        torch::serialize::InputArchive archive;
-        archive.load_from(bytes.data(), bytes.size());
-        optimizer.load(archive);
-    } catch (const c10::Error& e) {
-        throw core::FileError(file, std::string("optimizer state: ") + e.what_without_backtrace());
-    }
-}
-
 /// Generators are shared handles: a copy sets the state of the process-wide one.
 void setGeneratorState(at::Generator generator, const torch::Tensor& state)
 {
@@ -125,7 +105,7 @@ public:
         detail::loadModuleState(*m_model->object(), data.object, file);
         if (m_model->hasHand())
             detail::loadModuleState(*m_model->hand(), data.hand, file);
-        loadArchive(*m_optimizer, data.optimizer, file);
+        detail::loadOptimizerState(*m_optimizer, data.optimizer, file);
         setGeneratorState(at::detail::getDefaultCPUGenerator(), data.rngCpu);
         if (m_device.is_cuda() && data.rngCuda.defined())
             setGeneratorState(at::globalContext().defaultGenerator(m_device), data.rngCuda);
@@ -272,7 +252,7 @@ private:
         data.object = detail::moduleState(*m_model->object());
         if (m_model->hasHand())
             data.hand = detail::moduleState(*m_model->hand());
-        data.optimizer = archiveBytes(*m_optimizer);
+        data.optimizer = detail::optimizerState(*m_optimizer);
         data.rngCpu = at::detail::getDefaultCPUGenerator().get_state();
         if (m_device.is_cuda())
             data.rngCuda = at::globalContext().defaultGenerator(m_device).get_state();

@@ -7,9 +7,13 @@
 
 #include "testsupport.h"
 
+#include <torch/csrc/jit/serialization/pickle.h>
 #include <torch/torch.h>
 
+#include <csignal>
 #include <random>
+
+#include <sys/resource.h>
 
 using namespace hp::ml::detail;
 using Kind = PickleValue::Kind;
@@ -152,6 +156,82 @@ private Q_SLOTS:
             QString error;
             QVERIFY2(decodesOrRefuses(std::move(mutated), error), qPrintable(error));
         }
+    }
+    void writesWhatPickleSaveWrites()
+    {
+        c10::impl::GenericDict root(c10::StringType::get(), c10::AnyType::get());
+        root.insert("format", std::string("test"));
+        root.insert("step", std::int64_t(7));
+        root.insert("weights", tensorDict({{"a", torch::arange(12, torch::kFloat).view({3, 4})},
+                                           {"b", torch::full({5}, 2.5, torch::kDouble)}}));
+        const std::string blob = std::string("\x00archive\xff", 9) + " bytes";
+        root.insert("blob", byteView(blob));
+        const fs::path out = file("written.pt");
+        writeTorchFile(out, c10::IValue(root));
+
+        // The streaming writer produces LibTorch's own bytes, so torch.load reads it too.
+        const std::vector<char> expected = torch::pickle_save(c10::IValue(root));
+        QCOMPARE(hp::core::readFile(out), std::string(expected.begin(), expected.end()));
+
+        const TorchFile back = readTorchFile(out);
+        QCOMPARE(requiredField(back, "step", Kind::Int).integer, 7);
+        QCOMPARE(back.blob(requiredField(back, "blob", Kind::Tensor), "blob"), blob);
+        const NamedTensors weights =
+            namedTensors(back, requiredField(back, "weights", Kind::Dict), "weights");
+        QCOMPARE(weights.size(), std::size_t(2));
+        QVERIFY(torch::equal(weights[0].second, torch::arange(12, torch::kFloat).view({3, 4})));
+        QVERIFY(torch::equal(weights[1].second, torch::full({5}, 2.5, torch::kDouble)));
+        QVERIFY_THROWS_EXCEPTION(hp::core::FileError, requiredField(back, "missing", Kind::Int));
+        QVERIFY_THROWS_EXCEPTION(hp::core::FileError,
+                                 back.blob(requiredField(back, "step", Kind::Int), "step"));
+    }
+
+    void tensorsAreReadWhenAskedFor()
+    {
+        c10::impl::GenericDict root(c10::StringType::get(), c10::AnyType::get());
+        root.insert("weights", tensorDict({{"a", torch::ones({1 << 16})}}));
+        root.insert("view", torch::arange(10, torch::kFloat).slice(0, 2, 8, 2));
+        const fs::path out = file("lazy.pt");
+        writeTorchFile(out, c10::IValue(root));
+        const TorchFile opened = readTorchFile(out);
+        QVERIFY(torch::equal(opened.tensor(requiredField(opened, "view", Kind::Tensor), "view"),
+                             torch::tensor({2.f, 4.f, 6.f})));
+        // Cut in place after opening (another program): a clear error, not a crash.
+        fs::resize_file(out, fs::file_size(out) / 2);
+        const PickleValue& weights = requiredField(opened, "weights", Kind::Dict);
+        QVERIFY_THROWS_EXCEPTION(hp::core::FileError, namedTensors(opened, weights, "weights"));
+    }
+
+    void failedWriteNamesTheFileAndKeepsTheOldOne()
+    {
+        const fs::path out = file("kept.pt");
+        hp::core::writeFileAtomic(out, "previous");
+        c10::impl::GenericDict root(c10::StringType::get(), c10::AnyType::get());
+        root.insert("weights", tensorDict({{"a", torch::ones({4})}}));
+        // A directory where the temp file would go: the write fails before the rename.
+        QVERIFY_THROWS_EXCEPTION(hp::core::FileError,
+                                 writeTorchFile(file("no-such-dir") / "x.pt", c10::IValue(root)));
+        QCOMPARE(hp::core::readFile(out), std::string("previous"));
+
+        // A full disk in the middle of the tensor data (a file-size limit stands in for it):
+        // the error leaves the zip writer without unwinding through it and names the file.
+        root.insert_or_assign("weights", tensorDict({{"a", torch::ones({1 << 20})}}));
+        rlimit saved{};
+        QCOMPARE(getrlimit(RLIMIT_FSIZE, &saved), 0);
+        const auto previousHandler = std::signal(SIGXFSZ, SIG_IGN);
+        rlimit small = saved;
+        small.rlim_cur = 1 << 20;
+        QCOMPARE(setrlimit(RLIMIT_FSIZE, &small), 0);
+        QString error;
+        try {
+            writeTorchFile(out, c10::IValue(root));
+        } catch (const hp::core::FileError& e) {
+            error = QString::fromUtf8(e.what());
+        }
+        setrlimit(RLIMIT_FSIZE, &saved);
+        std::signal(SIGXFSZ, previousHandler);
+        QVERIFY2(error.contains(QString::fromStdString(out.string())), qPrintable(error));
+        QCOMPARE(hp::core::readFile(out), std::string("previous"));
     }
 };
 

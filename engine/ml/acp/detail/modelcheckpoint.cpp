@@ -4,12 +4,6 @@
 #include "core/base/error.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
-#include "ml/models/detail/statedict.h"
-
-#include <torch/csrc/jit/serialization/pickle.h>
-
-#include <cstring>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -22,15 +16,6 @@ using Kind = detail::PickleValue::Kind;
 std::string_view formatTag(CheckpointKind kind) noexcept
 {
     return kind == CheckpointKind::Grasp ? "handprobe-grasp" : "handprobe-acp";
-}
-
-const detail::PickleValue& field(const detail::TorchFile& file, std::string_view key, Kind kind)
-{
-    const detail::PickleValue* v = file.root.find(key);
-    if (!v || v->kind != kind)
-        throw core::FileError(
-            file.path, core::str("checkpoint field '", key, "' is missing or has the wrong type"));
-    return *v;
 }
 
 ModelCheckpointInfo infoOf(const detail::TorchFile& file)
@@ -50,23 +35,15 @@ ModelCheckpointInfo infoOf(const detail::TorchFile& file)
     else
         throw core::FileError(file.path, core::str("is a '", core::printable(format->text),
                                                    "' checkpoint, not an ACP or GUN-71 one"));
-    if (field(file, "version", Kind::Int).integer != kVersion)
+    if (detail::requiredField(file, "version", Kind::Int).integer != kVersion)
         throw core::FileError(file.path, "checkpoint version is not supported");
-    info.config = field(file, "config", Kind::String).text;
-    info.epoch = int(field(file, "epoch", Kind::Int).integer);
-    info.step = field(file, "step", Kind::Int).integer;
+    info.config = detail::requiredField(file, "config", Kind::String).text;
+    info.epoch = int(detail::requiredField(file, "epoch", Kind::Int).integer);
+    info.step = detail::requiredField(file, "step", Kind::Int).integer;
     info.resumable = file.root.find("optimizer") != nullptr;
     if (info.epoch < 0 || info.step < 0)
         throw core::FileError(file.path, "checkpoint epoch or step is negative");
     return info;
-}
-
-c10::impl::GenericDict tensorDict(const detail::NamedTensors& tensors)
-{
-    c10::impl::GenericDict dict(c10::StringType::get(), c10::TensorType::get());
-    for (const auto& [name, tensor] : tensors)
-        dict.insert(name, tensor.detach().cpu().contiguous());
-    return dict;
 }
 
 } // namespace
@@ -114,13 +91,9 @@ void writeModelCheckpoint(const fs::path& file, const ModelCheckpoint& checkpoin
     root.insert("model", tensorDict(checkpoint.model));
     root.insert("state", tensorDict(checkpoint.state));
     if (!checkpoint.optimizer.empty()) {
-        torch::Tensor bytes =
-            torch::empty({std::int64_t(checkpoint.optimizer.size())}, torch::kUInt8);
-        std::memcpy(bytes.data_ptr(), checkpoint.optimizer.data(), checkpoint.optimizer.size());
-        root.insert("optimizer", bytes);
+        root.insert("optimizer", byteView(checkpoint.optimizer));
     }
-    const std::vector<char> bytes = torch::pickle_save(c10::IValue(root));
-    core::writeFileAtomic(file, std::string_view(bytes.data(), bytes.size()));
+    writeTorchFile(file, c10::IValue(root));
 }
 
 ModelCheckpoint readModelCheckpoint(const fs::path& file, CheckpointKind kind)
@@ -132,11 +105,10 @@ ModelCheckpoint readModelCheckpoint(const fs::path& file, CheckpointKind kind)
         throw core::FileError(file, core::str("is a ", checkpointKindName(out.info.kind),
                                               " checkpoint; expected a ", checkpointKindName(kind),
                                               " one"));
-    out.model = namedTensors(f, field(f, "model", Kind::Dict), "model");
-    out.state = namedTensors(f, field(f, "state", Kind::Dict), "state");
+    out.model = namedTensors(f, requiredField(f, "model", Kind::Dict), "model");
+    out.state = namedTensors(f, requiredField(f, "state", Kind::Dict), "state");
     if (const PickleValue* opt = f.root.find("optimizer")) {
-        const torch::Tensor t = f.tensor(*opt, "optimizer").contiguous().to(torch::kUInt8);
-        out.optimizer.assign(static_cast<const char*>(t.data_ptr()), std::size_t(t.numel()));
+        out.optimizer = f.blob(*opt, "optimizer");
     }
     return out;
 }
@@ -155,29 +127,6 @@ void writeTrainingCheckpoint(const fs::path& file, CheckpointKind kind, std::str
     if (optimizer)
         ckpt.optimizer = optimizerState(*optimizer);
     writeModelCheckpoint(file, ckpt);
-}
-
-std::string optimizerState(torch::optim::Optimizer& optimizer)
-{
-    torch::serialize::OutputArchive archive;
-    optimizer.save(archive);
-    std::ostringstream out;
-    archive.save_to(out);
-    return out.str();
-}
-
-void loadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& bytes,
-                        const fs::path& source)
-{
-    try {
-        std::istringstream in(bytes);
-        torch::serialize::InputArchive archive;
-        archive.load_from(in);
-        optimizer.load(archive);
-    } catch (const c10::Error& e) {
-        throw core::FileError(source, core::str("optimiser state does not load: ",
-                                                core::printable(e.what_without_backtrace(), 160)));
-    }
 }
 
 torch::Device parseDevice(std::string_view text)

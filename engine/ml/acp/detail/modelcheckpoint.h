@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ml/acp/acpcheckpoint.h"
+#include "ml/models/detail/statedict.h"
 #include "ml/models/detail/torchfile.h"
 
 #include <torch/torch.h>
@@ -37,12 +38,6 @@ void writeTrainingCheckpoint(const std::filesystem::path& file, CheckpointKind k
                              torch::optim::Optimizer* optimizer);
 /// Reads a checkpoint of `kind`; throws core::FileError naming the file when it is not one.
 ModelCheckpoint readModelCheckpoint(const std::filesystem::path& file, CheckpointKind kind);
-
-/// The optimiser's state as the bytes of a LibTorch archive, and back (throws
-/// core::FileError naming `source` when the bytes do not fit the optimiser).
-std::string optimizerState(torch::optim::Optimizer& optimizer);
-void loadOptimizerState(torch::optim::Optimizer& optimizer, const std::string& bytes,
-                        const std::filesystem::path& source);
 
 /// "cpu", "cuda", "cuda:1" -> a device; throws core::InvalidArgument("--device", ...) for
 /// anything else and when CUDA is asked for but not available.

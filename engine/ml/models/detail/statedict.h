@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace hp::ml::detail {
@@ -33,6 +34,14 @@ struct LoadOptions {
 /// concurrent forward on the same module.
 void loadModuleState(torch::nn::Module& module, const NamedTensors& tensors,
                      const std::filesystem::path& source, const LoadOptions& options = {});
+
+/// The optimiser's state (Adam's moments and step counts, ...) as the bytes of a LibTorch
+/// archive, the form training checkpoints store it in.
+std::string optimizerState(const torch::optim::Optimizer& optimizer);
+/// Loads bytes from optimizerState() into `optimizer`; throws core::FileError naming `source`
+/// when they do not fit it (another optimiser, other parameters).
+void loadOptimizerState(torch::optim::Optimizer& optimizer, std::string_view bytes,
+                        const std::filesystem::path& source);
 
 /// Loads a torchvision ResNet state dict file into `model` (fc.* is ignored when the model
 /// has no classifier). Throws core::FileError.

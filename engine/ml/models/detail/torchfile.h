@@ -16,6 +16,7 @@
 
 namespace hp::ml::detail {
 
+class ByteSource;
 struct PickleStorage;
 struct PickleTensor;
 
@@ -61,7 +62,11 @@ struct PickleStorage {
     std::string key;
     torch::Dtype dtype = torch::kFloat;
     std::int64_t numel = 0;
-    torch::Tensor data; ///< 1-D, numel elements; undefined until read
+    /// Where its bytes are (null until the container is read); they are read on first use.
+    std::shared_ptr<const ByteSource> source;
+    std::uint64_t offset = 0;
+    /// The whole storage, read once when a tensor needs only part of it (a view).
+    torch::Tensor data;
 };
 
 struct PickleTensor {
@@ -71,14 +76,20 @@ struct PickleTensor {
     std::vector<std::int64_t> strides;
 };
 
-/// A decoded torch.save file.
+/// A decoded torch.save file: the pickled values, with tensor data read from the file only
+/// when tensor() or blob() asks for it (so reading a checkpoint's metadata is cheap). Keeps
+/// the file open while it lives. Not thread-safe.
 struct TorchFile {
     std::filesystem::path path;
     PickleValue root;
 
     /// A contiguous tensor owning its memory (a copy of the stored view). Throws
-    /// core::FileError naming the file when `value` is not a tensor.
+    /// core::FileError naming the file when `value` is not a tensor or its data cannot be
+    /// read (the file changed since it was opened).
     torch::Tensor tensor(const PickleValue& value, std::string_view what) const;
+    /// The bytes of a 1-D uint8 tensor (a blob stored with byteView()), copied once. Throws
+    /// core::FileError naming the file when `value` is not one.
+    std::string blob(const PickleValue& value, std::string_view what) const;
 };
 
 /// Reads and decodes a torch.save file (at most `maxBytes`). Throws core::FileError naming the
@@ -92,6 +103,25 @@ TorchFile decodeTorchFile(std::string bytes, const std::filesystem::path& path);
 
 /// Name -> tensor pairs in file order.
 using NamedTensors = std::vector<std::pair<std::string, torch::Tensor>>;
+
+/// Writes `value` in torch.save's zip format, byte for byte what torch::pickle_save returns,
+/// but streams each tensor's bytes to the file instead of assembling the whole file in
+/// memory (a checkpoint of a few hundred MB is written without a copy of itself). Atomic
+/// (temp file + rename): an error (a full disk) throws core::FileError naming `file` and
+/// leaves any previous file in place. Tensors must be CPU tensors.
+void writeTorchFile(const std::filesystem::path& file, const c10::IValue& value);
+
+/// A dict of name -> tensor (detached, CPU, contiguous) for a writeTorchFile value.
+c10::impl::GenericDict tensorDict(const NamedTensors& tensors);
+
+/// The value under `key` of the file's root dict; throws core::FileError naming the file
+/// when it is missing or not of `kind` (a checkpoint field).
+const PickleValue& requiredField(const TorchFile& file, std::string_view key,
+                                 PickleValue::Kind kind);
+
+/// A 1-D uint8 tensor viewing `bytes` without copying, to store a blob (an optimiser archive)
+/// in a writeTorchFile value; valid only while `bytes` lives.
+torch::Tensor byteView(std::string_view bytes);
 
 /// The state dict in a torch.save file: the root dict of string -> tensor, or the dict under
 /// "state_dict" or "model" when the root is a training checkpoint. A "module." prefix that
