@@ -115,8 +115,8 @@ int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
     ml::AcpPredictor predictor(checkpoint, options);
     core::Feedback feedback;
     Timer ts;
-    // Without the red rule: it zeroes the same pixels in both maps, and on a textured frame
-    // those scattered zeros alone make the raw maps correlate.
+    // Without the red rule: it zeroes the same pixels in both maps, so leaving it out compares
+    // the network outputs only.
     const ml::RoiResult slow = predictor.predictRoi(image, grid, nullptr, false, feedback);
     printRate("slow path", slow.patches, ts, 0);
     Timer tf;
