@@ -2,11 +2,13 @@
 // Sharded batch runs (`--shard K/N` + `handprobe merge-shards`) and resumable inference, on a
 // tiny synthetic world (4 videos of 3 s) with tiny, barely trained checkpoints: the shard
 // partition, 4-shard mining + embedding merged == unsharded, 4-shard EPIC-ROI evaluation
-// merged == unsharded, completeness checks, `infer --project` killed and resumed, and
+// merged == unsharded, 3-shard GAO evaluation merged == unsharded (on the shared GAO data),
+// completeness checks, `infer --project` killed and resumed, and
 // `--keep-going`.
 #include "core/base/files.h"
 #include "core/base/shard.h"
 #include "core/base/text.h"
+#include "core/io/npy.h"
 #include "core/roi/greypng.h"
 #include "db/connection.h"
 #include "db/project.h"
@@ -339,6 +341,50 @@ private Q_SLOTS:
         QVERIFY2(r.err.contains("is part 3/4 again"), qPrintable(r.err));
         r = test::runHandprobe(common + QStringList{"--shard", "2/4"});
         QCOMPARE(r.exitCode, 2); // a shard without --partial
+    }
+
+    /// Three `eval gao --shard K/3` parts (per-object scores) merge into exactly the
+    /// unsharded GAO report; a missing part is named.
+    void gaoShardsMergeToTheUnshardedMetric()
+    {
+        HP_REQUIRE_SHARED_DATA("gao/val");
+        const fs::path gao = test::sharedDataDir() / "gao";
+        const fs::path pred = test::path(m_dir, "gao-pred");
+        fs::create_directories(pred);
+        const json split = json::parse(core::readFile(gao / "annotated_frames.json"));
+        std::mt19937 random(5);
+        std::uniform_real_distribution<float> score(0.f, 1.f);
+        for (const json& name : split.at("val_images")) {
+            std::vector<float> values(12 * 20 * 33);
+            for (float& v : values)
+                v = score(random);
+            const std::string stem = fs::path(name.get<std::string>()).stem().string();
+            core::writeNpy(pred / ("final_" + stem + ".npy"),
+                           core::NdArray::from<float>({12, 20, 33}, values));
+        }
+        const QStringList common{"eval",  "gao",     "--dataset", q(gao),      "--pred",
+                                 q(pred), "--split", "val",       "--threads", "1"};
+        const fs::path partial = test::path(m_dir, "gao-part.json");
+        std::vector<QStringList> runs{common + QStringList{"--json"}};
+        for (int k = 1; k <= 3; ++k)
+            runs.push_back(common + QStringList{"--shard", QStringLiteral("%1/3").arg(k),
+                                                "--partial", q(partial)});
+        const std::vector<test::ProcessResult> results = runAll(runs);
+        for (const test::ProcessResult& r : results)
+            QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const json whole = json::parse(results[0].out.toStdString());
+        const json merged =
+            runJson({"merge-shards", "--kind", "eval", "--base", q(partial), "--shards", "3"});
+        QVERIFY(!merged.is_null());
+        QCOMPARE(merged.dump(), whole.dump());
+
+        const auto part = [&](int k) {
+            return q(test::path(m_dir, core::str("gao-part.shard", k, "of3.json").c_str()));
+        };
+        const test::ProcessResult r =
+            test::runHandprobe({"merge-shards", "--kind", "eval", part(1), part(2)});
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("missing part(s) 3/3"), qPrintable(r.err));
     }
 
     /// `infer roi --project` killed mid-run and run again ends with files byte-equal to an

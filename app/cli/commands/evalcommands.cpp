@@ -390,24 +390,12 @@ const CommandRegistration roi{{
 
 // ---- eval gao ------------------------------------------------------------------------------
 
-int evalGao(const Args& args, CommandContext& ctx)
+/// Prints, plots and stores a GAO report (the tail of `eval gao` and of merged shards).
+void finishGao(const Args& args, CommandContext& ctx, const core::GaoReport& report,
+               const nlohmann::json& inputs, const std::string& method)
 {
-    core::GaoOptions o;
-    o.dataset = args.value("dataset");
-    o.predictions = args.value("pred");
-    o.split = split(args);
-    o.chance = args.has("chance");
-    if (!o.chance && o.predictions.empty())
-        throw UsageError("give --pred DIR, or --chance for the random baseline");
-    o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
-    const core::GaoReport report = core::evaluateGao(o, ctx.feedback);
-    ctx.feedback.finishLine();
-    const std::string method = o.chance ? "chance" : o.predictions.filename().string();
-    const nlohmann::json inputs = {{"dataset", absolutePath(o.dataset)},
-                                   {"pred", absolutePath(o.predictions)},
-                                   {"chance", o.chance}};
     finish(
-        args, ctx, "gao", o.split, inputs, core::gaoReportJson(report),
+        args, ctx, "gao", report.split, inputs, core::gaoReportJson(report),
         [&] {
             ctx.out << "grasp,name,positives,AP,chance AP\n";
             for (const core::GaoGraspAp& g : report.grasps)
@@ -420,7 +408,140 @@ int evalGao(const Args& args, CommandContext& ctx)
             ui::showGaoReport(plot, report, QString::fromStdString(method));
         },
         QSize(1000, 560));
+}
+
+core::GaoOptions gaoOptions(const nlohmann::json& inputs, const std::string& split)
+{
+    core::GaoOptions o;
+    o.dataset = inputs.value("dataset", "");
+    o.predictions = inputs.value("pred", "");
+    o.chance = inputs.value("chance", false);
+    o.split = split;
+    return o;
+}
+
+int evalGao(const Args& args, CommandContext& ctx)
+{
+    core::GaoOptions o;
+    o.dataset = args.value("dataset");
+    o.predictions = args.value("pred");
+    o.split = split(args);
+    o.chance = args.has("chance");
+    if (!o.chance && o.predictions.empty())
+        throw UsageError("give --pred DIR, or --chance for the random baseline");
+    o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
+    const core::Shard shard = shardOption(args);
+    if (shard.whole() == args.has("partial"))
+        throw UsageError("--shard K/N with N > 1 needs --partial FILE, and --partial needs it");
+    if (!shard.whole())
+        for (const char* name : {"plot", "project"})
+            if (args.has(name))
+                throw UsageError(core::str("--", name,
+                                           " belongs to `merge-shards --kind eval`, "
+                                           "not to a shard"));
+    const std::string method = o.chance ? "chance" : o.predictions.filename().string();
+    const nlohmann::json inputs = {{"dataset", absolutePath(o.dataset)},
+                                   {"pred", absolutePath(o.predictions)},
+                                   {"chance", o.chance}};
+    if (shard.whole()) {
+        const core::GaoReport report = core::evaluateGao(o, ctx.feedback);
+        ctx.feedback.finishLine();
+        finishGao(args, ctx, report, inputs, method);
+        return 0;
+    }
+
+    // A shard scores the objects of its frames; the APs need every object of the split,
+    // so the part keeps the scores and the merge computes them.
+    std::vector<std::string> mine;
+    for (std::string& frame : core::gaoSplitFrames(o))
+        if (shard.contains(frame))
+            mine.push_back(std::move(frame));
+    const auto scored = core::scoreGaoFrames(o, mine, ctx.feedback);
+    ctx.feedback.finishLine();
+    nlohmann::json frames = nlohmann::json::array();
+    std::size_t objects = 0;
+    for (std::size_t f = 0; f < mine.size(); ++f) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const core::GaoObjectScores& object : scored[f])
+            rows.push_back({{"grasps", object.grasps}, {"scores", object.scores}});
+        objects += rows.size();
+        frames.push_back({{"frame", mine[f]}, {"objects", std::move(rows)}});
+    }
+    const fs::path partial = shardedPath(fs::absolute(args.value("partial")), shard);
+    writePartManifest(partial, "eval", shard,
+                      {{"benchmark", "gao"},
+                       {"split", o.split},
+                       {"inputs", inputs},
+                       {"method", method},
+                       {"frames", std::move(frames)}});
+    if (ctx.json)
+        ctx.printJson({{"partial", partial.string()},
+                       {"shard", shard.text()},
+                       {"frames", mine.size()},
+                       {"objects", objects}});
+    else
+        ctx.out << "eval gao shard " << shard.text() << ": " << mine.size() << " frame(s), "
+                << objects << " object(s) -> " << partial.string() << "\n";
     return 0;
+}
+
+/// `merge-shards --kind eval` for `eval gao` parts: the objects of every frame of the split,
+/// in the split's order, give exactly the unsharded APs.
+void mergeGaoParts(const std::vector<EvalPart>& parts, const Args& args, CommandContext& ctx)
+{
+    const nlohmann::json& first = parts.front().content;
+    const std::string split = first.value("split", "");
+    std::map<std::string, std::pair<const EvalPart*, const nlohmann::json*>> byFrame;
+    for (const EvalPart& part : parts) {
+        const nlohmann::json& j = part.content;
+        if (j.value("split", "") != split || j["inputs"] != first["inputs"])
+            throw core::FileError(
+                part.file, core::str("evaluates other inputs than ", parts.front().file.string(),
+                                     " (another split, dataset or prediction folder)"));
+        for (const nlohmann::json& frame : j.at("frames")) {
+            const auto [at, added] = byFrame.emplace(frame.at("frame").get<std::string>(),
+                                                     std::pair{&part, &frame.at("objects")});
+            if (!added)
+                throw core::FileError(part.file,
+                                      core::str("overlaps ", at->second.first->file.string(),
+                                                ": both hold frame ", at->first));
+        }
+    }
+    const core::GaoOptions o = gaoOptions(first["inputs"], split);
+    const std::vector<std::string> stems = core::gaoSplitFrames(o);
+    std::vector<std::string> absent;
+    std::vector<core::GaoObjectScores> objects;
+    for (const std::string& stem : stems) {
+        const auto it = byFrame.find(stem);
+        if (it == byFrame.end()) {
+            absent.push_back(stem);
+            continue;
+        }
+        for (const nlohmann::json& row : *it->second.second) {
+            core::GaoObjectScores object;
+            const nlohmann::json& scores = row.at("scores");
+            if (!scores.is_array() || scores.size() != std::size_t(core::kGaoGraspCount))
+                throw core::FileError(it->second.first->file,
+                                      core::str("an object of frame ", stem, " does not have ",
+                                                core::kGaoGraspCount, " scores"));
+            object.grasps = row.at("grasps").get<std::uint64_t>();
+            for (std::size_t c = 0; c < scores.size(); ++c)
+                object.scores[c] = scores[c].get<double>();
+            objects.push_back(object);
+        }
+    }
+    if (!absent.empty())
+        throw core::Error(core::str(
+            absent.size(), " frame(s) of the ", split, " split are in no part: ",
+            core::join({absent.begin(),
+                        absent.begin() + std::ptrdiff_t(std::min<std::size_t>(10, absent.size()))},
+                       ", ")));
+    if (byFrame.size() != stems.size())
+        throw core::Error(core::str("the parts hold frames that are not in the ", split,
+                                    " split of ", o.dataset.string()));
+    const core::GaoReport report =
+        core::gaoReportFromScores(o, std::int64_t(stems.size()), objects, o.dataset / split);
+    finishGao(args, ctx, report, first["inputs"], first.value("method", ""));
 }
 
 const CommandRegistration gao{{
@@ -436,7 +557,15 @@ const CommandRegistration gao{{
             .option("pred", "DIR", "Predictions final_<stem>.npy, float32 H x W x 33.")
             .required("split", "val|test", "Which frames to evaluate.")
             .flag("chance", "Report the chance baseline (AP = positive rate) instead.")
-            .option("threads", "N", "Frames in parallel (default: the CPU count, up to 4).");
+            .option("threads", "N", "Frames in parallel (default: the CPU count, up to 4).")
+            .option("shard", "K/N",
+                    "Score only part K of N of the split's frames (a fixed split by frame "
+                    "name) and write their per-object scores to --partial; "
+                    "`handprobe merge-shards --kind eval` computes the exact APs of the whole "
+                    "split from the N parts.",
+                    "1/1")
+            .option("partial", "FILE.json",
+                    "With --shard: where the part goes (as FILE.shardKofN.json).");
         commonOptions(line).epilog(
             "Example:\n  handprobe eval gao --dataset gao --split test --chance --json");
         return line;
@@ -615,10 +744,14 @@ void mergeEvalParts(const std::vector<EvalPart>& parts, const Args& args, Comman
             throw core::FileError(part.file, core::str("is a part of `eval ",
                                                        part.content.value("benchmark", ""),
                                                        "`, not of `eval ", benchmark, "`"));
-    if (benchmark != "roi")
+    if (benchmark == "roi")
+        mergeRoiParts(parts, args, ctx);
+    else if (benchmark == "gao")
+        mergeGaoParts(parts, args, ctx);
+    else
         throw core::FileError(parts.front().file,
-                              "is not a part of `eval roi` (the only sharded benchmark)");
-    mergeRoiParts(parts, args, ctx);
+                              "is not a part of `eval roi` or `eval gao` (the sharded "
+                              "benchmarks)");
 }
 
 void addEvalMergeOptions(CommandLine& line)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // `handprobe merge-shards`: joins the parts of a sharded batch run (`--shard K/N` of embed,
-// infer, eval roi and mine) and checks that together they cover the whole job exactly once.
+// infer, eval roi|gao and mine) and checks that together they cover the whole job exactly once.
 #include "app/cli/command.h"
 #include "app/cli/commands/acpcommands.h"
 #include "app/cli/commands/embeddingfiles.h"
@@ -416,7 +416,7 @@ const CommandRegistration mergeShards{{
             "must be in exactly one part.\n"
             "  infer: --project F --out DIR checks that every frame of the run recorded in "
             "DIR/handprobe-infer.shardKofN.json has its files.\n"
-            "  eval:  PART... are the --partial files of `eval roi --shard` (or --base FILE "
+            "  eval:  PART... are the --partial files of `eval roi|gao --shard` (or --base FILE "
             "--shards N); prints and stores the exact metric of the unsharded run.\n"
             "  mine:  --project F checks that every video with detections was mined, with "
             "one set of settings (--shards N names each missing video's part).");

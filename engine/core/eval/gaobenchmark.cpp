@@ -58,12 +58,6 @@ constexpr std::array<std::string_view, kGaoGraspCount> kGraspNames = {
     "Inferior Pincer",
 };
 
-/// One evaluated object: its 33 scores and the grasps it affords (bit g-1 for grasp g).
-struct ObjectRow {
-    std::array<double, kGaoGraspCount> scores{};
-    std::uint64_t grasps = 0;
-};
-
 /// round(255·p, 1) as NumPy does it on float32: multiply by 10 (float32), rint, divide by 10.
 float roundedScore(float p)
 {
@@ -71,10 +65,11 @@ float roundedScore(float p)
     return std::nearbyint(scaled * 10.0f) / 10.0f;
 }
 
-std::vector<ObjectRow> scoreFrame(const GaoFrame& frame, const std::filesystem::path& framePath,
-                                  const std::filesystem::path& predictionPath, bool chance)
+std::vector<GaoObjectScores> scoreFrame(const GaoFrame& frame,
+                                        const std::filesystem::path& framePath,
+                                        const std::filesystem::path& predictionPath, bool chance)
 {
-    std::vector<ObjectRow> rows(frame.ordMasks.size());
+    std::vector<GaoObjectScores> rows(frame.ordMasks.size());
     for (std::size_t k = 0; k < rows.size(); ++k)
         for (int g : frame.ordTax[k]) {
             if (g < 1 || g > kGaoGraspCount)
@@ -139,10 +134,14 @@ std::string_view gaoGraspName(int grasp) noexcept
                                                  : std::string_view();
 }
 
-GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback)
+std::vector<std::string> gaoSplitFrames(const GaoOptions& options)
 {
-    const std::vector<std::string> stems =
-        readBenchmarkSplit(options.dataset / "annotated_frames.json", options.split, ".jpg");
+    return readBenchmarkSplit(options.dataset / "annotated_frames.json", options.split, ".jpg");
+}
+
+std::vector<std::vector<GaoObjectScores>>
+scoreGaoFrames(const GaoOptions& options, const std::vector<std::string>& stems, Feedback& feedback)
+{
     const std::filesystem::path frameDir = options.dataset / options.split;
     auto framePath = [&](const std::string& stem) { return frameDir / (stem + "_proc.xz"); };
     auto predictionPath = [&](const std::string& stem) {
@@ -167,7 +166,7 @@ GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback)
     }
 
     feedback.setStage(str("GAO ", options.split));
-    std::vector<std::vector<ObjectRow>> perFrame(stems.size());
+    std::vector<std::vector<GaoObjectScores>> perFrame(stems.size());
     // Each prediction is H x W x 33 floats (40 MB at 640x480): at most four in flight.
     const int threads =
         options.threads > 0 ? options.threads : std::min(workerCount(0, stems.size()), 4);
@@ -176,14 +175,17 @@ GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback)
         perFrame[i] =
             scoreFrame(loadGaoFrame(path), path, predictionPath(stems[i]), options.chance);
     });
+    return perFrame;
+}
 
-    std::vector<ObjectRow> objects;
-    for (std::vector<ObjectRow>& rows : perFrame)
-        objects.insert(objects.end(), rows.begin(), rows.end());
+GaoReport gaoReportFromScores(const GaoOptions& options, std::int64_t frames,
+                              const std::vector<GaoObjectScores>& objects,
+                              const std::filesystem::path& where)
+{
     GaoReport report;
     report.split = options.split;
     report.chance = options.chance;
-    report.frames = std::int64_t(stems.size());
+    report.frames = frames;
     report.objects = std::int64_t(objects.size());
     std::vector<double> scores(objects.size());
     std::vector<std::uint8_t> labels(objects.size());
@@ -204,9 +206,19 @@ GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback)
         report.grasps.push_back(grasp);
     }
     if (report.grasps.empty())
-        throw FileError(frameDir, "no evaluated object affords any grasp");
+        throw FileError(where, "no evaluated object affords any grasp");
     report.mAP = sum / double(report.grasps.size());
     return report;
+}
+
+GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback)
+{
+    const std::vector<std::string> stems = gaoSplitFrames(options);
+    std::vector<GaoObjectScores> objects;
+    for (std::vector<GaoObjectScores>& rows : scoreGaoFrames(options, stems, feedback))
+        objects.insert(objects.end(), rows.begin(), rows.end());
+    return gaoReportFromScores(options, std::int64_t(stems.size()), objects,
+                               options.dataset / options.split);
 }
 
 nlohmann::json gaoReportJson(const GaoReport& report)

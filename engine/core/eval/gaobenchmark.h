@@ -3,6 +3,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -62,6 +63,30 @@ struct GaoReport {
 /// (with their position), grasp ids outside 1..33 and masks that vanish at 256x128;
 /// CanceledError. Feedback: progress in frames.
 GaoReport evaluateGao(const GaoOptions& options, Feedback& feedback);
+
+/// One evaluated object of a frame: the grasps it affords (bit g-1 for grasp g) and its
+/// score per grasp (the mean over its mask pixels; zero for `chance`).
+struct GaoObjectScores {
+    std::uint64_t grasps = 0;
+    std::array<double, kGaoGraspCount> scores{};
+};
+
+/// The frames (stems) of `options.split` in the benchmark's order. Throws FileError.
+std::vector<std::string> gaoSplitFrames(const GaoOptions& options);
+
+/// The evaluated objects of each of `frames` (stems of the split, any subset: a shard), in
+/// that order, one list per frame: the first half of evaluateGao(), which throws the same
+/// errors (missing predictions are checked for these frames only).
+std::vector<std::vector<GaoObjectScores>> scoreGaoFrames(const GaoOptions& options,
+                                                         const std::vector<std::string>& frames,
+                                                         Feedback& feedback);
+
+/// The second half: the per-grasp APs and mAP over every object of `objects` (all frames of
+/// the split, in the split's order, so sharded scores give the unsharded report exactly).
+/// Throws FileError naming `where` when no object affords any grasp.
+GaoReport gaoReportFromScores(const GaoOptions& options, std::int64_t frames,
+                              const std::vector<GaoObjectScores>& objects,
+                              const std::filesystem::path& where);
 
 /// `{"split", "ap": {"G01": x, ...}, "mAP": m, "objects": n, "frames", "chance", "positives"}`
 /// as `handprobe eval gao --json` prints it.
