@@ -136,15 +136,18 @@ Statement& Statement::bind(int index, double value)
 
 Statement& Statement::bind(int index, std::string_view text)
 {
-    HP_CHECK_BIND(sqlite3_bind_text64(m_stmt, index, text.data(), text.size(), SQLITE_TRANSIENT,
-                                      SQLITE_UTF8));
+    // A default string_view has a null data(), which SQLite would store as NULL, not ''.
+    HP_CHECK_BIND(sqlite3_bind_text64(m_stmt, index, text.data() ? text.data() : "", text.size(),
+                                      SQLITE_TRANSIENT, SQLITE_UTF8));
     return *this;
 }
 
 Statement& Statement::bind(int index, Blob blob)
 {
-    HP_CHECK_BIND(
-        sqlite3_bind_blob64(m_stmt, index, blob.bytes.data(), blob.bytes.size(), SQLITE_TRANSIENT));
+    // Likewise an empty span: a zero-length blob, not NULL.
+    HP_CHECK_BIND(blob.bytes.data() ? sqlite3_bind_blob64(m_stmt, index, blob.bytes.data(),
+                                                          blob.bytes.size(), SQLITE_TRANSIENT)
+                                    : sqlite3_bind_zeroblob(m_stmt, index, 0));
     return *this;
 }
 

@@ -94,6 +94,18 @@ private Q_SLOTS:
         QCOMPARE(p.connection().queryInt("PRAGMA foreign_keys"), 1);
     }
 
+    void emptyTextAndBlobAreNotNull()
+    {
+        QTemporaryDir dir;
+        db::Project p = db::Project::create(test::path(dir, "p.handprobe"), "P");
+        db::Statement st = p.connection().prepare("SELECT ?1 IS NULL, ?2 IS NULL, length(?2)");
+        st.bind(1, std::string_view()).bind(2, db::Blob{});
+        QVERIFY(st.step());
+        QCOMPARE(st.columnInt(0), 0);
+        QCOMPARE(st.columnInt(1), 0);
+        QCOMPARE(st.columnInt(2), 0);
+    }
+
     void createRefusesExistingFile()
     {
         QTemporaryDir dir;
