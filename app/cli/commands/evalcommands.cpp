@@ -130,6 +130,33 @@ CommandLine& commonOptions(CommandLine& line)
 
 // ---- eval roi ------------------------------------------------------------------------------
 
+/// The --shard of a sharded eval: with N > 1 it needs --partial (and --partial needs it);
+/// `mergeOnly` are options that belong to the merge, refused on a shard.
+core::Shard evalShard(const Args& args, std::initializer_list<const char*> mergeOnly)
+{
+    const core::Shard shard = shardOption(args);
+    if (shard.whole() == args.has("partial"))
+        throw UsageError("--shard K/N with N > 1 needs --partial FILE, and --partial needs it");
+    if (!shard.whole())
+        for (const char* name : mergeOnly)
+            if (args.has(name))
+                throw UsageError(core::str("--", name,
+                                           " belongs to `merge-shards --kind eval`, "
+                                           "not to a shard"));
+    return shard;
+}
+
+/// A merge covers the whole split: throws listing (the first ten of) the frames in no part.
+void requireEveryFrame(const std::vector<std::string>& absent, const std::string& split)
+{
+    if (absent.empty())
+        return;
+    const auto shown = std::ptrdiff_t(std::min<std::size_t>(10, absent.size()));
+    throw core::Error(core::str(
+        absent.size(), " frame(s) of the ", split,
+        " split are in no part: ", core::join({absent.begin(), absent.begin() + shown}, ", ")));
+}
+
 /// Prints, plots and stores an EPIC-ROI report (the tail of `eval roi` and of merged shards).
 void finishRoi(const Args& args, CommandContext& ctx, const core::RoiReport& report,
                const nlohmann::json& inputs, const std::string& method)
@@ -196,15 +223,7 @@ int evalRoi(const Args& args, CommandContext& ctx)
     o.maskRcnnWeight = args.doubleValue("mask-rcnn-weight");
     o.allowMissing = args.has("allow-missing");
     o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
-    const core::Shard shard = shardOption(args);
-    if (shard.whole() == args.has("partial"))
-        throw UsageError("--shard K/N with N > 1 needs --partial FILE, and --partial needs it");
-    if (!shard.whole())
-        for (const char* name : {"curves", "plot", "project"})
-            if (args.has(name))
-                throw UsageError(core::str("--", name,
-                                           " belongs to `merge-shards --kind eval`, "
-                                           "not to a shard"));
+    const core::Shard shard = evalShard(args, {"curves", "plot", "project"});
 
     const std::string method = o.predictions.filename().empty()
                                    ? o.predictions.parent_path().filename().string()
@@ -328,12 +347,7 @@ void mergeRoiParts(const std::vector<EvalPart>& parts, const Args& args, Command
         else
             (missing.count(frame) ? report.missing : report.frames).push_back(frame);
     }
-    if (!absent.empty())
-        throw core::Error(core::str(
-            absent.size(), " frame(s) of the ", report.split, " split are in no part: ",
-            core::join({absent.begin(),
-                        absent.begin() + std::ptrdiff_t(std::min<std::size_t>(10, absent.size()))},
-                       ", ")));
+    requireEveryFrame(absent, report.split);
     if (owner.size() != report.frames.size() + report.missing.size())
         throw core::Error(core::str("the parts hold frames that are not in the ", report.split,
                                     " split of ", framesJson.string()));
@@ -430,15 +444,7 @@ int evalGao(const Args& args, CommandContext& ctx)
     if (!o.chance && o.predictions.empty())
         throw UsageError("give --pred DIR, or --chance for the random baseline");
     o.threads = args.has("threads") ? intOption(args, "threads", 1) : 0;
-    const core::Shard shard = shardOption(args);
-    if (shard.whole() == args.has("partial"))
-        throw UsageError("--shard K/N with N > 1 needs --partial FILE, and --partial needs it");
-    if (!shard.whole())
-        for (const char* name : {"plot", "project"})
-            if (args.has(name))
-                throw UsageError(core::str("--", name,
-                                           " belongs to `merge-shards --kind eval`, "
-                                           "not to a shard"));
+    const core::Shard shard = evalShard(args, {"plot", "project"});
     const std::string method = o.chance ? "chance" : o.predictions.filename().string();
     const nlohmann::json inputs = {{"dataset", absolutePath(o.dataset)},
                                    {"pred", absolutePath(o.predictions)},
@@ -530,12 +536,7 @@ void mergeGaoParts(const std::vector<EvalPart>& parts, const Args& args, Command
             objects.push_back(object);
         }
     }
-    if (!absent.empty())
-        throw core::Error(core::str(
-            absent.size(), " frame(s) of the ", split, " split are in no part: ",
-            core::join({absent.begin(),
-                        absent.begin() + std::ptrdiff_t(std::min<std::size_t>(10, absent.size()))},
-                       ", ")));
+    requireEveryFrame(absent, split);
     if (byFrame.size() != stems.size())
         throw core::Error(core::str("the parts hold frames that are not in the ", split,
                                     " split of ", o.dataset.string()));
