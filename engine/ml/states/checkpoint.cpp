@@ -2,7 +2,6 @@
 #include "ml/states/detail/checkpoint.h"
 
 #include "core/base/error.h"
-#include "core/base/files.h"
 #include "core/base/text.h"
 
 #include <cmath>

@@ -2,7 +2,6 @@
 #include "ml/acp/detail/modelcheckpoint.h"
 
 #include "core/base/error.h"
-#include "core/base/files.h"
 #include "core/base/text.h"
 
 namespace fs = std::filesystem;
