@@ -6,3 +6,5 @@ hp_add_qtest(tst_videoreader SOURCES tst_videoreader.cpp videofixtures.h
 hp_add_qtest(tst_framecache SOURCES tst_framecache.cpp LIBS hp_core_video)
 hp_add_qtest(tst_frameprefetcher SOURCES tst_frameprefetcher.cpp videofixtures.h
     LIBS hp_core_video opencv_imgcodecs)
+hp_add_qtest(tst_scrubproxy SOURCES tst_scrubproxy.cpp videofixtures.h
+    LIBS hp_core_video opencv_imgcodecs opencv_imgproc)

@@ -34,16 +34,6 @@ constexpr std::int64_t kScrubWindow = 32;
 /// end of a row (24 bytes at 456 pixels wide, measured), harmless only when memory follows.
 constexpr std::size_t kOutputSlack = 256;
 
-/// Modification time in ns since the epoch; 0 when unknown.
-std::int64_t modificationNs(const fs::path& file)
-{
-    std::error_code ec;
-    const auto time = fs::last_write_time(file, ec);
-    if (ec)
-        return 0;
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
-}
-
 bool positive(AVRational r)
 {
     return r.num > 0 && r.den > 0;

@@ -9,6 +9,7 @@
 #include "core/video/detail/ffmpeg.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <iomanip>
 #include <sstream>
@@ -24,16 +25,6 @@ constexpr std::size_t kHeaderBytes = 72;
 constexpr std::size_t kSeekPointBytes = 24;
 /// Largest cache file we read back (about 40 million frames).
 constexpr std::uint64_t kMaxCacheBytes = std::uint64_t(1) << 30;
-
-std::uint64_t fnv1a(std::string_view bytes)
-{
-    std::uint64_t hash = 14695981039346656037ull;
-    for (const char c : bytes) {
-        hash ^= std::uint8_t(c);
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
 
 template <typename T>
 void put(std::string& out, T value)
@@ -174,13 +165,40 @@ PacketIndex scanPackets(AVFormatContext& format, int streamIndex, Feedback* feed
     return index;
 }
 
-fs::path indexCachePath(const fs::path& cacheDir, const fs::path& video)
+std::uint64_t fnv1a(std::string_view bytes) noexcept
 {
-    const std::string absolute = fs::absolute(video).lexically_normal().string();
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const char c : bytes) {
+        hash ^= std::uint8_t(c);
+        hash *= 1099511628211ull;
+    }
+    return hash;
+}
+
+std::int64_t modificationNs(const fs::path& file) noexcept
+{
+    std::error_code ec;
+    const auto time = fs::last_write_time(file, ec);
+    if (ec)
+        return 0;
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
+}
+
+fs::path videoCachePath(const fs::path& cacheDir, const fs::path& video, std::string_view extension)
+{
+    std::error_code ec;
+    fs::path absolute = fs::absolute(video, ec);
+    if (ec)
+        absolute = video;
     std::ostringstream name;
     name << video.filename().string() << '-' << std::hex << std::setw(16) << std::setfill('0')
-         << fnv1a(absolute) << ".hpvidx";
+         << fnv1a(absolute.lexically_normal().string()) << extension;
     return cacheDir / name.str();
+}
+
+fs::path indexCachePath(const fs::path& cacheDir, const fs::path& video)
+{
+    return videoCachePath(cacheDir, video, ".hpvidx");
 }
 
 std::optional<PacketIndex> loadPacketIndex(const fs::path& cacheFile, const FileStamp& stamp)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 struct AVFormatContext;
@@ -54,7 +55,19 @@ struct FileStamp {
 /// A read error ends the scan early (a truncated file indexes the frames it has).
 PacketIndex scanPackets(AVFormatContext& format, int streamIndex, Feedback* feedback);
 
-/// The cache file for `video` in `cacheDir`: `<stem>-<hash of the absolute path>.hpvidx`.
+/// 64-bit FNV-1a of `bytes` (cache file names and checksums; not cryptographic).
+std::uint64_t fnv1a(std::string_view bytes) noexcept;
+
+/// Modification time of `file` in ns since the epoch; 0 when unknown.
+std::int64_t modificationNs(const std::filesystem::path& file) noexcept;
+
+/// A per-video cache file in `cacheDir`: `<file name>-<hash of the absolute path><extension>`,
+/// so two videos of the same name in different folders never share one.
+std::filesystem::path videoCachePath(const std::filesystem::path& cacheDir,
+                                     const std::filesystem::path& video,
+                                     std::string_view extension);
+
+/// The index cache file for `video` in `cacheDir` (videoCachePath with `.hpvidx`).
 std::filesystem::path indexCachePath(const std::filesystem::path& cacheDir,
                                      const std::filesystem::path& video);
 
