@@ -11,16 +11,6 @@ namespace {
 /// regrowth (and their buffers are reused).
 constexpr std::size_t kInitialEntries = 64;
 
-/// iou() with a cheap exit for boxes that do not overlap, the common case across tracks. The
-/// test is one branch (`&` of the comparisons), as its outcome is hard to predict; a NaN
-/// coordinate fails it, and iou() would give 0 for it too.
-double overlapIou(const Box& a, const Box& b) noexcept
-{
-    const bool overlap =
-        (a.right > b.left) & (b.right > a.left) & (a.bottom > b.top) & (b.bottom > a.top);
-    return overlap ? iou(a, b) : 0.0;
-}
-
 } // namespace
 
 ObjectTracker::ObjectTracker(ObjectTrackerOptions options)
@@ -69,14 +59,39 @@ void ObjectTracker::addFrame(std::span<const ObjectDetection> objects)
         confident += double(objects[j].score) > m_options.scoreThreshold ? 1 : 0;
     }
     m_confident.resize(confident);
-    m_edges.clear();
+    // The overlap test of every track with every confident object, the bulk of the work:
+    // the confident boxes side by side (one array per coordinate), each pair tested with
+    // one `&` of four comparisons, the overlapping pairs collected without a branch (most
+    // pairs do not overlap, and which do is unpredictable), then only those get an IoU. A
+    // NaN coordinate fails the test, and iou() would give 0 for it too.
+    m_left.resize(confident);
+    m_top.resize(confident);
+    m_right.resize(confident);
+    m_bottom.resize(confident);
+    for (std::size_t k = 0; k < confident; ++k) {
+        const Box& b = objects[m_confident[k]].box;
+        m_left[k] = b.left;
+        m_top[k] = b.top;
+        m_right[k] = b.right;
+        m_bottom[k] = b.bottom;
+    }
+    m_pairs.resize(std::size_t(rows) * confident);
+    std::size_t pairs = 0;
     for (int t = 0; t < rows; ++t) {
-        const Box& box = m_active[std::size_t(t)].track.last.box;
-        for (const int j : m_confident) {
-            const double overlap = overlapIou(box, objects[j].box);
-            if (overlap != 0.0)
-                m_edges.push_back({t, j, -overlap});
+        const Box& a = m_active[std::size_t(t)].track.last.box;
+        for (std::size_t k = 0; k < confident; ++k) {
+            const bool overlap = (a.right > m_left[k]) & (m_right[k] > a.left) &
+                                 (a.bottom > m_top[k]) & (m_bottom[k] > a.top);
+            m_pairs[pairs] = {t, m_confident[k]};
+            pairs += overlap ? 1 : 0;
         }
+    }
+    m_edges.clear();
+    for (std::size_t p = 0; p < pairs; ++p) {
+        const auto [t, j] = m_pairs[p];
+        const double overlap = iou(m_active[std::size_t(t)].track.last.box, objects[j].box);
+        if (overlap != 0.0)
+            m_edges.push_back({t, j, -overlap});
     }
     assign(rows, cols);
 

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace hp::core {
@@ -91,6 +92,11 @@ private:
     std::vector<double> m_cost;     ///< the dense matrix, when SparseAssignment cannot answer
     std::vector<char> m_objectTaken;
     std::vector<int> m_confident; ///< this frame's objects with score > scoreThreshold
+    std::vector<double> m_left;   ///< per confident object: its box, one array per side
+    std::vector<double> m_top;
+    std::vector<double> m_right;
+    std::vector<double> m_bottom;
+    std::vector<std::pair<int, int>> m_pairs; ///< the overlapping (track, object) pairs
     SparseAssignment m_sparse;
     AssignmentSolver m_solver;
     int m_frame = 0;
