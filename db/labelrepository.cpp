@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <set>
+#include <unordered_set>
 
 namespace hp::db {
 namespace {
@@ -326,61 +326,77 @@ std::map<std::string, CategoryProgress> LabelRepository::progress()
     return out;
 }
 
-std::vector<std::pair<StateCropRecord, StateLabelRecord>> LabelRepository::allLabels()
+void LabelRepository::forEachLabel(
+    const std::function<void(const StateCropRecord&, const StateLabelRecord&)>& visit)
 {
     Statement st = m_connection.prepare(
         core::str("SELECT ", kCropColumns, ", ", kLabelColumns,
                   " FROM state_labels l JOIN state_crops c ON c.id = l.crop_id "
                   "ORDER BY l.source_row IS NULL, l.source_row, c.id, l.id"));
-    std::vector<std::pair<StateCropRecord, StateLabelRecord>> out;
     while (st.step())
-        out.emplace_back(readCrop(st), readLabel(st, kCropColumnCount));
+        visit(readCrop(st), readLabel(st, kCropColumnCount));
+}
+
+std::vector<std::pair<StateCropRecord, StateLabelRecord>> LabelRepository::allLabels()
+{
+    std::vector<std::pair<StateCropRecord, StateLabelRecord>> out;
+    forEachLabel([&](const StateCropRecord& crop, const StateLabelRecord& label) {
+        out.emplace_back(crop, label);
+    });
     return out;
 }
 
-EpicStatesExport LabelRepository::exportEpicStates(bool includeRejected, std::string_view split)
+EpicStatesExportCounts LabelRepository::exportEpicStates(const EpicStatesExportSink& sink,
+                                                         bool includeRejected,
+                                                         std::string_view split)
 {
-    EpicStatesExport out;
-    const auto labels = allLabels();
+    EpicStatesExportCounts out;
+    // New rows are numbered after the largest imported index (of every label, exported or not).
     std::int64_t next = 0;
-    for (const auto& [crop, label] : labels)
-        if (label.sourceRow)
-            next = std::max(next, *label.sourceRow + 1);
-    std::set<std::int64_t> written;
-    for (const auto& [crop, label] : labels) {
+    {
+        Statement st = m_connection.prepare("SELECT MAX(source_row) FROM state_labels");
+        if (st.step() && !st.isNull(0))
+            next = st.columnInt(0) + 1;
+    }
+    std::unordered_set<std::int64_t> written;
+    forEachLabel([&](const StateCropRecord& crop, const StateLabelRecord& label) {
         const std::vector<std::string> states = core::parseStateList(label.states);
         const std::int64_t index = label.sourceRow ? *label.sourceRow : next++;
         if (!split.empty() && crop.split != split) {
             ++out.otherSplits;
-            continue;
+            return;
         }
         if (states.empty()) {
             ++out.empty;
-            continue;
+            return;
         }
         if (std::find(states.begin(), states.end(), core::kAmbiguousState) != states.end()) {
             ++out.ambiguous;
-            continue;
+            return;
         }
         if (label.review == ReviewStatus::Rejected && !includeRejected) {
             ++out.rejected;
-            continue;
+            return;
         }
-        out.rows.push_back(
-            {index, crop.category, label.states, crop.file, crop.split, crop.participant});
+        ++out.rows;
+        if (sink.row)
+            sink.row({index, crop.category, label.states, crop.file, crop.split, crop.participant});
         if (!written.insert(crop.id).second)
-            continue;
-        if (crop.source.empty() || crop.source == "{}") {
-            ++out.withoutEntry;
+            return;
+        ++out.crops;
+        const bool noEntry = crop.source.empty() || crop.source == "{}";
+        out.withoutEntry += noEntry;
+        if (!sink.entry)
+            return;
+        if (noEntry) {
             const std::array<std::int64_t, 4> none{};
-            out.entries.emplace_back(
-                crop.file, core::pythonJsonDumps(core::epicStatesEntry(
-                               std::nullopt, crop.category, crop.participant, crop.videoCode,
-                               crop.frameNumber.value_or(0), {}, crop.box.value_or(none))));
+            sink.entry(crop.file, core::pythonJsonDumps(core::epicStatesEntry(
+                                      std::nullopt, crop.category, crop.participant, crop.videoCode,
+                                      crop.frameNumber.value_or(0), {}, crop.box.value_or(none))));
         } else {
-            out.entries.emplace_back(crop.file, crop.source);
+            sink.entry(crop.file, crop.source);
         }
-    }
+    });
     return out;
 }
 

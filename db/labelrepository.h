@@ -114,18 +114,24 @@ struct EpicStatesImportCounts {
     std::int64_t present = 0; ///< rows already imported (same crop and source row)
 };
 
-/// What `export states` writes (epic-states-annotations.csv rows and epic-states.json
-/// entries) and what it left out.
-struct EpicStatesExport {
-    std::vector<core::EpicStatesCsvRow> rows;
-    /// Crop file -> entry as Python's json.dumps writes it, in the order of first appearance
-    /// in `rows` (as the released JSON is ordered).
-    std::vector<std::pair<std::string, std::string>> entries;
+/// What `export states` wrote and left out.
+struct EpicStatesExportCounts {
+    std::int64_t rows = 0;         ///< CSV rows (labels) written
+    std::int64_t crops = 0;        ///< epic-states.json entries (crops) written
     std::int64_t empty = 0;        ///< labels with no state (cleared) left out
     std::int64_t ambiguous = 0;    ///< labels marked ambiguous left out (as in the release)
     std::int64_t rejected = 0;     ///< labels rejected in review left out
     std::int64_t otherSplits = 0;  ///< labels of crops outside the requested split
     std::int64_t withoutEntry = 0; ///< crops without an epic-states.json entry (one is made)
+};
+
+/// Where exportEpicStates() sends what it exports, in export order; either may be empty.
+struct EpicStatesExportSink {
+    /// One epic-states-annotations.csv row per exported label.
+    std::function<void(const core::EpicStatesCsvRow&)> row;
+    /// The epic-states.json entry of a crop (as Python's json.dumps writes it), once per crop,
+    /// in the order of its first exported row (as the released JSON is ordered).
+    std::function<void(const std::string& file, const std::string& entry)> entry;
 };
 
 /// EPIC-STATES crops, labels and the label schema (migrations 0004, 0005): the one code path
@@ -177,11 +183,15 @@ public:
     /// by crop and label id.
     std::vector<std::pair<StateCropRecord, StateLabelRecord>> allLabels();
 
-    /// The export of every label (docs/annotation.md "Export"): each label row becomes a
-    /// CSV row with its states verbatim; imported rows keep their index, new ones are numbered
-    /// after the largest; cleared, ambiguous and (unless `includeRejected`) rejected labels
-    /// are left out; with `split` non-empty only crops of that split are written.
-    EpicStatesExport exportEpicStates(bool includeRejected = false, std::string_view split = {});
+    /// The export of every label (docs/annotation.md "Export"), streamed into `sink` from one
+    /// query cursor (memory: one row, plus one id per crop to list each crop once): each
+    /// label row becomes a CSV row with its states verbatim; imported rows keep their index,
+    /// new ones are numbered after the largest; cleared, ambiguous and (unless
+    /// `includeRejected`) rejected labels are left out; with `split` non-empty only crops of
+    /// that split are written. An exception from the sink propagates.
+    EpicStatesExportCounts exportEpicStates(const EpicStatesExportSink& sink,
+                                            bool includeRejected = false,
+                                            std::string_view split = {});
 
     /// The database's current time in the stored form ("2026-12-12T23:59:01.123Z").
     std::string now();
@@ -202,6 +212,10 @@ public:
         core::Feedback& feedback);
 
 private:
+    /// Calls `visit` for every label with its crop in allLabels()' order, from one cursor.
+    void
+    forEachLabel(const std::function<void(const StateCropRecord&, const StateLabelRecord&)>& visit);
+
     Connection& m_connection;
 };
 

@@ -23,18 +23,14 @@ namespace {
 
 constexpr const char* kJournalName = ".handprobe-export";
 constexpr std::uint64_t kMaxJournalBytes = std::uint64_t(1) << 30;
+constexpr std::size_t kStreamBufferBytes = std::size_t(1) << 20;
 
 } // namespace
 
 Fingerprint& Fingerprint::add(std::string_view text)
 {
     // Length first, so ("ab", "c") and ("a", "bc") differ.
-    add(std::int64_t(text.size()));
-    for (const char c : text) {
-        m_hash ^= std::uint8_t(c);
-        m_hash *= 0x100000001b3ull;
-    }
-    return *this;
+    return add(std::int64_t(text.size())).addBytes(text);
 }
 
 Fingerprint& Fingerprint::add(std::int64_t value)
@@ -55,6 +51,15 @@ Fingerprint& Fingerprint::addFile(const fs::path& file)
         return *this;
     const auto time = fs::last_write_time(file, ec);
     return add(std::int64_t(size)).add(ec ? 0 : std::int64_t(time.time_since_epoch().count()));
+}
+
+Fingerprint& Fingerprint::addBytes(std::string_view bytes)
+{
+    for (const char c : bytes) {
+        m_hash ^= std::uint8_t(c);
+        m_hash *= 0x100000001b3ull;
+    }
+    return *this;
 }
 
 std::string Fingerprint::hex() const
@@ -79,6 +84,57 @@ const std::string& safeComponent(const std::string& id, std::string_view what)
             refuse("holds a control character");
     }
     return id;
+}
+
+ExportStream::ExportStream(ExportWriter& writer, std::string relative, const Fingerprint& seed)
+    : m_writer(&writer)
+    , m_relative(std::move(relative))
+    , m_fingerprint(seed)
+{
+    const fs::path target = writer.resolve(m_relative);
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    m_file = std::make_unique<core::AtomicFileWriter>(target);
+    m_buffer.reserve(kStreamBufferBytes);
+}
+
+ExportStream::ExportStream(ExportStream&&) noexcept = default;
+ExportStream::~ExportStream() = default;
+
+void ExportStream::write(std::string_view bytes)
+{
+    if (!m_file)
+        throw core::FileError(m_writer->resolve(m_relative), "write after commit");
+    m_fingerprint.addBytes(bytes);
+    if (m_buffer.size() + bytes.size() > kStreamBufferBytes)
+        flush();
+    if (bytes.size() >= kStreamBufferBytes)
+        m_file->write(bytes);
+    else
+        m_buffer += bytes;
+}
+
+void ExportStream::flush()
+{
+    m_file->write(m_buffer);
+    m_buffer.clear();
+}
+
+bool ExportStream::commit()
+{
+    if (!m_file)
+        throw core::FileError(m_writer->resolve(m_relative), "commit twice");
+    const std::string fingerprint = m_fingerprint.hex();
+    if (m_writer->complete(m_relative, fingerprint)) {
+        m_file.reset(); // removes the temp file
+        m_writer->skip();
+        return false;
+    }
+    flush();
+    m_file->commit();
+    m_file.reset();
+    m_writer->recordWritten(m_relative, fingerprint);
+    return true;
 }
 
 ExportWriter::ExportWriter(fs::path root)
@@ -163,6 +219,11 @@ bool ExportWriter::update(const std::string& relative, std::string_view bytes,
     }
     write(relative, bytes, fingerprint);
     return true;
+}
+
+ExportStream ExportWriter::stream(const std::string& relative, const Fingerprint& seed)
+{
+    return ExportStream(*this, relative, seed);
 }
 
 void ExportWriter::recordWritten(const std::string& relative, const std::string& fingerprint)

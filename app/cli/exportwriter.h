@@ -9,14 +9,20 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
 
+namespace hp::core {
+class AtomicFileWriter;
+}
+
 namespace hp::app {
 
 struct CommandContext;
+class ExportWriter;
 
 /// What an output is made from (the export's options, the source files, ids), hashed to 64
 /// bits: equal fingerprints mean the export would write the same file again.
@@ -27,6 +33,9 @@ public:
     /// A source file's path, size and modification time (not its bytes, so large inputs cost
     /// one stat); a missing file adds only its path.
     Fingerprint& addFile(const std::filesystem::path& file);
+    /// The bytes of a stream, without a length: any split of the same bytes into calls gives
+    /// the same hash (ExportStream hashes what it writes piece by piece).
+    Fingerprint& addBytes(std::string_view bytes);
     /// 16 lower-case hex digits.
     std::string hex() const;
 
@@ -38,6 +47,35 @@ private:
 /// path component: throws core::InvalidArgument("<what> '<id>'", reason) when it is empty,
 /// "." or "..", or holds '/', '\\' or a control character.
 const std::string& safeComponent(const std::string& id, std::string_view what);
+
+/// One output of an ExportWriter written piece by piece, so a document of any size costs
+/// memory for one piece (and a 1 MiB buffer): the pieces go to a temp file beside the output,
+/// and the output's fingerprint is the hash of its bytes. Movable, not copyable; destroying
+/// it without commit() removes the temp file and records nothing.
+class ExportStream {
+public:
+    ExportStream(ExportStream&&) noexcept;
+    ExportStream& operator=(ExportStream&&) = delete;
+    ~ExportStream();
+
+    /// Appends `bytes`. Throws core::FileError (a full disk names the output).
+    void write(std::string_view bytes);
+    /// Renames the temp file into place and records the output as complete, or, when the
+    /// output is already complete with the same bytes, drops the temp file (the old file and
+    /// its modification time stay) and counts one skip. Returns whether it wrote.
+    bool commit();
+
+private:
+    friend class ExportWriter;
+    ExportStream(ExportWriter& writer, std::string relative, const Fingerprint& seed);
+    void flush();
+
+    ExportWriter* m_writer;
+    std::string m_relative;
+    Fingerprint m_fingerprint;
+    std::unique_ptr<core::AtomicFileWriter> m_file;
+    std::string m_buffer;
+};
 
 /// One export run into an output folder. Completed outputs are listed in the folder's
 /// journal `.handprobe-export` (one appended line per file: fingerprint, size, relative path,
@@ -69,6 +107,10 @@ public:
     /// Returns whether it wrote. Throws core::FileError.
     bool update(const std::string& relative, std::string_view bytes,
                 const std::string& fingerprint);
+    /// An output written piece by piece (ExportStream), its fingerprint `seed` (the export's
+    /// options) followed by its bytes. Creates its folders; throws core::FileError or
+    /// core::InvalidArgument as write().
+    ExportStream stream(const std::string& relative, const Fingerprint& seed);
     /// Records `relative`, already written atomically by another writer (core::writeNpy,
     /// core::AtomicFileWriter), as complete; counts one exported file.
     void recordWritten(const std::string& relative, const std::string& fingerprint);

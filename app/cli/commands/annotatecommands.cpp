@@ -52,19 +52,36 @@ int exportStates(const Args& args, CommandContext& ctx)
         throw UsageError("--split: expected train, val or test, got '" + split + "'");
     const auto start = std::chrono::steady_clock::now();
     db::Project project = db::Project::open(args.value("project"), true);
-    const db::EpicStatesExport e = db::LabelRepository(project.connection())
-                                       .exportEpicStates(args.has("include-rejected"), split);
     const fs::path out = fs::absolute(args.value("out"));
     ExportWriter writer(out.parent_path());
-    const std::string text =
-        format == "epic-states-csv" ? core::epicStatesCsv(e.rows) : core::epicStatesJson(e.entries);
-    // The file is made by one query; its bytes are what it is made from, so a rerun with the
-    // same labels leaves it (and its modification time) alone.
-    writer.update(out.filename().string(), text, Fingerprint().add(format).add(text).hex());
+    // Streamed row by row from the label cursor. The fingerprint is the file's bytes, so a
+    // rerun with the same labels leaves the file (and its modification time) alone.
+    ExportStream file = writer.stream(out.filename().string(), Fingerprint().add(format));
+    db::EpicStatesExportSink sink;
+    bool first = true;
+    if (format == "epic-states-csv") {
+        file.write(core::kEpicStatesCsvHeader);
+        sink.row = [&](const core::EpicStatesCsvRow& row) {
+            file.write(core::epicStatesCsvLine(row));
+        };
+    } else {
+        file.write("{");
+        sink.entry = [&](const std::string& crop, const std::string& entry) {
+            file.write(core::epicStatesJsonMember(crop, entry, first));
+            first = false;
+        };
+    }
+    ctx.feedback.setStage("export states");
+    const db::EpicStatesExportCounts e =
+        db::LabelRepository(project.connection())
+            .exportEpicStates(sink, args.has("include-rejected"), split);
+    if (format == "epic-states-json")
+        file.write("}");
+    file.commit();
     if (!ctx.json) {
-        ctx.out << "export states: " << e.rows.size() << " labels of " << e.entries.size()
-                << " crops " << (writer.exported() ? "to " : "already in ") << out.string() << " ("
-                << format << ", " << core::formatDuration(secondsSince(start)) << ")\n";
+        ctx.out << "export states: " << e.rows << " labels of " << e.crops << " crops "
+                << (writer.exported() ? "to " : "already in ") << out.string() << " (" << format
+                << ", " << core::formatDuration(secondsSince(start)) << ")\n";
         if (e.empty + e.ambiguous + e.rejected + e.otherSplits)
             ctx.out << "  left out: " << e.empty << " cleared, " << e.ambiguous << " ambiguous, "
                     << e.rejected << " rejected, " << e.otherSplits << " of other splits\n";
@@ -74,8 +91,8 @@ int exportStates(const Args& args, CommandContext& ctx)
     }
     return writer.finish(ctx, {{"export", format},
                                {"out", out.string()},
-                               {"labels", e.rows.size()},
-                               {"crops", e.entries.size()},
+                               {"labels", e.rows},
+                               {"crops", e.crops},
                                {"left_out",
                                 {{"empty", e.empty},
                                  {"ambiguous", e.ambiguous},
@@ -214,21 +231,24 @@ int exportRoi(const Args& args, CommandContext& ctx)
         const std::string index = annotatedFramesJson(done);
         writer.update("annotated_frames.json", index, Fingerprint().add(index).hex());
     } else {
-        // The COCO document is one file built in memory (core::writeCoco); its bytes are the
-        // fingerprint.
-        core::CocoDocument doc;
+        // Streamed frame by frame: one frame's regions and raster are in memory at a time.
+        ExportStream file = writer.stream(out.filename().string(), Fingerprint().add("coco"));
+        core::CocoWriter coco([&](std::string_view piece) { file.write(piece); });
+        std::vector<core::CocoImage> images;
+        images.reserve(frames.size());
         for (const db::RoiFrameRecord& f : frames) {
             ctx.feedback.throwIfCanceled();
-            doc.images.push_back({f.id, f.name + ".png", f.width, f.height, f.split});
+            ctx.feedback.setProgress(double(images.size()), double(frames.size()), "frames");
+            images.push_back({f.id, f.name + ".png", f.width, f.height, f.split});
             for (const db::RoiRegionRecord& r : repo.regions(f.id)) {
-                doc.regions.push_back({f.id, r.uid, r.region});
+                coco.addRegion(images.back(), {f.id, r.uid, r.region});
                 ++regions;
             }
-            if (cv::Mat raster = repo.importedRaster(f.id); !raster.empty())
-                doc.rasters.push_back({f.id, std::move(raster)});
+            if (const cv::Mat raster = repo.importedRaster(f.id); !raster.empty())
+                coco.addRaster(images.back(), raster);
         }
-        const std::string text = core::writeCoco(doc);
-        writer.update(out.filename().string(), text, Fingerprint().add("coco").add(text).hex());
+        coco.finish(images);
+        file.commit();
         files = 1;
     }
     ctx.feedback.finishLine();

@@ -13,18 +13,23 @@
 
 namespace hp::core {
 
+std::string epicStatesCsvLine(const EpicStatesCsvRow& r)
+{
+    std::string out = std::to_string(r.index);
+    for (const std::string* field : {&r.object, &r.states, &r.file, &r.split, &r.pid}) {
+        out += ',';
+        out += csvQuote(*field);
+    }
+    out += '\n';
+    return out;
+}
+
 std::string epicStatesCsv(std::span<const EpicStatesCsvRow> rows)
 {
-    std::string out = ",object,state,file,split,pid\n";
+    std::string out(kEpicStatesCsvHeader);
     out.reserve(rows.size() * 72 + out.size());
-    for (const EpicStatesCsvRow& r : rows) {
-        out += std::to_string(r.index);
-        for (const std::string* field : {&r.object, &r.states, &r.file, &r.split, &r.pid}) {
-            out += ',';
-            out += csvQuote(*field);
-        }
-        out += '\n';
-    }
+    for (const EpicStatesCsvRow& r : rows)
+        out += epicStatesCsvLine(r);
     return out;
 }
 
@@ -91,13 +96,18 @@ std::string epicStatesJson(std::span<const std::pair<std::string, std::string>> 
         if (!seen.insert(file).second)
             throw InvalidArgument("epic-states.json",
                                   str("crop file '", printable(file), "' listed twice"));
-        if (out.size() > 1)
-            out += ", ";
-        out += pythonJsonDumps(file);
-        out += ": ";
-        out += entry;
+        out += epicStatesJsonMember(file, entry, out.size() == 1);
     }
     out += "}";
+    return out;
+}
+
+std::string epicStatesJsonMember(std::string_view file, std::string_view entry, bool first)
+{
+    std::string out = first ? "" : ", ";
+    out += pythonJsonDumps(std::string(file));
+    out += ": ";
+    out += entry;
     return out;
 }
 

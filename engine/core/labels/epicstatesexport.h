@@ -24,8 +24,15 @@ struct EpicStatesCsvRow {
     std::string pid;
 };
 
-/// The CSV text of `rows` exactly as the released file is written (pandas to_csv: header
-/// ",object,state,file,split,pid", minimal quoting, LF line ends). Thread-safe.
+/// The header line of epic-states-annotations.csv.
+inline constexpr std::string_view kEpicStatesCsvHeader = ",object,state,file,split,pid\n";
+
+/// The CSV line of `row` as the released file writes it (pandas to_csv: minimal quoting, LF
+/// line end). Thread-safe.
+std::string epicStatesCsvLine(const EpicStatesCsvRow& row);
+
+/// The CSV text of `rows` exactly as the released file is written: kEpicStatesCsvHeader and
+/// one epicStatesCsvLine() per row. Thread-safe.
 std::string epicStatesCsv(std::span<const EpicStatesCsvRow> rows);
 
 /// The epic-states.json entry of a crop that was not imported (a mined or drawn crop), with
@@ -55,9 +62,14 @@ struct EpicStatesCropName {
 };
 EpicStatesCropName parseEpicStatesCropName(std::string_view file);
 
-/// epic-states.json: an object keyed by crop file, in the order of `entries`, each value an
-/// entry already serialised as Python's json.dumps writes it (pythonJsonDumps(), or the text
-/// stored at import), spliced in verbatim. Throws InvalidArgument when a file is listed twice.
+/// One member `"file": entry` of epic-states.json with the separator before it (none for the
+/// first member, ", " after): `entry` is already serialised as Python's json.dumps writes it
+/// (pythonJsonDumps(), or the text stored at import) and is spliced in verbatim. The object
+/// opens with "{" and closes with "}".
+std::string epicStatesJsonMember(std::string_view file, std::string_view entry, bool first);
+
+/// epic-states.json: an object keyed by crop file, in the order of `entries`, made of
+/// epicStatesJsonMember()s. Throws InvalidArgument when a file is listed twice.
 std::string epicStatesJson(std::span<const std::pair<std::string, std::string>> entries);
 
 } // namespace hp::core

@@ -283,18 +283,135 @@ private:
 
 } // namespace
 
-std::string writeCoco(const CocoDocument& doc)
+namespace {
+
+/// `j` as dump(1) writes it nested `depth` levels deep: a raw newline in dump's output is
+/// always structure (newlines inside strings are escaped), so indenting after each is exact.
+std::string nested(const json& j, int depth)
 {
-    std::map<std::int64_t, const CocoImage*> images;
-    json jImages = json::array();
-    for (const CocoImage& im : doc.images) {
-        images[im.id] = &im;
+    const std::string text = j.dump(1);
+    std::string out;
+    out.reserve(text.size() + text.size() / 8);
+    for (const char c : text) {
+        out += c;
+        if (c == '\n')
+            out.append(std::size_t(depth), ' ');
+    }
+    return out;
+}
+
+/// One list item of a top-level key: the separator, the indent and the item.
+std::string listItem(const json& item, bool first)
+{
+    return (first ? "\n  " : ",\n  ") + nested(item, 2);
+}
+
+} // namespace
+
+CocoWriter::CocoWriter(Sink sink)
+    : m_sink(std::move(sink))
+{
+    m_sink("{\n \"annotations\": [");
+}
+
+void CocoWriter::addAnnotation(const json& annotation)
+{
+    if (m_finished)
+        throw InvalidArgument("coco", "an annotation was added after the document ended");
+    m_sink(listItem(annotation, m_nextId == 1));
+    ++m_nextId;
+}
+
+void CocoWriter::addRegion(const CocoImage& im, const CocoRegion& cr)
+{
+    const RoiRegion& r = cr.region;
+    json segmentation = json::array();
+    if (r.shape == RoiShape::Polygon || r.shape == RoiShape::Hand)
+        segmentation.push_back(flat(r.points));
+    else if (!r.erase)
+        segmentation = strokePolygons(r);
+    json attributes = {{"shape", roiShapeName(r.shape)},
+                       {"action", r.action},
+                       {"width", r.width},
+                       {"erase", r.erase},
+                       {"points", json::array()},
+                       {"uid", cr.uid}};
+    for (const Vec2& p : r.points)
+        attributes["points"].push_back({p.x, p.y});
+    if (r.category != kRoiNoCategory) {
+        attributes["coco"] = roiCategoryIsCoco(r.category);
+        attributes["part"] = roiCategoryIsPart(r.category);
+    }
+    m_imageIds.insert(cr.imageId);
+    addAnnotation({{"id", m_nextId},
+                   {"image_id", cr.imageId},
+                   {"category_id", categoryOfRegion(r)},
+                   {"segmentation", segmentation},
+                   {"area", r.erase ? 0.0 : regionArea(r)},
+                   {"bbox", bboxJson(roiRegionBounds(r), im.width, im.height)},
+                   {"iscrowd", 0},
+                   {"attributes", attributes}});
+}
+
+void CocoWriter::addRaster(const CocoImage& im, const cv::Mat& raster)
+{
+    if (raster.type() != CV_8UC1 || raster.cols != im.width || raster.rows != im.height)
+        throw InvalidArgument("coco", str("the raster of image ", im.id, " is not ", im.width, "x",
+                                          im.height, " 8-bit"));
+    m_imageIds.insert(im.id);
+    for (const CategoryInfo& c : kCategories) {
+        std::int64_t area = 0;
+        Box bounds;
+        json rle = encodeRle(raster, bitOfCategory(c.id), area, bounds);
+        if (area == 0)
+            continue;
+        addAnnotation({{"id", m_nextId},
+                       {"image_id", im.id},
+                       {"category_id", c.id},
+                       {"segmentation", rle},
+                       {"area", area},
+                       {"bbox", bboxJson(bounds, im.width, im.height)},
+                       {"iscrowd", 1},
+                       {"attributes", {{"shape", "raster"}}}});
+    }
+}
+
+void CocoWriter::finish(std::span<const CocoImage> images)
+{
+    if (m_finished)
+        throw InvalidArgument("coco", "the document was ended twice");
+    m_finished = true;
+    std::set<std::int64_t> listed;
+    for (const CocoImage& im : images)
+        listed.insert(im.id);
+    for (const std::int64_t id : m_imageIds)
+        if (!listed.count(id))
+            throw InvalidArgument(
+                "coco", str("an annotation names image ", id, ", which is not in the document"));
+    json categories = json::array();
+    for (const CategoryInfo& c : kCategories)
+        categories.push_back({{"id", c.id}, {"name", c.name}, {"supercategory", c.supercategory}});
+    m_sink(m_nextId == 1 ? "],\n \"categories\": " : "\n ],\n \"categories\": ");
+    m_sink(nested(categories, 1));
+    m_sink(",\n \"images\": [");
+    for (std::size_t k = 0; k < images.size(); ++k) {
+        const CocoImage& im = images[k];
         json j = {
             {"id", im.id}, {"file_name", im.fileName}, {"width", im.width}, {"height", im.height}};
         if (!im.split.empty())
             j["split"] = im.split;
-        jImages.push_back(j);
+        m_sink(listItem(j, k == 0));
     }
+    m_sink(images.empty() ? "],\n \"info\": " : "\n ],\n \"info\": ");
+    m_sink(nested({{"description", "EPIC-ROI regions (HandProbe)"}, {"version", "1"}}, 1));
+    m_sink("\n}\n");
+}
+
+std::string writeCoco(const CocoDocument& doc)
+{
+    std::map<std::int64_t, const CocoImage*> images;
+    for (const CocoImage& im : doc.images)
+        images[im.id] = &im;
     const auto imageOf = [&](std::int64_t id) -> const CocoImage& {
         const auto it = images.find(id);
         if (it == images.end())
@@ -302,67 +419,14 @@ std::string writeCoco(const CocoDocument& doc)
                 "coco", str("an annotation names image ", id, ", which is not in the document"));
         return *it->second;
     };
-    json annotations = json::array();
-    std::int64_t nextId = 1;
-    for (const CocoRegion& cr : doc.regions) {
-        const RoiRegion& r = cr.region;
-        const CocoImage& im = imageOf(cr.imageId);
-        json segmentation = json::array();
-        if (r.shape == RoiShape::Polygon || r.shape == RoiShape::Hand)
-            segmentation.push_back(flat(r.points));
-        else if (!r.erase)
-            segmentation = strokePolygons(r);
-        json attributes = {{"shape", roiShapeName(r.shape)},
-                           {"action", r.action},
-                           {"width", r.width},
-                           {"erase", r.erase},
-                           {"points", json::array()},
-                           {"uid", cr.uid}};
-        for (const Vec2& p : r.points)
-            attributes["points"].push_back({p.x, p.y});
-        if (r.category != kRoiNoCategory) {
-            attributes["coco"] = roiCategoryIsCoco(r.category);
-            attributes["part"] = roiCategoryIsPart(r.category);
-        }
-        annotations.push_back({{"id", nextId++},
-                               {"image_id", cr.imageId},
-                               {"category_id", categoryOfRegion(r)},
-                               {"segmentation", segmentation},
-                               {"area", r.erase ? 0.0 : regionArea(r)},
-                               {"bbox", bboxJson(roiRegionBounds(r), im.width, im.height)},
-                               {"iscrowd", 0},
-                               {"attributes", attributes}});
-    }
-    for (const CocoRaster& cr : doc.rasters) {
-        const CocoImage& im = imageOf(cr.imageId);
-        if (cr.raster.type() != CV_8UC1 || cr.raster.cols != im.width ||
-            cr.raster.rows != im.height)
-            throw InvalidArgument("coco", str("the raster of image ", im.id, " is not ", im.width,
-                                              "x", im.height, " 8-bit"));
-        for (const CategoryInfo& c : kCategories) {
-            std::int64_t area = 0;
-            Box bounds;
-            json rle = encodeRle(cr.raster, bitOfCategory(c.id), area, bounds);
-            if (area == 0)
-                continue;
-            annotations.push_back({{"id", nextId++},
-                                   {"image_id", cr.imageId},
-                                   {"category_id", c.id},
-                                   {"segmentation", rle},
-                                   {"area", area},
-                                   {"bbox", bboxJson(bounds, im.width, im.height)},
-                                   {"iscrowd", 1},
-                                   {"attributes", {{"shape", "raster"}}}});
-        }
-    }
-    json categories = json::array();
-    for (const CategoryInfo& c : kCategories)
-        categories.push_back({{"id", c.id}, {"name", c.name}, {"supercategory", c.supercategory}});
-    const json out = {{"info", {{"description", "EPIC-ROI regions (HandProbe)"}, {"version", "1"}}},
-                      {"images", jImages},
-                      {"annotations", annotations},
-                      {"categories", categories}};
-    return out.dump(1) + "\n";
+    std::string out;
+    CocoWriter writer([&](std::string_view piece) { out += piece; });
+    for (const CocoRegion& cr : doc.regions)
+        writer.addRegion(imageOf(cr.imageId), cr);
+    for (const CocoRaster& cr : doc.rasters)
+        writer.addRaster(imageOf(cr.imageId), cr.raster);
+    writer.finish(doc.images);
+    return out;
 }
 
 CocoDocument readCoco(std::string_view text, const std::filesystem::path& source)

@@ -3,10 +3,14 @@
 
 #include "core/roi/roiregion.h"
 
+#include <nlohmann/json_fwd.hpp>
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,7 +52,8 @@ struct CocoDocument {
     std::vector<CocoRaster> rasters;
 };
 
-/// COCO JSON of `doc` (docs/annotation.md, "COCO"):
+/// Writes the COCO JSON of an EPIC-ROI export piece by piece, so a document of any size
+/// costs memory for one image's annotations (docs/annotation.md, "COCO"):
 ///  - categories 1..7 as above, with supercategory object/part/ignore;
 ///  - a region becomes an annotation with category_id, iscrowd 0, `segmentation` polygons
 ///    (its outline; for a stroke the union of one rectangle per segment and a 16-gon per
@@ -57,9 +62,37 @@ struct CocoDocument {
 ///    action, width, erase, coco, part, the exact points and uid;
 ///  - each set bit-plane of a raster becomes an iscrowd 1 annotation with an uncompressed RLE
 ///    (column-major counts) and attributes {"shape": "raster"}.
-/// Annotation ids are 1.. in that order. readCoco(writeCoco(doc)) gives `doc` back exactly.
-/// Throws InvalidArgument when a region or raster names an unknown image or a raster has
-/// another size than its image.
+/// Annotation ids are 1.. in the order of the add calls. The text is byte for byte what
+/// nlohmann::json's dump(1) writes for the whole document (keys sorted), plus a newline.
+/// Not thread-safe.
+class CocoWriter {
+public:
+    /// Receives the text in order; an exception it throws propagates out of the call.
+    using Sink = std::function<void(std::string_view)>;
+    explicit CocoWriter(Sink sink);
+
+    /// Adds the annotation of one drawn region of `image`. Throws InvalidArgument after
+    /// finish().
+    void addRegion(const CocoImage& image, const CocoRegion& region);
+    /// Adds one annotation per set bit-plane of `raster`. Throws InvalidArgument when it is
+    /// not an 8-bit raster of the image's size.
+    void addRaster(const CocoImage& image, const cv::Mat& raster);
+    /// Writes the categories and `images` and ends the document. Throws InvalidArgument when
+    /// an added annotation names an image that is not in `images` (nothing more is written).
+    void finish(std::span<const CocoImage> images);
+
+private:
+    void addAnnotation(const nlohmann::json& annotation);
+
+    Sink m_sink;
+    std::int64_t m_nextId = 1;
+    std::set<std::int64_t> m_imageIds; ///< images named by annotations
+    bool m_finished = false;
+};
+
+/// The COCO JSON of `doc` (CocoWriter over its regions, then its rasters, then its images).
+/// readCoco(writeCoco(doc)) gives `doc` back exactly. Throws InvalidArgument when a region or
+/// raster names an unknown image or a raster has another size than its image.
 std::string writeCoco(const CocoDocument& doc);
 
 /// Reads COCO JSON written by writeCoco() or by another tool. Annotations with attributes

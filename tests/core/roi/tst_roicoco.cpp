@@ -7,6 +7,7 @@
 
 #include "testsupport.h"
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <QJsonArray>
@@ -73,6 +74,59 @@ private Q_SLOTS:
         QCOMPARE(cv::countNonZero(back.rasters[0].raster != doc.rasters[0].raster), 0);
         // Writing what was read gives the same bytes.
         QCOMPARE(core::writeCoco(back), text);
+    }
+
+    /// The streamed text is exactly what nlohmann::json's dump(1) writes for the whole
+    /// document, with and without annotations and images, and it arrives in pieces no larger
+    /// than one image's annotations.
+    void streamedTextIsTheWholeDocumentsDump_data()
+    {
+        QTest::addColumn<bool>("withRegions");
+        QTest::addColumn<bool>("withImages");
+        QTest::newRow("sample document") << true << true;
+        QTest::newRow("images without annotations") << false << true;
+        QTest::newRow("empty document") << false << false;
+    }
+    void streamedTextIsTheWholeDocumentsDump()
+    {
+        QFETCH(bool, withRegions);
+        QFETCH(bool, withImages);
+        CocoDocument doc = sampleDocument();
+        if (!withRegions) {
+            doc.regions.clear();
+            doc.rasters.clear();
+        }
+        if (!withImages)
+            doc.images.clear();
+        std::string text;
+        std::size_t pieces = 0, largest = 0;
+        core::CocoWriter writer([&](std::string_view piece) {
+            text += piece;
+            ++pieces;
+            largest = std::max(largest, piece.size());
+        });
+        for (const core::CocoRegion& r : doc.regions)
+            writer.addRegion(doc.images[r.imageId == 1 ? 0 : 1], r);
+        for (const core::CocoRaster& r : doc.rasters)
+            writer.addRaster(doc.images[1], r.raster);
+        writer.finish(doc.images);
+        QCOMPARE(text, core::writeCoco(doc));
+        QCOMPARE(text, nlohmann::json::parse(text).dump(1) + "\n");
+        if (withRegions) {
+            QVERIFY(pieces > doc.regions.size());
+            QVERIFY2(largest < text.size() / 2,
+                     qPrintable(QString("%1 of %2 bytes").arg(largest).arg(text.size())));
+        }
+    }
+
+    /// An annotation of an image that finish() does not list is refused.
+    void streamedAnnotationOfAnUnlistedImageIsRefused()
+    {
+        const CocoDocument doc = sampleDocument();
+        core::CocoWriter writer([](std::string_view) {});
+        writer.addRegion(doc.images[1], doc.regions.back());
+        QVERIFY_THROWS_EXCEPTION(core::InvalidArgument,
+                                 writer.finish(std::span(doc.images).first(1)));
     }
 
     /// Standard COCO consumers see polygons, bboxes, areas and EPIC-ROI category names.
