@@ -17,8 +17,9 @@ std::vector<Box> smoothAndDilate(std::span<const Box> boxes, const Quirks& quirk
         heights[i] = boxes[i].height();
     }
     const EvenMedian even = quirks.upperMedian ? EvenMedian::Upper : EvenMedian::Mean;
-    const std::vector<double> mw = medianFilter(widths, window, even);
-    const std::vector<double> mh = medianFilter(heights, window, even);
+    std::vector<double> mw(boxes.size());
+    std::vector<double> mh(boxes.size());
+    medianFilterPair(widths, heights, window, even, mw, mh);
 
     // 228x128 is half of the 456x256 frames the detector ran on.
     const double scale = 1 + dilation;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace hp::core {
@@ -103,7 +104,95 @@ std::vector<double> slidingMedian(std::span<const double> x, int size, EvenMedia
     return out;
 }
 
+/// Two lanes of doubles (GCC/Clang vector extension: element-wise operators and selects,
+/// compiled to one SIMD instruction each).
+using Lanes = double __attribute__((vector_size(2 * sizeof(double))));
+
+/// slidingMedian of two NaN-free series of length n at once, one per lane: the windows of
+/// both advance together, their ranks are counted and their values placed by lane-wise
+/// selects, so a step has no data-dependent branch and no memmove.
+void slidingMedianPair(std::span<const double> a, std::span<const double> b, int size,
+                       EvenMedian even, std::span<double> outA, std::span<double> outB)
+{
+    const int n = int(a.size());
+    const int before = size / 2;
+    const std::size_t full = std::size_t(size);
+    // The reflected lines, interleaved: ext[i] holds element i - before of both.
+    std::vector<Lanes> ext(std::size_t(n + size - 1));
+    for (int i = 0; i < int(ext.size()); ++i)
+        ext[std::size_t(i)] = Lanes{valueAt(a, i - before), valueAt(b, i - before)};
+    // The sorted windows, interleaved, in w[0, size); both buffers are padded by one on
+    // each side so that every read of the select loop stays inside them.
+    std::vector<Lanes> buffers(2 * (full + 2));
+    Lanes* w = buffers.data() + 1;
+    Lanes* next = buffers.data() + full + 3;
+    for (int lane = 0; lane < 2; ++lane) {
+        std::vector<double> first(full);
+        for (std::size_t k = 0; k < full; ++k)
+            first[k] = ext[k][lane];
+        std::sort(first.begin(), first.end());
+        for (std::size_t k = 0; k < full; ++k)
+            w[k][lane] = first[k];
+    }
+    const std::size_t mid = full / 2;
+    const bool mean = full % 2 == 0 && even == EvenMedian::Mean;
+    for (int i = 0;; ++i) {
+        const Lanes median = mean ? (w[mid - 1] + w[mid]) / 2 : w[mid];
+        outA[std::size_t(i)] = median[0];
+        outB[std::size_t(i)] = median[1];
+        if (i + 1 == n)
+            break;
+        // Drop `leaving` (the first value equal to it, at rank `from`) and insert
+        // `entering` after the values below it, at rank `at` of the new window.
+        const Lanes leaving = ext[std::size_t(i)];
+        const Lanes entering = ext[std::size_t(i) + full];
+        // Ranks are counted in doubles (exact for such small integers): SSE2, the x86-64
+        // baseline, compares doubles lane-wise but not 64-bit integers.
+        const Lanes one = Lanes{} + 1.0;
+        const Lanes zero{};
+        Lanes from{};
+        Lanes to{};
+        for (std::size_t k = 0; k < full; ++k) {
+            from += w[k] < leaving ? one : zero;
+            to += w[k] < entering ? one : zero;
+        }
+        const Lanes at = to > from ? to - one : to;
+        for (std::size_t k = 0; k < full; ++k) {
+            // Rank k of the window without `leaving` is w[k] below `from`, else w[k + 1];
+            // the new window holds that below `at`, `entering` at `at`, rank k - 1 above.
+            const Lanes rank = Lanes{} + double(k);
+            const Lanes kept = rank < from ? w[k] : w[k + 1];
+            const Lanes shifted = rank - one < from ? w[k - 1] : w[k];
+            next[k] = rank < at ? kept : (rank == at ? entering : shifted);
+        }
+        std::swap(w, next);
+    }
+}
+
+bool hasNan(std::span<const double> x) noexcept
+{
+    return std::any_of(x.begin(), x.end(), [](double v) { return std::isnan(v); });
+}
+
 } // namespace
+
+void medianFilterPair(std::span<const double> a, std::span<const double> b, int size,
+                      EvenMedian even, std::span<double> outA, std::span<double> outB)
+{
+    checkSize(size);
+    if (b.size() != a.size() || outA.size() != a.size() || outB.size() != a.size())
+        throw InvalidArgument("median filter pair", "the series and outputs differ in length");
+    if (a.empty())
+        return;
+    if (hasNan(a) || hasNan(b)) {
+        const std::vector<double> ma = slidingMedian(a, size, even);
+        const std::vector<double> mb = slidingMedian(b, size, even);
+        std::copy(ma.begin(), ma.end(), outA.begin());
+        std::copy(mb.begin(), mb.end(), outB.begin());
+        return;
+    }
+    slidingMedianPair(a, b, size, even, outA, outB);
+}
 
 std::vector<double> medianFilter(std::span<const double> x, int size, EvenMedian even)
 {

@@ -26,6 +26,14 @@ int reflectIndex(int index, int length) noexcept;
 std::vector<double> medianFilter(std::span<const double> x, int size,
                                  EvenMedian even = EvenMedian::Upper);
 
+/// medianFilter of two series of the same length at once (the widths and heights of a box
+/// sequence): outA and outB get exactly the values of medianFilter(a, ...) and
+/// medianFilter(b, ...), at about the cost of one call (the two windows are kept side by
+/// side, without data-dependent branches). `outA` and `outB` must have a.size() values.
+/// Throws InvalidArgument when size < 1 or the lengths differ. Thread-safe.
+void medianFilterPair(std::span<const double> a, std::span<const double> b, int size,
+                      EvenMedian even, std::span<double> outA, std::span<double> outB);
+
 /// `scipy.ndimage.generic_filter(x, np.nanmedian, size, mode='reflect')` (reference §2.2):
 /// the same windows, NaNs ignored, the two middle values averaged for an even count, NaN when
 /// the whole window is NaN. Throws InvalidArgument when size < 1.

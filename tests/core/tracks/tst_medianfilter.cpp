@@ -127,6 +127,54 @@ private Q_SLOTS:
 
     // Random lines of every length 1..40 (shorter and longer than the window) and windows
     // 1..12, against scipy.ndimage.median_filter / generic_filter(np.median|np.nanmedian).
+    // medianFilterPair keeps two windows side by side without branches: it must give exactly
+    // the values of two medianFilter calls, for ties, short lines, odd and even windows.
+    void pairEqualsTwoFilters_data()
+    {
+        QTest::addColumn<int>("size");
+        QTest::addColumn<int>("length");
+        QTest::addColumn<bool>("ties");
+        QTest::addColumn<bool>("withNan");
+        for (const int size : {1, 2, 3, 9, 10, 11})
+            for (const int length : {1, 4, 37}) {
+                QTest::addRow("size %d, %d values, ties", size, length)
+                    << size << length << true << false;
+                QTest::addRow("size %d, %d values, distinct", size, length)
+                    << size << length << false << false;
+            }
+        QTest::addRow("NaN: the scalar path") << 10 << 37 << false << true;
+    }
+    void pairEqualsTwoFilters()
+    {
+        QFETCH(int, size);
+        QFETCH(int, length);
+        QFETCH(bool, ties);
+        QFETCH(bool, withNan);
+        hp::bench::SynthRandom random(std::uint64_t(size * 1000 + length));
+        const std::size_t count = std::size_t(length);
+        Values a(count), b(count);
+        for (int i = 0; i < length; ++i) {
+            // Ties: a handful of levels, so windows hold equal values.
+            a[std::size_t(i)] = ties ? 0.125 * random.below(4) : random.uniform();
+            b[std::size_t(i)] = ties ? 0.25 * random.below(3) : random.uniform();
+        }
+        if (withNan)
+            a[3] = b[20] = N;
+        for (const EvenMedian even : {EvenMedian::Upper, EvenMedian::Mean}) {
+            Values ma(a.size()), mb(b.size());
+            medianFilterPair(a, b, size, even, ma, mb);
+            QVERIFY(sameValues(ma, medianFilter(a, size, even)));
+            QVERIFY(sameValues(mb, medianFilter(b, size, even)));
+        }
+    }
+    void pairRejectsUnequalLengths()
+    {
+        const Values a{1, 2, 3}, b{1, 2};
+        Values ma(3), mb(3);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument,
+                                 medianFilterPair(a, b, 3, EvenMedian::Upper, ma, mb));
+    }
+
     void agreesWithScipy()
     {
         HP_REQUIRE_PYTHON("scipy numpy");
