@@ -24,18 +24,19 @@ void matchInto(const FrameDetections& frame, double objectThreshold, double hand
         const Vec2 c = scaledCenter(hand.box, scaleX, scaleY);
         const double px = c.x + hand.objectOffset.x * scaleX;
         const double py = c.y + hand.objectOffset.y * scaleY;
+        // Selects, not branches: which object is nearest is unpredictable.
         double best = std::numeric_limits<double>::infinity();
+        int match = -1;
         for (std::size_t o = 0; o < frame.objects.size(); ++o) {
             const ObjectDetection& object = frame.objects[o];
-            if (!(double(object.score) >= objectThreshold))
-                continue;
             const Vec2 oc = scaledCenter(object.box, scaleX, scaleY);
             const double d = (oc.x - px) * (oc.x - px) + (oc.y - py) * (oc.y - py);
-            if (d < best) { // strict: the first nearest candidate wins a tie (argmin)
-                best = d;
-                matches[h] = int(o);
-            }
+            // Strict: the first nearest candidate wins a tie (argmin).
+            const bool nearer = (double(object.score) >= objectThreshold) & (d < best);
+            best = nearer ? d : best;
+            match = nearer ? int(o) : match;
         }
+        matches[h] = match;
     }
 }
 

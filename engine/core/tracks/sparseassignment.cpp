@@ -2,6 +2,7 @@
 #include "core/tracks/sparseassignment.h"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <numeric>
 
@@ -91,13 +92,29 @@ bool SparseAssignment::solve(std::span<const CostEdge> edges, int rows, int cols
                 }
             }
         }
-        const int firstEdge = m_rowBegin[std::size_t(r)];
-        if (m_component.size() == 1 && m_rowBegin[std::size_t(r) + 1] == firstEdge + 1) {
-            // A lone edge: the only other matching is the empty one.
-            const CostEdge& e = edges[std::size_t(firstEdge)];
-            if (!(-e.cost > kMargin))
+        // A star (one row, or rows whose only column is the same one): its matchings are
+        // the empty one and each single edge, so the two cheapest are found in one pass.
+        if (m_component.size() == 1 || std::popcount(componentCols) == 1) {
+            double best = 0;
+            double second = std::numeric_limits<double>::infinity();
+            int bestEdge = -1;
+            for (const int row : m_component) {
+                const int last = m_rowBegin[std::size_t(row) + 1];
+                for (int e = m_rowBegin[std::size_t(row)]; e < last; ++e) {
+                    const double cost = edges[std::size_t(e)].cost;
+                    if (cost < best) {
+                        second = best;
+                        best = cost;
+                        bestEdge = e;
+                    } else if (cost < second) {
+                        second = cost;
+                    }
+                }
+            }
+            if (!(second - best > kMargin))
                 return false;
-            colOfRow[std::size_t(r)] = e.col;
+            colOfRow[std::size_t(edges[std::size_t(bestEdge)].row)] =
+                edges[std::size_t(bestEdge)].col;
             continue;
         }
         m_best = m_second = std::numeric_limits<double>::infinity();

@@ -26,11 +26,12 @@ struct CostEdge {
 /// so AssignmentSolver's whatever its tie-breaking, uses exactly those edges. The margin is far
 /// above the solver's rounding (costs in [-1, 0), sizes of tens), so its float result agrees.
 ///
-/// Components are found with column bit masks and solved by enumerating their matchings (a
-/// lone edge directly); more than 64 columns, a component with more than kMaxMatchings
-/// matchings, or a tie within the margin make solve() return false, and the caller solves
-/// the dense matrix. Keeps its buffers between calls (no allocation once they have grown);
-/// not thread-safe.
+/// Components are found with column bit masks and solved by enumerating their matchings; a
+/// star (one row, or rows sharing their only column: a lone edge, a track over two objects,
+/// an object under two tracks) directly, as its matchings are the empty one and each edge.
+/// More than 64 columns, another component with more than kMaxMatchings matchings, or a tie
+/// within the margin make solve() return false, and the caller solves the dense matrix. Keeps its
+/// buffers between calls (no allocation once they have grown); not thread-safe.
 class SparseAssignment {
 public:
     static constexpr double kMargin = 1e-9;
