@@ -15,7 +15,8 @@
 // nanoseconds per frame of each C++ stage (linking, hand matching, per-track mining), and the
 // work done (tracks, entries, samples), which must agree between the two (exit status 1
 // otherwise). The Python side runs on the first K videos (default: all) so a quick run stays
-// quick; rates are per frame either way. Peak memory is printed per video count to show it stays flat.
+// quick; rates are per frame either way. Peak memory is printed per video count to show it stays
+// flat.
 //
 // --truth WORLD mines every video of a `handprobe synth` world (its HOA pickles) with the
 // reference quirks and with them fixed, and prints precision, recall (one-to-one matching at
@@ -162,19 +163,21 @@ int cropReport(const fs::path& world)
             pickles.push_back(e.path());
     std::sort(pickles.begin(), pickles.end());
     const fs::path strips = fs::temp_directory_path() / "handprobe-bench-crops";
-    double decodeSeconds = 0, cropSeconds = 0;
+    double decodeSeconds = 0, cropSeconds = 0, decodeCpu = 0, cropCpu = 0;
     long long decodeFrames = 0, cropFrames = 0, crops = 0, stripCount = 0;
     for (const fs::path& pickle : pickles) {
         const std::string code = pickle.stem().string();
         const fs::path video = world / "videos" / code.substr(0, 3) / (code + ".mp4");
         fs::remove_all(strips);
         const auto t0 = Clock::now();
+        const double c0 = cpuSeconds();
         {
             const auto reader = core::VideoReader::open(video);
             cv::Mat frame;
             while (reader->readNext(frame))
                 ++decodeFrames;
         }
+        decodeCpu += cpuSeconds() - c0;
         decodeSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
 
         core::VideoMiningInput in;
@@ -192,7 +195,9 @@ int cropReport(const fs::path& world)
         core::MiningSelection selection;
         selection.hands = selection.acpFrames = false;
         core::Feedback feedback;
+        const double c1 = cpuSeconds();
         const core::VideoMiningResult r = core::mineVideo(std::move(in), selection, {}, feedback);
+        cropCpu += cpuSeconds() - c1;
         cropSeconds += r.crops.seconds;
         cropFrames += r.crops.framesDecoded;
         crops += r.crops.crops;
@@ -202,11 +207,11 @@ int cropReport(const fs::path& world)
     const double decodeFps = decodeSeconds > 0 ? double(decodeFrames) / decodeSeconds : 0;
     const double cropFps = cropSeconds > 0 ? double(cropFrames) / cropSeconds : 0;
     std::printf("synth world %s: %zu videos\n", world.c_str(), pickles.size());
-    std::printf("sequential decode  %8.0f frames/s  (%lld frames, %.2f s wall)\n", decodeFps,
-                decodeFrames, decodeSeconds);
-    std::printf("crop pass          %8.0f frames/s  (%lld frames, %.2f s wall)  %lld crops in "
-                "%lld strips, %.0f crops/s\n",
-                cropFps, cropFrames, cropSeconds, crops, stripCount,
+    std::printf("sequential decode  %8.0f frames/s  (%lld frames, %.2f s wall, %.2f CPU s)\n",
+                decodeFps, decodeFrames, decodeSeconds, decodeCpu);
+    std::printf("crop pass          %8.0f frames/s  (%lld frames, %.2f s wall, %.2f CPU s)  %lld "
+                "crops in %lld strips, %.0f crops/s\n",
+                cropFps, cropFrames, cropSeconds, cropCpu, crops, stripCount,
                 cropSeconds > 0 ? double(crops) / cropSeconds : 0);
     std::printf("crop pass / decode time per frame: %.2fx\n",
                 cropFps > 0 ? decodeFps / cropFps : 0);
