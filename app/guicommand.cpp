@@ -8,6 +8,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
@@ -91,10 +92,13 @@ int runGui(const Args& args, CommandContext& ctx)
     };
     QElapsedTimer settling;
     settling.start();
+    // A local loop, not app.exec()/quit(): Qt 6's QCoreApplication::quit() closes every
+    // window, which hid the views (so their loading marks were ignored) and, through the main
+    // window's closeEvent, cancelled their jobs.
     for (int i = 0; i < 5 || (loading() && settling.elapsed() < 15000); ++i) {
-        QApplication::processEvents();
-        QTimer::singleShot(50, &app, &QCoreApplication::quit);
-        app.exec();
+        QEventLoop settle;
+        QTimer::singleShot(50, &settle, &QEventLoop::quit);
+        settle.exec();
     }
     // A view may have grown the window while it loaded (a wide page briefly counted in the
     // stack's minimum); the screenshot is taken at the size asked for.

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iterator>
 #include <mutex>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -145,28 +146,38 @@ int HeatmapComputer::start(int layer, HeatmapRequest request)
             std::lock_guard lock(shared->mutex);
             options = shared->options;
         }
-        feedback.setStage("loading the checkpoint");
-        ml::HeatmapPredictor& predictor =
-            shared->predictor(QFile::encodeName(request.checkpoint).toStdString(),
-                              QFile::encodeName(request.cacheDir).toStdString(), options);
-        feedback.throwIfCanceled();
+        const fs::path checkpoint = QFile::encodeName(request.checkpoint).toStdString();
+        const fs::path cacheDir = QFile::encodeName(request.cacheDir).toStdString();
         const cv::Mat image = rgbMat(request.frame);
-        const ml::HeatmapResult result =
-            predictor.compute(image, request.frameId.toStdString(), request.settings, nullptr,
-                              feedback, [&](const ml::HeatmapUpdate& update) {
-                                  if (update.final) // delivered below, with the grasp maps
-                                      return;
-                                  HeatmapDelivery d{update.pass,     update.passes,  false, false,
-                                                    update.coverage, update.seconds, {}};
-                                  d.channels.push_back(heatmapImage(update.roi));
-                                  shared->push(layer, token, std::move(d));
-                              });
+        const std::string frameId = request.frameId.toStdString();
+        // A cache hit needs no network: looked up by key before the model load (seconds).
+        std::optional<ml::HeatmapResult> hit = ml::lookupCachedHeatmap(
+            checkpoint, cacheDir, frameId, request.settings, image.cols, image.rows);
+        std::optional<ml::HeatmapUpdate> latest;
+        if (!hit) {
+            feedback.setStage("loading the checkpoint");
+            ml::HeatmapPredictor& predictor = shared->predictor(checkpoint, cacheDir, options);
+            feedback.throwIfCanceled();
+            hit = predictor.compute(image, frameId, request.settings, nullptr, feedback,
+                                    [&](const ml::HeatmapUpdate& update) {
+                                        if (update.final) // delivered below, with the grasp maps
+                                            return;
+                                        HeatmapDelivery d{
+                                            update.pass,     update.passes,  false, false,
+                                            update.coverage, update.seconds, {}};
+                                        d.channels.push_back(heatmapImage(update.roi));
+                                        shared->push(layer, token, std::move(d));
+                                    });
+            latest = predictor.latest();
+        }
+        const ml::HeatmapResult& result = *hit;
         HeatmapDelivery d;
         d.final = true;
         d.fromCache = result.fromCache;
         d.coverage = 1;
         d.seconds = result.seconds;
-        if (const auto latest = predictor.latest()) {
+        d.passes = 1;
+        if (latest) {
             d.pass = latest->pass;
             d.passes = latest->passes;
             d.coverage = latest->coverage;

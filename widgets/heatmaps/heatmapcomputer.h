@@ -41,10 +41,12 @@ struct HeatmapDelivery {
 
 /// Runs ml::HeatmapPredictor for the two layers of the heatmap view as compute jobs of the
 /// JobRunner (so they are serialized with every other compute job, show progress in the Jobs
-/// dock and cancel from there). Loaded checkpoints are kept between jobs (at most two), so a
-/// second request on the same checkpoint starts at once and a cache hit arrives within
-/// milliseconds. Each pass is converted to HeatmapImages on the worker and handed to the GUI
-/// thread through a queue drained by a 30 ms timer, so no job ever calls into a widget and
+/// dock and cancel from there). A job first looks the request up in the cache by key
+/// (ml::lookupCachedHeatmap: the checkpoint's metadata only), so a hit arrives within
+/// milliseconds without loading the network; otherwise it loads the checkpoint, and loaded
+/// checkpoints are kept between jobs (at most two), so a second request on the same
+/// checkpoint starts at once. Each pass is converted to HeatmapImages on the worker and handed to
+/// the GUI thread through a queue drained by a 30 ms timer, so no job ever calls into a widget and
 /// the GUI thread only copies finished planes. GUI thread only (the jobs are internal).
 class HeatmapComputer : public QObject {
     Q_OBJECT

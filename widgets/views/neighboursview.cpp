@@ -3,6 +3,7 @@
 
 #include "db/project.h"
 #include "widgets/common/projectsession.h"
+#include "widgets/jobs/jobrunner.h"
 #include "widgets/neighbours/stripcrops.h"
 
 #include <QCheckBox>
@@ -12,6 +13,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
@@ -52,6 +54,7 @@ NeighboursView::NeighboursView(ProjectSession& session, QWidget* parent)
     , m_queryImage(new QLabel(this))
     , m_grid(new QListWidget(this))
     , m_status(new QLabel(this))
+    , m_embed(new QPushButton(tr("Embed with checkpoint…"), this))
 {
     auto* open = new QPushButton(tr("Open…"), this);
     auto* find = new QPushButton(tr("Find neighbours"), this);
@@ -77,11 +80,14 @@ NeighboursView::NeighboursView(ProjectSession& session, QWidget* parent)
     m_grid->setWordWrap(true);
     m_grid->setUniformItemSizes(true);
     m_status->setWordWrap(true);
+    m_embed->setToolTip(tr("Embed the project's crops with a `train states` checkpoint (the "
+                           "same as `handprobe embed`), then search the new file"));
 
     auto* bar = new QHBoxLayout;
     bar->addWidget(new QLabel(tr("Embeddings:"), this));
     bar->addWidget(m_file, 1);
     bar->addWidget(open);
+    bar->addWidget(m_embed);
     bar->addWidget(new QLabel(tr("Query with:"), this));
     bar->addWidget(m_queryFile, 1);
     bar->addWidget(m_k);
@@ -122,6 +128,17 @@ NeighboursView::NeighboursView(ProjectSession& session, QWidget* parent)
         if (!openQueryEmbeddings(m_queryFile->itemData(index).toString(), &error))
             m_status->setText(error);
     });
+    connect(m_embed, &QPushButton::clicked, this, [this] {
+        if (m_embedJob)
+            m_session.jobs()->cancel(m_embedJob);
+        else
+            chooseEmbedding();
+    });
+    connect(m_session.jobs(), &JobRunner::jobFinished, this,
+            [this](int id, const JobOutcome& outcome) {
+                if (id && id == m_embedJob)
+                    onEmbedFinished(outcome);
+            });
     const auto findTyped = [this] { showNeighbours(parseCrop(m_crop->text())); };
     connect(find, &QPushButton::clicked, this, findTyped);
     connect(m_crop, &QLineEdit::returnPressed, this, findTyped);
@@ -334,6 +351,70 @@ void NeighboursView::rerun()
                           .arg(m_query ? tr("hand") : tr("object"))
                           .arg(m_onePerVideo->isChecked() ? tr(", one per video") : QString())
                           .arg(ms, 0, 'f', 1));
+}
+
+void NeighboursView::chooseEmbedding()
+{
+    const QString checkpoint = QFileDialog::getOpenFileName(
+        this, tr("Embed with checkpoint"), QString(), tr("Checkpoints (*.pt *.pth);;All (*)"));
+    if (checkpoint.isEmpty())
+        return;
+    const QStringList kinds{tr("Head features, object network (§8 neighbours)"),
+                            tr("Head features, hand network (TSC+OHC hand → object query)"),
+                            tr("Trunk features, object network (512-d, the linear probe's)")};
+    bool ok = false;
+    const QString kind = QInputDialog::getItem(this, tr("Embed with checkpoint"), tr("Features:"),
+                                               kinds, 0, false, &ok);
+    if (!ok)
+        return;
+    EmbedJobRequest request;
+    request.checkpoint = checkpoint;
+    const qsizetype choice = kinds.indexOf(kind);
+    request.options.layer = choice == 2 ? ml::EmbeddingLayer::Trunk : ml::EmbeddingLayer::Head;
+    request.options.network =
+        choice == 1 ? ml::EmbeddingNetwork::Hand : ml::EmbeddingNetwork::Object;
+    embedWithCheckpoint(std::move(request));
+}
+
+int NeighboursView::embedWithCheckpoint(EmbedJobRequest request)
+{
+    db::Project* project = m_session.project();
+    if (!project || m_embedJob) {
+        m_status->setText(project ? tr("An embedding is already running.")
+                                  : tr("Open a project to embed its crops."));
+        return 0;
+    }
+    try {
+        m_embedJob = submitEmbedJob(*m_session.jobs(), *project, request);
+    } catch (const std::exception& e) {
+        m_status->setText(QString::fromUtf8(e.what()));
+        return 0;
+    }
+    m_embed->setText(tr("Cancel embedding"));
+    m_status->setText(tr("Embedding the crops with %1… (progress in the Jobs dock)")
+                          .arg(QFileInfo(request.checkpoint).fileName()));
+    m_embedRequest = std::move(request);
+    return m_embedJob;
+}
+
+void NeighboursView::onEmbedFinished(const JobOutcome& outcome)
+{
+    m_embedJob = 0;
+    const EmbedJobRequest& request = m_embedRequest;
+    m_embed->setText(tr("Embed with checkpoint…"));
+    if (outcome.status != JobOutcome::Status::Succeeded) {
+        m_status->setText(tr("Embedding stopped: %1").arg(outcome.message));
+        return;
+    }
+    refreshFileChoices();
+    QString error;
+    const bool hand = request.options.network == ml::EmbeddingNetwork::Hand;
+    if (!(hand ? openQueryEmbeddings(request.out, &error) : openEmbeddings(request.out, &error))) {
+        m_status->setText(error);
+        return;
+    }
+    if (hand)
+        m_queryFile->setCurrentIndex(std::max(0, m_queryFile->findData(request.out)));
 }
 
 QImage NeighboursView::thumbnail(const NeighbourSet& set, qint64 row, bool hand)

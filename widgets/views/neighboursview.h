@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "widgets/neighbours/embedjob.h"
 #include "widgets/neighbours/neighbourset.h"
 
 #include <QWidget>
@@ -13,10 +14,12 @@ class QComboBox;
 class QLabel;
 class QLineEdit;
 class QListWidget;
+class QPushButton;
 class QSpinBox;
 
 namespace hp::ui {
 
+struct JobOutcome;
 class ProjectSession;
 class StripCrops;
 
@@ -29,7 +32,9 @@ class StripCrops;
 /// for TSC+OHC (the query is the crop's row in a second, hand-network embedding file; the
 /// results are object crops). Double-clicking a neighbour asks to show its video frame
 /// (browseRequested). Searches are exact and run on the GUI thread (one pass over the rows:
-/// milliseconds for tens of thousands); crops come from the strips. GUI thread only.
+/// milliseconds for tens of thousands); crops come from the strips. "Embed with checkpoint…"
+/// embeds the project's crops in-process (embedWithCheckpoint) and then searches the new
+/// file. GUI thread only.
 class NeighboursView : public QWidget {
     Q_OBJECT
 public:
@@ -55,6 +60,14 @@ public:
     /// Same with a row of the query set.
     bool showNeighboursOfRow(qint64 row);
 
+    /// Embeds the project's strip crops with `request` as a compute job of the session's
+    /// JobRunner (progress and Cancel in the Jobs dock; the button cancels too). When it
+    /// succeeds the file is listed and opened: as the searched set, or for the hand network as
+    /// the query set. Returns the job id, 0 without a project or while one runs (status line).
+    int embedWithCheckpoint(EmbedJobRequest request);
+    /// The running embed job, 0 when none.
+    int embedJob() const noexcept { return m_embedJob; }
+
     void setK(int k);
     void setOnePerVideo(bool enabled);
 
@@ -72,6 +85,8 @@ private:
     void refreshFileChoices();
     void rerun();
     void activate(int index);
+    void chooseEmbedding();
+    void onEmbedFinished(const JobOutcome& outcome);
     QImage thumbnail(const NeighbourSet& set, qint64 row, bool hand);
 
     ProjectSession& m_session;
@@ -88,6 +103,9 @@ private:
     QLabel* m_queryImage;
     QListWidget* m_grid;
     QLabel* m_status;
+    QPushButton* m_embed;
+    int m_embedJob = 0;
+    EmbedJobRequest m_embedRequest; ///< of m_embedJob
 };
 
 } // namespace hp::ui

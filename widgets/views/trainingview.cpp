@@ -351,8 +351,9 @@ void TrainingView::startJob(const QString& kind, const QJsonObject& config)
     if (!project || !schema)
         return;
     QString error;
-    const qint64 pid = startHeadlessJob(QCoreApplication::applicationFilePath(), *schema, config,
-                                        QString::fromStdString(project->file().string()), &error);
+    const qint64 pid = startHeadlessJob(
+        m_executable.isEmpty() ? QCoreApplication::applicationFilePath() : m_executable, *schema,
+        config, QString::fromStdString(project->file().string()), &error);
     if (!pid)
         QMessageBox::warning(this, tr("Start job"), error);
     QTimer::singleShot(kRefreshMs, this, &TrainingView::refresh);

@@ -35,6 +35,9 @@ public:
 
     /// Re-reads jobs, the selected jobs' metric series and the current job's log.
     void refresh();
+    /// The `handprobe` executable that started jobs run (default: this application's file);
+    /// a driver that is not handprobe itself (bench_gui_tour) points it at the real one.
+    void setExecutable(const QString& path) { m_executable = path; }
 
 protected:
     void showEvent(QShowEvent* event) override;
@@ -64,6 +67,7 @@ private:
     QPushButton* m_resume;
     QPushButton* m_cancel;
     QTimer* m_timer;
+    QString m_executable;
     qint64 m_logJob = 0;
     std::size_t m_logLines = 0;
 };

@@ -16,14 +16,15 @@
 #include "core/neighbours/cosineindex.h"
 #include "db/jobrepository.h"
 #include "db/project.h"
-#include "db/trackrepository.h"
 #include "db/videorepository.h"
+#include "ml/embedding/cropembedding.h"
 #include "ml/states/checkpoint.h"
 #include "ml/states/embedder.h"
 #include "ml/states/linearprobe.h"
 #include "ml/states/statecrops.h"
 #include "ml/states/strips.h"
 #include "ml/states/trainer.h"
+#include "widgets/neighbours/projectstrips.h"
 
 #include <nlohmann/json.hpp>
 
@@ -57,48 +58,6 @@ std::string_view trackSplit(std::string_view participant)
     if (std::find(test.begin(), test.end(), participant) != test.end())
         return "test";
     return "train"; // the train list, and participants the split does not name
-}
-
-/// Every object-track segment of the project with its strips and per-sample boxes.
-std::vector<ml::TrackStrip> projectStrips(db::Project& project)
-{
-    db::VideoRepository videos(project.connection());
-    db::TrackRepository tracks(project.connection());
-    const fs::path data = project.dataDir();
-    std::vector<ml::TrackStrip> out;
-    for (const db::VideoRecord& video : videos.list()) {
-        tracks.forEachObjectTrack(video.id, [&](const db::ObjectTrackRecord& record) {
-            const auto& samples = record.track.samples;
-            for (const db::TrackSegmentRecord& segment : record.segments) {
-                if (segment.objectStrip.empty())
-                    continue;
-                ml::TrackStrip s;
-                s.name = segment.name;
-                s.video = video.code;
-                s.participant = video.participant;
-                s.segmentId = segment.id;
-                s.objectStrip = core::resolveInside(data, segment.objectStrip);
-                if (!segment.handStrip.empty())
-                    s.handStrip = core::resolveInside(data, segment.handStrip);
-                s.length = segment.range.count;
-                for (int k = 0; k < segment.range.count; ++k) {
-                    const core::ObjectTrackSample& sample =
-                        samples.at(std::size_t(segment.range.first + k));
-                    s.objects.push_back(sample.object.box);
-                    if (sample.hand) {
-                        s.hands.push_back(sample.hand->box);
-                        s.handValid.push_back(k);
-                    } else {
-                        s.hands.push_back(std::nullopt);
-                    }
-                }
-                out.push_back(std::move(s));
-            }
-        });
-    }
-    std::sort(out.begin(), out.end(),
-              [](const ml::TrackStrip& a, const ml::TrackStrip& b) { return a.name < b.name; });
-    return out;
 }
 
 ml::TrainData splitStrips(std::vector<ml::TrackStrip> strips)
@@ -193,7 +152,7 @@ private:
 ml::TrainResult trainRecorded(db::Project& project, const ml::TrainConfig& config,
                               const fs::path& out, bool resume, core::Feedback& feedback)
 {
-    const ml::TrainData data = splitStrips(projectStrips(project));
+    const ml::TrainData data = splitStrips(ui::projectStrips(project));
     std::optional<fs::path> from;
     if (resume) {
         from = ml::latestCheckpoint(out);
@@ -317,34 +276,6 @@ const CommandRegistration trainStatesCommand{{
 
 // ---- embeddings files ---------------------------------------------------------------------
 
-cv::Mat readRgb(const fs::path& file)
-{
-    const std::string bytes = core::readFile(file, std::uint64_t(256) << 20);
-    const cv::Mat bgr =
-        cv::imdecode(cv::Mat(1, int(bytes.size()), CV_8UC1, (void*)bytes.data()), cv::IMREAD_COLOR);
-    if (bgr.empty())
-        throw core::FileError(file, "not a decodable image");
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    return rgb;
-}
-
-std::vector<fs::path> imageFiles(const fs::path& dir)
-{
-    if (!fs::is_directory(dir))
-        throw core::FileError(dir, "is not a folder");
-    std::vector<fs::path> files;
-    for (const auto& entry : fs::directory_iterator(dir)) {
-        const std::string ext = core::toLower(entry.path().extension().string());
-        if (entry.is_regular_file() && (ext == ".jpg" || ext == ".jpeg" || ext == ".png"))
-            files.push_back(entry.path());
-    }
-    std::sort(files.begin(), files.end());
-    if (files.empty())
-        throw core::FileError(dir, "holds no .jpg or .png images");
-    return files;
-}
-
 ml::EmbedderOptions embedderOptions(const Args& args)
 {
     ml::EmbedderOptions o;
@@ -357,63 +288,6 @@ ml::EmbedderOptions embedderOptions(const Args& args)
     return o;
 }
 
-/// Embeds `count` crops in batches of `batch` but never a crop alone when batch > 1: LibTorch's
-/// CPU convolution of a single image takes another path whose results differ in the last bits,
-/// so a lone last crop would embed differently in a sharded run than in the whole one (and
-/// `merge-shards` could not reproduce the unsharded file). Such a crop runs beside a copy.
-std::vector<float> embedWithoutLoneCrop(ml::Embedder& embedder, int batch, std::int64_t count,
-                                        const std::function<cv::Mat(std::int64_t)>& crop,
-                                        core::Feedback& feedback)
-{
-    if (count == 0)
-        return {};
-    const bool pad = batch > 1 && count % batch == 1;
-    std::vector<float> values = embedder.embed(
-        count + pad, [&](std::int64_t i) { return crop(std::min(i, count - 1)); }, feedback);
-    values.resize(std::size_t(count) * std::size_t(embedder.dim()));
-    return values;
-}
-
-/// Embeds every crop of the project's strips (object strips, or hand strips with
-/// `hands`) of the videos in `shard`, rows in segment-name then crop order.
-std::vector<float> embedProject(ml::Embedder& embedder, int batch, db::Project& project, bool hands,
-                                const core::Shard& shard, std::vector<EmbeddingIndexRow>& index,
-                                core::Feedback& feedback)
-{
-    const std::vector<ml::TrackStrip> strips = projectStrips(project);
-    struct Crop {
-        const ml::TrackStrip* strip;
-        int k;
-    };
-    std::vector<Crop> crops;
-    for (const auto& s : strips) {
-        if ((hands && s.handStrip.empty()) || !shard.contains(s.video))
-            continue;
-        for (int k = 0; k < s.length; ++k) {
-            crops.push_back({&s, k});
-            index.push_back({core::str(s.name, "/", k), s.name, s.video, s.participant, k});
-        }
-    }
-    ml::StripCache cache(std::size_t(256) << 20);
-    return embedWithoutLoneCrop(
-        embedder, batch, std::int64_t(crops.size()),
-        [&](std::int64_t i) {
-            const Crop& c = crops[std::size_t(i)];
-            const auto strip =
-                cache.strip(hands ? c.strip->handStrip : c.strip->objectStrip, c.strip->length);
-            return ml::stripCrop(*strip, c.k).clone();
-        },
-        feedback);
-}
-
-std::vector<float> embedImages(ml::Embedder& embedder, int batch,
-                               const std::vector<fs::path>& files, core::Feedback& feedback)
-{
-    return embedWithoutLoneCrop(
-        embedder, batch, std::int64_t(files.size()),
-        [&](std::int64_t i) { return readRgb(files[std::size_t(i)]); }, feedback);
-}
-
 int runEmbed(const Args& args, CommandContext& ctx)
 {
     if (args.has("project") == args.has("images"))
@@ -422,8 +296,6 @@ int runEmbed(const Args& args, CommandContext& ctx)
     const ml::EmbedderOptions options = embedderOptions(args);
     ml::Embedder embedder = ml::Embedder::load(args.value("checkpoint"), options);
     const fs::path out = shardedPath(fs::absolute(args.value("out")), shard);
-    std::vector<EmbeddingIndexRow> index;
-    std::vector<float> values;
     // The part manifest: what `merge-shards --kind embed` checks the parts against.
     json part = {{"checkpoint", fs::absolute(args.value("checkpoint")).lexically_normal().string()},
                  {"model", embedder.describe()},
@@ -433,11 +305,13 @@ int runEmbed(const Args& args, CommandContext& ctx)
                  {"crops", args.value("crops")},
                  {"image_size", args.intValue("image-size")}};
     ctx.feedback.setStage("embed");
+    ml::CropEmbeddings embedded;
     if (args.has("project")) {
         db::Project project = db::Project::open(args.value("project"));
         const bool hands = args.value("crops") == "hand" ||
                            (args.value("crops").empty() && args.value("network") == "hand");
-        values = embedProject(embedder, options.batch, project, hands, shard, index, ctx.feedback);
+        embedded = ml::embedStripCrops(embedder, options.batch, ui::projectStrips(project), hands,
+                                       shard, ctx.feedback);
         json videos = json::array();
         for (const db::VideoRecord& v : db::VideoRepository(project.connection()).list())
             if (shard.contains(v.code))
@@ -445,18 +319,17 @@ int runEmbed(const Args& args, CommandContext& ctx)
         part["project"] = project.file().string();
         part["videos"] = videos;
     } else {
-        std::vector<fs::path> files = imageFiles(args.value("images"));
+        std::vector<fs::path> files = ml::listImageFiles(args.value("images"));
         std::erase_if(files,
                       [&](const fs::path& f) { return !shard.contains(f.filename().string()); });
-        for (const auto& f : files)
-            index.push_back({f.filename().string(), "", "", "", -1});
-        values = embedImages(embedder, options.batch, files, ctx.feedback);
+        embedded = ml::embedImageFiles(embedder, options.batch, files, ctx.feedback);
         part["images"] = fs::absolute(args.value("images")).lexically_normal().string();
     }
+    const std::vector<EmbeddingIndexRow>& index = embedded.index;
     // A shard may own no strip at all; the whole job must have some.
     if (index.empty() && shard.whole())
         throw core::Error("nothing to embed: the project has no track strips");
-    writeEmbeddings(out, values, embedder.dim(), index);
+    writeEmbeddings(out, embedded.values, embedder.dim(), index);
     if (!shard.whole()) {
         part["rows"] = index.size();
         writePartManifest(partManifestPath(out), "embed", shard, part);
@@ -738,7 +611,7 @@ ProbeInputs probeInputs(const Args& args, CommandContext& ctx)
         for (const auto& f : files)
             paths.push_back(core::resolveInside(dir, f));
         ctx.feedback.setStage("embed crops");
-        in.features = embedImages(embedder, options.batch, paths, ctx.feedback);
+        in.features = ml::embedImageFiles(embedder, options.batch, paths, ctx.feedback).values;
         in.dim = embedder.dim();
         in.model = embedder.describe();
     }

@@ -6,6 +6,7 @@
 #include "core/base/files.h"
 #include "core/base/text.h"
 #include "core/io/npy.h"
+#include "ml/acp/acpcheckpoint.h"
 #include "ml/acp/heatmapaccumulator.h"
 
 #include <nlohmann/json.hpp>
@@ -45,6 +46,43 @@ struct Fnv {
 bool wantsGrasp(HeatmapKind kind)
 {
     return kind != HeatmapKind::Roi;
+}
+
+/// The cache entry `key` of a `width` x `height` image, or nullopt (absent, another size,
+/// damaged: a damaged entry is recomputed).
+std::optional<HeatmapResult> readCacheEntry(const fs::path& cacheDir, const std::string& key,
+                                            HeatmapKind kind, int width, int height)
+{
+    try {
+        const fs::path png = cacheDir / (key + ".roi.png");
+        if (!fs::exists(png))
+            return std::nullopt;
+        const cv::Mat raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+        if (raw.type() != CV_16UC1 || raw.cols != width || raw.rows != height)
+            return std::nullopt;
+        HeatmapResult result;
+        raw.convertTo(result.roi, CV_32F, 1.0 / 65535);
+        result.fromCache = true;
+        if (wantsGrasp(kind)) {
+            const core::NdArray patches = core::readNpy(cacheDir / (key + ".patches.npy"));
+            if (patches.dtype != core::DType::Float32 || patches.shape.size() != 2 ||
+                patches.shape[1] != kPatchColumns)
+                return std::nullopt;
+            const std::span<const float> v = patches.values<float>();
+            GraspAccumulator grasp(width, height, kGraspCount);
+            for (std::int64_t i = 0; i < patches.shape[0]; ++i) {
+                const float* row = v.data() + i * kPatchColumns;
+                grasp.add({row[0], row[1], row[2], row[3]}, {row + 4, std::size_t(kGraspCount)});
+            }
+            result.patches = patches.shape[0];
+            result.maps = grasp.average();
+            if (kind == HeatmapKind::Affordance)
+                result.maps = affordanceMaps(result.roi, result.maps, kGraspCount);
+        }
+        return result;
+    } catch (const std::exception&) {
+        return std::nullopt;
+    }
 }
 
 /// The exact average where covered; elsewhere the normalised Gaussian smoothing of the
@@ -144,16 +182,15 @@ HeatmapPredictor::HeatmapPredictor(const fs::path& checkpoint, fs::path cacheDir
 
 HeatmapPredictor::~HeatmapPredictor() = default;
 
-std::string HeatmapPredictor::cacheKey(std::string_view frameId, const HeatmapSettings& settings,
-                                       const cv::Mat* handMask) const
+std::string heatmapCacheKey(const fs::path& checkpoint, std::int64_t step, std::string_view frameId,
+                            const HeatmapSettings& settings, const cv::Mat* handMask)
 {
     Fnv fnv;
     std::error_code ec;
-    const fs::path canonical = fs::weakly_canonical(m_checkpoint, ec);
-    fnv.add((ec ? m_checkpoint : canonical).string());
-    fnv.add(core::str(fs::file_size(m_checkpoint, ec), ":",
-                      fs::last_write_time(m_checkpoint, ec).time_since_epoch().count(), ":",
-                      m_predictor.info().step));
+    const fs::path canonical = fs::weakly_canonical(checkpoint, ec);
+    fnv.add((ec ? checkpoint : canonical).string());
+    fnv.add(core::str(fs::file_size(checkpoint, ec), ":",
+                      fs::last_write_time(checkpoint, ec).time_since_epoch().count(), ":", step));
     fnv.add(frameId);
     std::string scales;
     for (const double s : settings.grid.scales)
@@ -170,43 +207,37 @@ std::string HeatmapPredictor::cacheKey(std::string_view frameId, const HeatmapSe
     return text;
 }
 
+std::optional<HeatmapResult> lookupCachedHeatmap(const fs::path& checkpoint,
+                                                 const fs::path& cacheDir, std::string_view frameId,
+                                                 const HeatmapSettings& settings, int width,
+                                                 int height, const cv::Mat* handMask)
+{
+    if (cacheDir.empty())
+        return std::nullopt;
+    std::int64_t step = 0;
+    try {
+        step = readModelCheckpointInfo(checkpoint).step;
+    } catch (const std::exception&) {
+        return std::nullopt; // loading it says why
+    }
+    return readCacheEntry(cacheDir, heatmapCacheKey(checkpoint, step, frameId, settings, handMask),
+                          settings.kind, width, height);
+}
+
+std::string HeatmapPredictor::cacheKey(std::string_view frameId, const HeatmapSettings& settings,
+                                       const cv::Mat* handMask) const
+{
+    return heatmapCacheKey(m_checkpoint, m_predictor.info().step, frameId, settings, handMask);
+}
+
 std::optional<HeatmapResult> HeatmapPredictor::cached(std::string_view frameId,
                                                       const HeatmapSettings& settings, int width,
                                                       int height, const cv::Mat* handMask) const
 {
     if (m_cacheDir.empty())
         return std::nullopt;
-    const std::string key = cacheKey(frameId, settings, handMask);
-    try {
-        const fs::path png = m_cacheDir / (key + ".roi.png");
-        if (!fs::exists(png))
-            return std::nullopt;
-        const cv::Mat raw = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-        if (raw.type() != CV_16UC1 || raw.cols != width || raw.rows != height)
-            return std::nullopt;
-        HeatmapResult result;
-        raw.convertTo(result.roi, CV_32F, 1.0 / 65535);
-        result.fromCache = true;
-        if (wantsGrasp(settings.kind)) {
-            const core::NdArray patches = core::readNpy(m_cacheDir / (key + ".patches.npy"));
-            if (patches.dtype != core::DType::Float32 || patches.shape.size() != 2 ||
-                patches.shape[1] != kPatchColumns)
-                return std::nullopt;
-            const std::span<const float> v = patches.values<float>();
-            GraspAccumulator grasp(width, height, kGraspCount);
-            for (std::int64_t i = 0; i < patches.shape[0]; ++i) {
-                const float* row = v.data() + i * kPatchColumns;
-                grasp.add({row[0], row[1], row[2], row[3]}, {row + 4, std::size_t(kGraspCount)});
-            }
-            result.patches = patches.shape[0];
-            result.maps = grasp.average();
-            if (settings.kind == HeatmapKind::Affordance)
-                result.maps = affordanceMaps(result.roi, result.maps, kGraspCount);
-        }
-        return result;
-    } catch (const std::exception&) {
-        return std::nullopt; // a damaged entry is recomputed
-    }
+    return readCacheEntry(m_cacheDir, cacheKey(frameId, settings, handMask), settings.kind, width,
+                          height);
 }
 
 void HeatmapPredictor::publish(const HeatmapUpdate& update,

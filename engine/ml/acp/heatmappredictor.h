@@ -69,6 +69,25 @@ struct HeatmapResult {
     double seconds = 0;
 };
 
+/// The cache key of a frame (the caller's stable id, e.g. "P01_11:3279") and settings for the
+/// checkpoint file `checkpoint` at optimiser step `step`: hex of a 64-bit FNV-1a hash of the
+/// checkpoint (canonical path, size, modification time, step), the frame id, the settings and
+/// the hand mask's bytes. Pure apart from stat() of the file; thread-safe.
+std::string heatmapCacheKey(const std::filesystem::path& checkpoint, std::int64_t step,
+                            std::string_view frameId, const HeatmapSettings& settings,
+                            const cv::Mat* handMask = nullptr);
+
+/// Looks a heatmap up in `cacheDir` without loading the network: the checkpoint's step comes
+/// from its metadata (readModelCheckpointInfo, a few KB read), so a hit costs the PNG decode
+/// (milliseconds) instead of the model load (seconds). The result of a `width` x `height`
+/// image, or nullopt when there is no complete entry of that size; never throws for a damaged
+/// entry or an unreadable checkpoint (nullopt: compute() will say what is wrong). Thread-safe.
+std::optional<HeatmapResult> lookupCachedHeatmap(const std::filesystem::path& checkpoint,
+                                                 const std::filesystem::path& cacheDir,
+                                                 std::string_view frameId,
+                                                 const HeatmapSettings& settings, int width,
+                                                 int height, const cv::Mat* handMask = nullptr);
+
 /// Thread-safety: compute() runs on one worker thread at a time; latest() and cancel via the
 /// Feedback may be called from any thread.
 class HeatmapPredictor {
@@ -79,9 +98,7 @@ public:
                      const PredictorOptions& options = {});
     ~HeatmapPredictor();
 
-    /// The cache key of a frame (the caller's stable id, e.g. "P01_11:3279") and settings:
-    /// hex of a 64-bit hash of the checkpoint (path, size, time, step), the frame id, the
-    /// settings and the hand mask's bytes.
+    /// heatmapCacheKey() of this predictor's checkpoint and step.
     std::string cacheKey(std::string_view frameId, const HeatmapSettings& settings,
                          const cv::Mat* handMask = nullptr) const;
     /// The cached result, or nullopt. Never throws for a damaged cache entry (it is ignored).

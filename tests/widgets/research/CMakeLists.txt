@@ -8,3 +8,9 @@ hp_add_qtest(tst_embeddingview SOURCES tst_embeddingview.cpp LIBS handprobe::wid
 hp_add_qtest(tst_heatmapcompute SOURCES tst_heatmapcompute.cpp
              LIBS handprobe::widgets hp_ml_acp torch TIMEOUT 300)
 target_precompile_headers(tst_heatmapcompute REUSE_FROM hp_ml_models)
+add_dependencies(tst_heatmapcompute handprobe) # the --screenshot row runs it
+# The neighbour panel's in-process embed job against `handprobe embed` (a random ResNet-18).
+hp_add_qtest(tst_neighboursembed SOURCES tst_neighboursembed.cpp
+             LIBS handprobe::widgets hp_ml_models torch opencv_imgproc TIMEOUT 300)
+target_precompile_headers(tst_neighboursembed REUSE_FROM hp_ml_models)
+add_dependencies(tst_neighboursembed handprobe)

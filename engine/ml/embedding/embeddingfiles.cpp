@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "app/cli/commands/embeddingfiles.h"
+#include "ml/embedding/embeddingfiles.h"
 
 #include "core/base/error.h"
 #include "core/base/files.h"
@@ -8,7 +8,7 @@
 
 namespace fs = std::filesystem;
 
-namespace hp::app {
+namespace hp::ml {
 
 fs::path indexPath(const fs::path& npy)
 {
@@ -59,4 +59,4 @@ Embeddings readEmbeddings(const fs::path& file)
     return e;
 }
 
-} // namespace hp::app
+} // namespace hp::ml

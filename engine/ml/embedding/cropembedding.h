@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Embedding crops with a state-feature network (reference §4.2: trunk features for the linear
+// probe; §8: head features for neighbours): every crop of a project's track strips, or the
+// images of a folder. The one implementation behind `handprobe embed` and the GUI's
+// "Embed with checkpoint…"; the rows come out in the same order in both.
+#pragma once
+
+#include "core/base/shard.h"
+#include "ml/embedding/embeddingfiles.h"
+#include "ml/states/embedder.h"
+#include "ml/states/strips.h"
+
+#include <opencv2/core/mat.hpp>
+
+#include <filesystem>
+#include <vector>
+
+namespace hp::core {
+class Feedback;
+}
+
+namespace hp::ml {
+
+/// Embeddings in memory: rows x dim row-major, one index row per embedding.
+struct CropEmbeddings {
+    std::vector<float> values;
+    int dim = 0;
+    std::vector<EmbeddingIndexRow> index;
+};
+
+/// Embeds every crop of `strips` in their order, crop k of a strip after crop k - 1: the
+/// object strips, or with `hands` the hand strips (strips without one are skipped); only the
+/// strips whose video `shard` contains. Index ids are "track/k". Strips are decoded through a
+/// 256 MB cache. Blocking; progress in crops, cancellable per batch (core::CanceledError).
+/// Throws core::FileError for a missing or malformed strip. Uses `embedder` from this thread.
+CropEmbeddings embedStripCrops(Embedder& embedder, int batch, const std::vector<TrackStrip>& strips,
+                               bool hands, const core::Shard& shard, core::Feedback& feedback);
+
+/// Embeds the images `files` (any size, resized by the embedder) in that order; index ids are
+/// the file names. Blocking, as embedStripCrops(); throws core::FileError naming a file that
+/// does not decode.
+CropEmbeddings embedImageFiles(Embedder& embedder, int batch,
+                               const std::vector<std::filesystem::path>& files,
+                               core::Feedback& feedback);
+
+/// The .jpg/.jpeg/.png files of `dir` (not recursive) in sorted name order. Throws
+/// core::FileError when `dir` is not a folder or holds no such image.
+std::vector<std::filesystem::path> listImageFiles(const std::filesystem::path& dir);
+
+/// Decodes an image file (at most 256 MB) to 8-bit RGB. Throws core::FileError.
+cv::Mat readRgbImage(const std::filesystem::path& file);
+
+} // namespace hp::ml
