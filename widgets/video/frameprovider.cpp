@@ -77,11 +77,11 @@ FrameProvider::FrameProvider(const Options& options)
 
 FrameProvider::~FrameProvider() = default;
 
-void FrameProvider::requestFrame(quint64 requestId, qint64 frameIndex)
+void FrameProvider::requestFrame(quint64 requestId, qint64 frameIndex, bool proxyOk)
 {
     {
         std::lock_guard lock(m_mutex);
-        m_pending = Request{requestId, frameIndex};
+        m_pending = Request{requestId, frameIndex, proxyOk};
     }
     schedule();
 }
@@ -117,16 +117,54 @@ void FrameProvider::open(quint64 openId, const QString& path, const QString& ind
     for (std::int64_t i = 0; i < info.frameCount; ++i)
         (*times)[std::size_t(i)] = m_reader->frameTime(i);
     m_frameCount = info.frameCount;
+    m_openId = openId;
     Q_EMIT opened(openId, VideoMeta{path, info, std::move(times)});
 }
 
 void FrameProvider::close()
 {
+    m_proxy.reset();
     m_reader.reset();
     m_cache.clear();
     m_frameCount = 0;
     m_lastServed = -1;
     m_aheadLeft = 0;
+}
+
+void FrameProvider::attachProxy(quint64 openId, const QString& proxyFile)
+{
+    if (!m_reader || openId != m_openId)
+        return; // another video is open by now
+    std::string whyNot;
+    m_proxy =
+        core::ScrubProxy::open(proxyFile.toStdString(), m_reader->path(), m_frameCount, &whyNot);
+    Q_EMIT proxyAttached(openId, bool(m_proxy), QString::fromStdString(whyNot));
+}
+
+QImage FrameProvider::proxyImage(const Request& request)
+{
+    try {
+        m_proxy->frame(request.frame, *m_scratch);
+        return toQImage(*m_scratch);
+    } catch (const core::Error& e) {
+        // Never trusted again: the drag goes on with the decoder, the player rebuilds it.
+        m_proxy.reset();
+        Q_EMIT proxyAttached(m_openId, false, QString::fromUtf8(e.what()));
+        return {};
+    }
+}
+
+QImage FrameProvider::decodeYielding(qint64 target)
+{
+    for (qint64 k = m_reader->decodeFrom(target); k < target; ++k) {
+        {
+            std::lock_guard lock(m_mutex);
+            if (m_pending)
+                return {};
+        }
+        m_reader->frame(k, *m_scratch);
+    }
+    return image(target);
 }
 
 QImage FrameProvider::image(qint64 index)
@@ -160,6 +198,8 @@ QImage FrameProvider::decodeFor(const Request& request)
 {
     const qint64 target = request.frame;
     const bool scrubbing = m_scrubbing.load(std::memory_order_relaxed);
+    if (scrubbing && m_proxy)
+        return decodeYielding(target); // the proxy frame is on screen already: no stand-in
     const qint64 start = m_reader->decodeFrom(target);
     if (!scrubbing || target - start <= kStandInAfterFrames)
         return image(target);
@@ -214,10 +254,19 @@ void FrameProvider::serve()
         m_direction = request.frame > m_lastServed ? 1 : -1;
     QImage frame;
     try {
-        if (const QImage* cached = m_cache.find(request.frame))
+        if (const QImage* cached = m_cache.find(request.frame)) {
             frame = *cached;
-        else
+        } else {
+            if (request.proxyOk && m_proxy) {
+                if (QImage fromProxy = proxyImage(request); !fromProxy.isNull()) {
+                    m_lastServed = request.frame;
+                    m_aheadLeft = 0; // a drag on the proxy needs no read-ahead
+                    Q_EMIT proxyFrameReady(request.id, request.frame, fromProxy);
+                    return;
+                }
+            }
             frame = decodeFor(request);
+        }
     } catch (const std::exception& e) {
         Q_EMIT frameFailed(request.id, request.frame, QString::fromUtf8(e.what()));
         return;
@@ -228,7 +277,7 @@ void FrameProvider::serve()
 
     // Read ahead in the direction of travel.
     m_lastServed = request.frame;
-    if (m_direction < 0 && m_scrubbing.load(std::memory_order_relaxed)) {
+    if ((m_direction < 0 || m_proxy) && m_scrubbing.load(std::memory_order_relaxed)) {
         m_aheadLeft = 0;
         return;
     }
@@ -249,7 +298,7 @@ void FrameProvider::readAhead()
             return; // serve() is queued and restarts read-ahead from the new frame
     }
     if (!m_reader || m_aheadLeft <= 0 || m_aheadNext < 0 || m_aheadNext >= m_frameCount ||
-        (m_direction < 0 && m_scrubbing.load(std::memory_order_relaxed)))
+        ((m_direction < 0 || m_proxy) && m_scrubbing.load(std::memory_order_relaxed)))
         return;
     const qint64 index = m_aheadNext;
     m_aheadNext += m_direction;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "core/video/lrucache.h"
+#include "core/video/scrubproxy.h"
 #include "core/video/videoreader.h"
 
 #include <QImage>
@@ -55,6 +56,12 @@ struct VideoMeta {
 /// the cache holds), so the next steps back are served from memory; and a newer request for a
 /// frame between the run's first kept frame and the target stops the run at once (that frame
 /// is cached already or on the way), so the decoder does not finish a frame nobody waits for.
+///
+/// With a scrub proxy attached (attachProxy), a request that allows it and is not cached is
+/// answered at once from the proxy with exactly its frame at proxy quality (proxyFrameReady),
+/// with no decoding; a full-quality request during a drag then decodes without a stand-in and
+/// gives way to any newer request between two frames of its run (the reader keeps its place,
+/// so asking again resumes it).
 class FrameProvider : public QObject {
     Q_OBJECT
 public:
@@ -73,7 +80,9 @@ public:
 
     /// Asks for frame `frameIndex`, replacing any request not yet started. Thread-safe, never
     /// blocks. Requests before open() succeeded, or outside the video, answer frameFailed.
-    void requestFrame(quint64 requestId, qint64 frameIndex);
+    /// `proxyOk`: a frame not cached may come from the scrub proxy (proxyFrameReady) when one
+    /// is attached.
+    void requestFrame(quint64 requestId, qint64 frameIndex, bool proxyOk = false);
 
     /// While a timeline drag is on, nothing is read ahead backwards: a backward read-ahead step
     /// past the frames the reader keeps decodes the whole GOP before the next request can
@@ -95,6 +104,9 @@ public Q_SLOTS:
     void open(quint64 openId, const QString& path, const QString& indexCacheDir);
     /// Closes the current video and drops the cache.
     void close();
+    /// Uses `proxyFile` (see core::ScrubProxy) as the scrub proxy of video `openId` when it is
+    /// the open one and the file is intact and current; answers proxyAttached.
+    void attachProxy(quint64 openId, const QString& proxyFile);
 
 Q_SIGNALS:
     void opened(quint64 openId, const hp::ui::VideoMeta& meta);
@@ -108,11 +120,18 @@ Q_SIGNALS:
     /// request, always before its frameReady or frameFailed.
     void framePreview(quint64 requestId, qint64 frameIndex, const QImage& image);
     void frameFailed(quint64 requestId, qint64 frameIndex, const QString& message);
+    /// Frame `frameIndex` itself for request `requestId`, from the scrub proxy: exact, at proxy
+    /// quality and size (`image` may be smaller than the video). Instead of frameReady.
+    void proxyFrameReady(quint64 requestId, qint64 frameIndex, const QImage& image);
+    /// Whether attachProxy(openId, …) took the proxy; `message` says why not (one line), or,
+    /// after a proxy frame failed to read, why the proxy was dropped (`ok` false).
+    void proxyAttached(quint64 openId, bool ok, const QString& message);
 
 private:
     struct Request {
         quint64 id = 0;
         qint64 frame = 0;
+        bool proxyOk = false;
     };
     /// Serves the latest pending request (queued from requestFrame()).
     void serve();
@@ -124,6 +143,12 @@ private:
     /// takes more than a few frames. Returns the frame, or a null image when a newer request
     /// made the rest of the run pointless. Throws core::Error.
     QImage decodeFor(const Request& request);
+    /// Decodes up to `target` frame by frame, returning a null image as soon as a newer
+    /// request is pending. Throws core::Error.
+    QImage decodeYielding(qint64 target);
+    /// The proxy's frame for `request` converted, or a null image when the proxy failed (it is
+    /// dropped and proxyAttached(…, false, why) sent).
+    QImage proxyImage(const Request& request);
     /// The cached frame nearest to `index` within `radius` frames (not `index`), or -1.
     qint64 nearestCached(qint64 index, qint64 radius) const;
     /// Frames of the converted-image cache that read-ahead or a kept run may fill (half the
@@ -134,6 +159,8 @@ private:
 
     const Options m_options;
     std::unique_ptr<core::VideoReader> m_reader; ///< provider thread only
+    std::unique_ptr<core::ScrubProxy> m_proxy;   ///< provider thread only
+    quint64 m_openId = 0;                        ///< of the open video
     core::LruCache<QImage> m_cache;              ///< provider thread only
     std::unique_ptr<cv::Mat> m_scratch;          ///< decode buffer, reused
     qint64 m_frameCount = 0;                     ///< provider thread only

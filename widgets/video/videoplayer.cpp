@@ -3,21 +3,26 @@
 
 #include "core/base/error.h"
 #include "core/base/feedback.h"
+#include "core/video/scrubproxy.h"
 #include "widgets/timeline/timelineview.h"
 #include "widgets/video/collapsingrow.h"
 #include "widgets/video/loaderpool.h"
 #include "widgets/video/overlaylegend.h"
 #include "widgets/video/playbackcontroller.h"
+#include "widgets/video/scrubproxybuilder.h"
 #include "widgets/video/videoannotations.h"
 #include "widgets/video/videoview.h"
 
 #include <QComboBox>
 #include <QFutureWatcher>
 #include <QLabel>
+#include <QMainWindow>
 #include <QPointer>
 #include <QShortcut>
 #include <QSpinBox>
+#include <QStatusBar>
 #include <QStyle>
+#include <QTimer>
 #include <QToolButton>
 #include <QVBoxLayout>
 #include <QtConcurrent>
@@ -55,6 +60,8 @@ QToolButton* transportButton(QStyle::StandardPixmap icon, const QString& tip, QW
 VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
     : QWidget(parent)
     , m_provider(std::make_unique<FrameProviderThread>())
+    , m_proxyBuilder(new ScrubProxyBuilder(this))
+    , m_settle(new QTimer(this))
     , m_controller(new PlaybackController(this))
     , m_view(new VideoView(this))
     , m_legend(new OverlayLegend(this))
@@ -106,6 +113,33 @@ VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
                 m_view->setMessage(message);
                 setBusy(Busy::FirstFrame, false);
             });
+    connect(provider, &FrameProvider::proxyFrameReady, this,
+            [this](quint64 requestId, qint64 frame, const QImage& image) {
+                if (showAnswer(requestId, frame, image, true))
+                    m_settle->start();
+            });
+    connect(provider, &FrameProvider::proxyAttached, this, &VideoPlayer::onProxyAttached);
+    m_settle->setSingleShot(true);
+    m_settle->setInterval(kSettleMs);
+    connect(m_settle, &QTimer::timeout, this, &VideoPlayer::replaceProxyPicture);
+    connect(m_proxyBuilder, &ScrubProxyBuilder::progress, this,
+            [this](quint64 buildId, double fraction) {
+                if (buildId == m_openId)
+                    showProxyStatus(tr("Building the scrub proxy of %1… %2%")
+                                        .arg(m_source.code)
+                                        .arg(qRound(fraction * 100)));
+            });
+    connect(m_proxyBuilder, &ScrubProxyBuilder::finished, this,
+            [this](quint64 buildId, bool ok, const QString& message) {
+                if (buildId != m_openId)
+                    return;
+                if (ok) {
+                    m_proxyBuilt = true;
+                    attachProxy();
+                } else if (!message.isEmpty()) {
+                    showProxyStatus(tr("Scrub proxy not built: %1").arg(message), 10000);
+                }
+            });
     connect(m_view, &VideoView::framePainted, this, &VideoPlayer::onFramePainted);
     connect(m_view, &VideoView::zoomChanged, this, &VideoPlayer::refreshLabels);
 
@@ -131,10 +165,14 @@ VideoPlayer::VideoPlayer(bool withTimeline, QWidget* parent)
         connect(m_timeline, &TimelineView::seekRequested, m_controller, &PlaybackController::seek);
         connect(m_timeline, &TimelineView::scrubStarted, this, [this] {
             m_controller->pause();
+            m_scrubbing = true;
             m_provider->provider()->setScrubbing(true);
         });
-        connect(m_timeline, &TimelineView::scrubFinished, this,
-                [this] { m_provider->provider()->setScrubbing(false); });
+        connect(m_timeline, &TimelineView::scrubFinished, this, [this] {
+            m_scrubbing = false;
+            m_provider->provider()->setScrubbing(false);
+            replaceProxyPicture();
+        });
         connect(m_timeline, &TimelineView::trackClicked, this, [this](int row) {
             selectTrack(row);
             Q_EMIT trackSelected(row);
@@ -271,6 +309,9 @@ void VideoPlayer::openVideo(const VideoSource& source, qint64 startFrame, Annota
     m_annotations.reset();
     m_highlightRow = -1;
     m_pendingStart = startFrame;
+    m_proxyReady = false;
+    m_proxyBuilt = false;
+    m_proxyBuilder->cancel();
     m_firstRequestOfVideo = m_nextRequest;
     m_requestedAt.clear();
     m_title->setText(source.code);
@@ -301,6 +342,8 @@ void VideoPlayer::closeVideo(const QString& message)
     m_meta = {};
     m_annotations.reset();
     m_highlightRow = -1;
+    m_proxyReady = false;
+    m_proxyBuilder->cancel();
     m_firstRequestOfVideo = m_nextRequest;
     m_requestedAt.clear();
     m_title->clear();
@@ -399,7 +442,56 @@ void VideoPlayer::onOpened(quint64 openId, const VideoMeta& meta)
         std::clamp<qint64>(m_pendingStart, 0, std::max<qint64>(0, meta.info.frameCount - 1));
     m_controller->setVideo(meta.info.frameCount, meta.info.fps, start); // requests `start`
     refreshLabels();
+    if (!m_source.proxyDir.isEmpty() && !meta.info.isFrameFolder)
+        attachProxy(); // the proxy built before; onProxyAttached builds it when there is none
     Q_EMIT videoOpened(meta);
+}
+
+QString VideoPlayer::proxyFile() const
+{
+    return QString::fromStdString(
+        core::scrubProxyPath(m_source.proxyDir.toStdString(), m_source.path.toStdString())
+            .string());
+}
+
+void VideoPlayer::attachProxy()
+{
+    FrameProvider* provider = m_provider->provider();
+    QMetaObject::invokeMethod(
+        provider,
+        [provider, openId = m_openId, file = proxyFile()] { provider->attachProxy(openId, file); },
+        Qt::QueuedConnection);
+}
+
+void VideoPlayer::onProxyAttached(quint64 openId, bool ok, const QString& message)
+{
+    if (openId != m_openId)
+        return;
+    m_proxyReady = ok;
+    if (ok) {
+        showProxyStatus(tr("Scrub proxy of %1 ready").arg(m_source.code), 3000);
+        return;
+    }
+    if (m_proxyBuilt) { // built this time and still refused, or damaged while in use
+        showProxyStatus(tr("Scrub proxy not used: %1").arg(message), 10000);
+        return;
+    }
+    showProxyStatus(tr("Building the scrub proxy of %1…").arg(m_source.code));
+    m_proxyBuilder->start(openId, m_source.path, m_source.indexCacheDir, proxyFile());
+}
+
+void VideoPlayer::showProxyStatus(const QString& text, int timeoutMs)
+{
+    if (auto* window = qobject_cast<QMainWindow*>(this->window()))
+        window->statusBar()->showMessage(text, timeoutMs);
+    Q_EMIT proxyStatus(text);
+}
+
+void VideoPlayer::replaceProxyPicture()
+{
+    m_settle->stop();
+    if (hasVideo() && m_view->isProxy())
+        requestFrameAt(m_controller->position(), false);
 }
 
 void VideoPlayer::seek(qint64 frame)
@@ -414,22 +506,33 @@ void VideoPlayer::requestFrame(qint64 frame)
 {
     if (m_timeline)
         m_timeline->setPosition(frame);
+    requestFrameAt(frame, m_scrubbing && m_proxyReady);
+}
+
+void VideoPlayer::requestFrameAt(qint64 frame, bool proxyOk)
+{
     if (!hasVideo())
         return;
     const quint64 id = m_nextRequest++;
     m_requestedAt.insert(id, m_clock.nsecsElapsed());
-    m_provider->provider()->requestFrame(id, frame);
+    m_provider->provider()->requestFrame(id, frame, proxyOk);
 }
 
 void VideoPlayer::onFrameReady(quint64 requestId, qint64 frame, const QImage& image)
 {
+    showAnswer(requestId, frame, image, false);
+}
+
+bool VideoPlayer::showAnswer(quint64 requestId, qint64 frame, const QImage& image, bool proxy)
+{
     if (requestId < m_firstRequestOfVideo || requestId <= m_shownRequest)
-        return; // an earlier video's frame, or overtaken by a newer one
+        return false; // an earlier video's frame, or overtaken by a newer one
     m_shownRequest = requestId;
-    showPicture(requestId, frame, image, true);
+    showPicture(requestId, frame, image, true, proxy);
     // Requests up to this one are answered or were replaced: forget them.
     for (auto it = m_requestedAt.begin(); it != m_requestedAt.end();)
         it = it.key() <= requestId ? m_requestedAt.erase(it) : std::next(it);
+    return true;
 }
 
 void VideoPlayer::onFramePreview(quint64 requestId, qint64 frame, const QImage& image)
@@ -439,12 +542,14 @@ void VideoPlayer::onFramePreview(quint64 requestId, qint64 frame, const QImage& 
     showPicture(requestId, frame, image, false);
 }
 
-void VideoPlayer::showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact)
+void VideoPlayer::showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact,
+                              bool proxy)
 {
     m_paintRequest = requestId;
     m_paintRequestedAt = m_requestedAt.value(requestId, -1);
     m_paintExact = exact;
-    m_view->setFrame(image, frame);
+    m_paintProxy = proxy;
+    m_view->setFrame(image, frame, QSize(m_meta.info.width, m_meta.info.height), proxy);
     setBusy(Busy::FirstFrame, false);
     refreshOverlay();
     refreshLabels();
@@ -461,7 +566,7 @@ void VideoPlayer::onFramePainted(qint64 frame)
         Q_EMIT pictureDisplayed(frame, latency);
     }
     if (m_paintExact)
-        Q_EMIT frameDisplayed(frame, latency);
+        Q_EMIT frameDisplayed(frame, latency, m_paintProxy);
 }
 
 void VideoPlayer::setBusy(int what, bool on)

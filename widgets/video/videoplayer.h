@@ -14,6 +14,7 @@
 class QComboBox;
 class QLabel;
 class QSpinBox;
+class QTimer;
 class QToolButton;
 
 namespace hp::core {
@@ -25,6 +26,7 @@ namespace hp::ui {
 class CollapsingRow;
 class OverlayLegend;
 class PlaybackController;
+class ScrubProxyBuilder;
 class TimelineView;
 class VideoAnnotations;
 class VideoView;
@@ -39,6 +41,8 @@ struct VideoSource {
     QString code;          ///< 'P01_11'
     QString path;          ///< absolute media path (file or EPIC frame folder)
     QString indexCacheDir; ///< `<project>.data/video-index/`, or empty
+    /// `<project>.data/proxies/`, or empty: no scrub proxy (see core::ScrubProxy).
+    QString proxyDir;
 };
 
 /// The video player of the browser and the track inspector: the VideoView with its overlay
@@ -46,6 +50,12 @@ struct VideoSource {
 /// time, go-to-frame) and optionally the timeline lanes. It owns the FrameProvider thread and
 /// the PlaybackController and wires them: a position change requests the frame (latest wins)
 /// and the image arriving is shown with the overlay of exactly that frame.
+///
+/// Scrub proxy: when the source has a proxyDir, the first showing of a video file builds its
+/// all-intra proxy in the background (ScrubProxyBuilder, lowest priority, progress in the main
+/// window's status bar); once attached, a timeline drag shows exactly the frame under the
+/// cursor from the proxy (labelled "proxy" on the view), and the full-quality frame from the
+/// decoder replaces it when the drag rests for kSettleMs or ends.
 ///
 /// Keyboard (while focus is inside the player): Space play/pause, ←/→ one frame (Shift: 10),
 /// J/K/L shuttle, Home/End, Ctrl+G go to frame, F fit, 1 actual size, +/- zoom.
@@ -99,13 +109,19 @@ public:
     /// nullptr without a timeline.
     TimelineView* timeline() const noexcept { return m_timeline; }
     FrameProvider* provider() const noexcept { return m_provider->provider(); }
+    /// Whether a scrub proxy is attached to the open video (drags show proxy frames).
+    bool hasProxy() const noexcept { return m_proxyReady; }
+
+    /// How long a drag must rest on a proxy frame before the full-quality frame is asked for.
+    static constexpr int kSettleMs = 120;
 
 Q_SIGNALS:
     void videoOpened(const hp::ui::VideoMeta& meta);
     void videoFailed(const QString& message);
     void annotationsLoaded();
-    /// A requested frame reached the screen, `latencyMs` after it was requested.
-    void frameDisplayed(qint64 frame, double latencyMs);
+    /// A requested frame reached the screen, `latencyMs` after it was requested; `proxy`: at
+    /// scrub-proxy quality (the exact frame; the full-quality one follows when the drag rests).
+    void frameDisplayed(qint64 frame, double latencyMs, bool proxy);
     /// The first picture for a request reached the screen, `latencyMs` after the request: a
     /// stand-in (the nearest frame at hand, shown with its own number while the requested one
     /// decodes, see FrameProvider::framePreview) or the requested frame itself. At most once
@@ -113,16 +129,33 @@ Q_SIGNALS:
     void pictureDisplayed(qint64 frame, double latencyMs);
     /// The user picked a track on the timeline (row of annotations()->tracks).
     void trackSelected(int row);
+    /// What the scrub proxy is doing ("Building the scrub proxy of P01_11… 40%", "ready",
+    /// why it failed), as also shown in the main window's status bar.
+    void proxyStatus(const QString& text);
 
 private:
     void buildTransport(CollapsingRow* bar);
     void installShortcuts();
     void requestFrame(qint64 frame);
+    /// Requests `frame`; `proxyOk`: the scrub proxy may answer.
+    void requestFrameAt(qint64 frame, bool proxyOk);
+    /// Asks for the full-quality frame at the position when a proxy picture is on screen.
+    void replaceProxyPicture();
+    void onProxyAttached(quint64 openId, bool ok, const QString& message);
+    void showProxyStatus(const QString& text, int timeoutMs = 0);
     void onOpened(quint64 openId, const VideoMeta& meta);
     void onFrameReady(quint64 requestId, qint64 frame, const QImage& image);
+    /// Shows the exact frame answering `requestId` (from the decoder, or the proxy); false
+    /// when it came too late (an earlier video's, or overtaken).
+    bool showAnswer(quint64 requestId, qint64 frame, const QImage& image, bool proxy);
+    /// The open video's proxy file in the source's proxyDir.
+    QString proxyFile() const;
+    /// Asks the provider to attach proxyFile() to the open video (answer: onProxyAttached).
+    void attachProxy();
     void onFramePreview(quint64 requestId, qint64 frame, const QImage& image);
     /// Puts `image` (frame `frame`, for request `requestId`) on screen.
-    void showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact);
+    void showPicture(quint64 requestId, qint64 frame, const QImage& image, bool exact,
+                     bool proxy = false);
     void onFramePainted(qint64 frame);
     void refreshOverlay();
     void refreshLabels();
@@ -134,6 +167,8 @@ private:
     void setBusy(int what, bool on);
 
     std::unique_ptr<FrameProviderThread> m_provider;
+    ScrubProxyBuilder* m_proxyBuilder;
+    QTimer* m_settle; ///< single shot: the drag rested on a proxy frame
     PlaybackController* m_controller;
     VideoView* m_view;
     OverlayLegend* m_legend;
@@ -165,6 +200,10 @@ private:
     quint64 m_paintRequest = 0;
     qint64 m_paintRequestedAt = -1;
     bool m_paintExact = false;
+    bool m_paintProxy = false;
+    bool m_scrubbing = false;         ///< a timeline drag is on
+    bool m_proxyReady = false;        ///< the provider has the open video's proxy
+    bool m_proxyBuilt = false;        ///< this open built it already (no second build)
     quint64 m_lastPictureRequest = 0; ///< the newest request that got pictureDisplayed
 };
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/video/videoview.h"
 
+#include <QFontMetrics>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QWheelEvent>
@@ -26,11 +27,15 @@ VideoView::VideoView(QWidget* parent)
     setToolTip(tr("Wheel: zoom · drag: pan · double-click: fit"));
 }
 
-void VideoView::setFrame(const QImage& image, qint64 frameIndex)
+void VideoView::setFrame(const QImage& image, qint64 frameIndex, const QSize& frameSize, bool proxy)
 {
-    const bool newSize = image.size() != m_image.size();
+    const QSize size = frameSize.isEmpty() ? image.size() : frameSize;
+    const bool newSize = size != m_frameSize;
     m_image = image;
+    m_frameSize = size;
+    m_proxy = proxy;
     m_frameIndex = frameIndex;
+    m_unpainted = true;
     m_message.clear();
     if (newSize && !m_fit)
         clampCenter();
@@ -40,8 +45,10 @@ void VideoView::setFrame(const QImage& image, qint64 frameIndex)
 void VideoView::clear(const QString& message)
 {
     m_image = QImage();
+    m_frameSize = {};
+    m_proxy = false;
     m_frameIndex = -1;
-    m_paintedIndex = -1;
+    m_unpainted = false;
     m_overlay = {};
     m_message = message;
     update();
@@ -71,7 +78,7 @@ double VideoView::scale() const
 {
     if (!m_fit || m_image.isNull())
         return m_scale;
-    return std::min(double(width()) / m_image.width(), double(height()) / m_image.height());
+    return std::min(double(width()) / m_frameSize.width(), double(height()) / m_frameSize.height());
 }
 
 QRectF VideoView::imageRect() const
@@ -79,7 +86,7 @@ QRectF VideoView::imageRect() const
     if (m_image.isNull())
         return {};
     const double s = scale();
-    const QSizeF size(m_image.width() * s, m_image.height() * s);
+    const QSizeF size(m_frameSize.width() * s, m_frameSize.height() * s);
     if (m_fit)
         return QRectF(QPointF((width() - size.width()) / 2, (height() - size.height()) / 2), size);
     return QRectF(QPointF(width() / 2.0 - m_center.x() * s, height() / 2.0 - m_center.y() * s),
@@ -120,8 +127,8 @@ void VideoView::clampCenter()
 {
     if (m_image.isNull())
         return;
-    m_center.setX(std::clamp(m_center.x(), 0.0, double(m_image.width())));
-    m_center.setY(std::clamp(m_center.y(), 0.0, double(m_image.height())));
+    m_center.setX(std::clamp(m_center.x(), 0.0, double(m_frameSize.width())));
+    m_center.setY(std::clamp(m_center.y(), 0.0, double(m_frameSize.height())));
 }
 
 void VideoView::paintEvent(QPaintEvent*)
@@ -130,19 +137,30 @@ void VideoView::paintEvent(QPaintEvent*)
     painter.fillRect(rect(), QColor(0x1f, 0x21, 0x24));
     if (!m_image.isNull()) {
         const QRectF target = imageRect();
-        // Smooth when shrinking; sharp pixels when zoomed in, as a frame inspector should be.
-        painter.setRenderHint(QPainter::SmoothPixmapTransform, scale() < 1);
+        // Smooth when shrinking; sharp pixels when zoomed in, as a frame inspector should be
+        // (a proxy is smooth always: its pixels are not the video's).
+        painter.setRenderHint(QPainter::SmoothPixmapTransform, m_proxy || scale() < 1);
         painter.drawImage(target, m_image);
         if (m_overlay.detections.frameNumber == m_frameIndex + 1)
             paintOverlay(painter, target, QRectF(rect()).intersected(target), m_overlay, m_options);
+    }
+    if (m_proxy && !m_image.isNull()) {
+        // Discreet: the picture is the exact frame, only its quality is lower.
+        const QString text = tr("proxy");
+        const QFontMetrics metrics(font());
+        const QRect box(width() - metrics.horizontalAdvance(text) - 14, 6,
+                        metrics.horizontalAdvance(text) + 8, metrics.height() + 2);
+        painter.fillRect(box, QColor(0, 0, 0, 140));
+        painter.setPen(QColor(0xd1, 0xd5, 0xdb));
+        painter.drawText(box, Qt::AlignCenter, text);
     }
     if (!m_message.isEmpty()) {
         painter.setPen(QColor(0xe5, 0xe7, 0xeb));
         painter.drawText(rect().adjusted(12, 12, -12, -12), Qt::AlignCenter | Qt::TextWordWrap,
                          m_message);
     }
-    if (m_frameIndex >= 0 && m_frameIndex != m_paintedIndex) {
-        m_paintedIndex = m_frameIndex;
+    if (m_frameIndex >= 0 && m_unpainted) {
+        m_unpainted = false;
         Q_EMIT framePainted(m_frameIndex);
     }
 }
@@ -162,7 +180,7 @@ void VideoView::mousePressEvent(QMouseEvent* event)
         if (m_fit) {
             // Panning starts from what is shown, so the first drag does not jump.
             m_scale = scale();
-            m_center = QPointF(m_image.width() / 2.0, m_image.height() / 2.0);
+            m_center = QPointF(m_frameSize.width() / 2.0, m_frameSize.height() / 2.0);
         }
         m_panning = true;
         m_panStart = event->position();

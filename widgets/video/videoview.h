@@ -19,7 +19,11 @@ public:
     explicit VideoView(QWidget* parent = nullptr);
 
     /// Shows `image` as frame `frameIndex` (shared, implicitly; the view does not modify it).
-    void setFrame(const QImage& image, qint64 frameIndex);
+    /// `frameSize` is the video's frame size the image stands for (zoom, pan and overlay are
+    /// in its pixels; empty: the image's size); `proxy` marks a scrub-proxy picture, labelled
+    /// "proxy" in a corner.
+    void setFrame(const QImage& image, qint64 frameIndex, const QSize& frameSize = {},
+                  bool proxy = false);
     /// Drops the frame and shows `message` instead ("No video", an error, "Indexing… 40%").
     void clear(const QString& message = {});
     void setMessage(const QString& message);
@@ -30,6 +34,8 @@ public:
     /// The frame index of the image shown, -1 when none.
     qint64 frameIndex() const noexcept { return m_frameIndex; }
     const QImage& image() const noexcept { return m_image; }
+    /// Whether the picture shown is a scrub-proxy frame.
+    bool isProxy() const noexcept { return m_proxy; }
     bool isFit() const noexcept { return m_fit; }
     /// Screen pixels per video pixel.
     double scale() const;
@@ -44,7 +50,8 @@ public Q_SLOTS:
     void zoomBy(double factor, const QPointF& anchor);
 
 Q_SIGNALS:
-    /// A paint put frame `frameIndex` on screen for the first time (for latency probes).
+    /// A paint put the picture last set (frame `frameIndex`) on screen for the first time
+    /// (for latency probes; a full-quality picture replacing a proxy of the same frame counts).
     void framePainted(qint64 frameIndex);
     void zoomChanged();
 
@@ -61,8 +68,10 @@ private:
     void clampCenter();
 
     QImage m_image;
+    QSize m_frameSize; ///< video pixels the image stands for
+    bool m_proxy = false;
     qint64 m_frameIndex = -1;
-    qint64 m_paintedIndex = -1;
+    bool m_unpainted = false; ///< the picture set has not been painted yet
     QString m_message;
     FrameOverlay m_overlay;
     OverlayOptions m_options;

@@ -170,6 +170,7 @@ bool BrowserView::openVideo(qint64 videoId, qint64 frame, qint64 trackId)
     source.code = QString::fromStdString(video->code);
     source.path = QString::fromStdString(project->resolvePath(video->path).string());
     source.indexCacheDir = QString::fromStdString((project->dataDir() / "video-index").string());
+    source.proxyDir = QString::fromStdString((project->dataDir() / "proxies").string());
     m_pendingTrack = same ? 0 : trackId;
     m_player->openVideo(source, frame,
                         same ? AnnotationLoader{}

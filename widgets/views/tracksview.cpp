@@ -337,6 +337,7 @@ void TracksView::showTrack(int sourceRow)
     source.code = QString::fromStdString(video->code);
     source.path = QString::fromStdString(project->resolvePath(video->path).string());
     source.indexCacheDir = QString::fromStdString((project->dataDir() / "video-index").string());
+    source.proxyDir = QString::fromStdString((project->dataDir() / "proxies").string());
     m_trackFps = video->fps;
     m_trackVideo = row.videoId;
     const bool sameVideo = m_player->source().videoId == row.videoId;

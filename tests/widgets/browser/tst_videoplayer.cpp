@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The decode thread, the playback controller and the player: frame-exact display, latest
-// request wins, keyboard shortcuts, track selection -> seek -> displayed frame.
+// request wins, keyboard shortcuts, track selection -> seek -> displayed frame, scrub proxies.
+#include "core/base/feedback.h"
+#include "core/video/scrubproxy.h"
+#include "core/video/videoreader.h"
 #include "widgets/timeline/timelineview.h"
 #include "widgets/video/collapsingrow.h"
 #include "widgets/video/frameprovider.h"
 #include "widgets/video/playbackcontroller.h"
+#include "widgets/video/scrubproxybuilder.h"
 #include "widgets/video/videoplayer.h"
 #include "widgets/video/videoview.h"
 
@@ -12,6 +16,7 @@
 #include "testsupport.h"
 
 #include <QApplication>
+#include <QFile>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QSignalSpy>
@@ -377,6 +382,103 @@ private Q_SLOTS:
         QTest::mouseRelease(timeline, Qt::LeftButton, {}, at(61.5));
         QVERIFY(showsFrame(player, 61));
         QCOMPARE(player.controller()->position(), qint64(61));
+    }
+
+    void proxyBuilderWritesAProxyAndCancels()
+    {
+        ui::ScrubProxyBuilder builder(nullptr, 0); // nice 0: done quickly on a loaded machine
+        QSignalSpy finished(&builder, &ui::ScrubProxyBuilder::finished);
+        QSignalSpy progress(&builder, &ui::ScrubProxyBuilder::progress);
+        const QString file = m_dir.path() + QStringLiteral("/built/pattern.hpscrub");
+        builder.start(3, source().path, {}, file);
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 20000);
+        QCOMPARE(finished.first().at(0).toULongLong(), quint64(3));
+        QVERIFY2(finished.first().at(1).toBool(), qPrintable(finished.first().at(2).toString()));
+        QVERIFY(progress.count() > 0);
+        QCOMPARE(progress.last().at(1).toDouble(), 1.0);
+        QVERIFY(core::ScrubProxy::open(file.toStdString(), m_video, kFrames));
+
+        const QString other = m_dir.path() + QStringLiteral("/built/canceled.hpscrub");
+        finished.clear();
+        builder.start(4, source().path, {}, other);
+        builder.cancel();
+        QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 20000);
+        QCOMPARE(finished.first().at(1).toBool(), false);
+        QCOMPARE(finished.first().at(2).toString(), QString());
+        QVERIFY(!QFile::exists(other));
+    }
+
+    void dragShowsExactProxyFramesThenFullQuality()
+    {
+        ui::VideoSource s = source();
+        s.proxyDir = m_dir.path() + QStringLiteral("/proxies");
+        {
+            auto reader = core::VideoReader::open(m_video);
+            core::Feedback feedback;
+            core::buildScrubProxy(*reader, core::scrubProxyPath(s.proxyDir.toStdString(), m_video),
+                                  core::ScrubProxyOptions{}, feedback);
+        }
+        ui::VideoPlayer player(true);
+        player.resize(900, 600);
+        player.show();
+        QSignalSpy displayed(&player, &ui::VideoPlayer::frameDisplayed);
+        player.openVideo(s, 0);
+        QVERIFY(showsFrame(player, 0));
+        QTRY_VERIFY_WITH_TIMEOUT(player.hasProxy(), 5000);
+        ui::TimelineView* timeline = player.timeline();
+        const int y = int(timeline->rowRect(0, 0).center().y());
+        const auto at = [&](double frame) { return QPointF(timeline->xOf(frame), y).toPoint(); };
+        const auto move = [&](double frame) {
+            QMouseEvent event(QEvent::MouseMove, QPointF(at(frame)),
+                              timeline->mapToGlobal(at(frame)), Qt::NoButton, Qt::LeftButton,
+                              Qt::NoModifier);
+            QApplication::sendEvent(timeline, &event);
+        };
+        // Frames 47 and 23 lie 11 frames after their keyframes: the proxy has them at once.
+        QTest::mousePress(timeline, Qt::LeftButton, {}, at(5.5));
+        for (double f : {47.5, 23.5}) {
+            move(f);
+            QTRY_VERIFY_WITH_TIMEOUT(player.displayedFrame() == qint64(f), 5000);
+            if (!player.view()->isProxy())
+                continue; // the decoder had it cached already
+            QCOMPARE(test::patternNumber(player.view()->image()), qint64(f));
+            QVERIFY(player.frameText().contains(QString::number(qint64(f))));
+        }
+        QVERIFY(std::any_of(displayed.begin(), displayed.end(),
+                            [](const QList<QVariant>& args) { return args.at(2).toBool(); }));
+        // Resting on a proxy frame brings the full-quality one, while the button is still down.
+        move(71.5);
+        QTRY_VERIFY_WITH_TIMEOUT(player.displayedFrame() == 71 && !player.view()->isProxy(), 5000);
+        QCOMPARE(test::patternNumber(player.view()->image()), qint64(71));
+        QTRY_VERIFY_WITH_TIMEOUT(displayed.last().at(0).toLongLong() == 71 &&
+                                     !displayed.last().at(2).toBool(),
+                                 5000); // painted, as full quality
+        // Releasing asks for it at once.
+        move(35.5);
+        QTest::mouseRelease(timeline, Qt::LeftButton, {}, at(35.5));
+        QTRY_VERIFY_WITH_TIMEOUT(player.displayedFrame() == 35 && !player.view()->isProxy(), 5000);
+        QCOMPARE(test::patternNumber(player.view()->image()), qint64(35));
+    }
+
+    void damagedProxyIsNotUsed()
+    {
+        ui::VideoSource s = source();
+        s.proxyDir = m_dir.path() + QStringLiteral("/damaged-proxies");
+        const auto file = core::scrubProxyPath(s.proxyDir.toStdString(), m_video);
+        std::filesystem::create_directories(file.parent_path());
+        QFile junk(QString::fromStdString(file.string()));
+        QVERIFY(junk.open(QIODevice::WriteOnly));
+        junk.write(QByteArray(4096, 'x'));
+        junk.close();
+        ui::VideoPlayer player(true);
+        QSignalSpy status(&player, &ui::VideoPlayer::proxyStatus);
+        player.openVideo(s, 0);
+        QVERIFY(showsFrame(player, 0));
+        // Refused and rebuilt in the background (at nice 19: not waited for here).
+        QTRY_VERIFY_WITH_TIMEOUT(!status.isEmpty(), 10000);
+        QVERIFY2(status.first().at(0).toString().startsWith(QStringLiteral("Building")),
+                 qPrintable(status.first().at(0).toString()));
+        QVERIFY(!player.hasProxy());
     }
 
     void transportCollapsesInANarrowPlayer()
