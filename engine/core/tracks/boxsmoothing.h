@@ -22,4 +22,10 @@ namespace hp::core {
 std::vector<Box> smoothAndDilate(std::span<const Box> boxes, const Quirks& quirks, int window = 10,
                                  double dilation = 0.2);
 
+/// smoothAndDilate(boxes, ...)[at[k]] for each k (bit-identical), computed only at those
+/// positions (medianFilterPairAt): the miner needs the boxes of the sampled entries only.
+/// Returns at.size() boxes. Throws InvalidArgument when a position is outside `boxes`.
+std::vector<Box> smoothAndDilateAt(std::span<const Box> boxes, std::span<const int> at,
+                                   const Quirks& quirks, int window = 10, double dilation = 0.2);
+
 } // namespace hp::core

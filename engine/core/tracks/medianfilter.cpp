@@ -2,6 +2,7 @@
 #include "core/tracks/medianfilter.h"
 
 #include "core/base/error.h"
+#include "core/base/text.h"
 
 #include <algorithm>
 #include <cmath>
@@ -169,6 +170,43 @@ void slidingMedianPair(std::span<const double> a, std::span<const double> b, int
     }
 }
 
+/// slidingMedianPair at the positions `at` only: each window is ranked on its own. A value's
+/// rank is the number of values below it plus the equal ones before it, so the ranks are
+/// 0..size-1 and the value of rank r is sorted[r]; it is picked with a select (bits kept).
+void rankedMedianPair(std::span<const double> a, std::span<const double> b, int size,
+                      EvenMedian even, std::span<const int> at, std::span<double> outA,
+                      std::span<double> outB)
+{
+    const int before = size / 2;
+    const std::size_t full = std::size_t(size);
+    const double mid = double(full / 2);
+    const bool mean = full % 2 == 0 && even == EvenMedian::Mean;
+    const Lanes one = Lanes{} + 1.0;
+    const Lanes zero{};
+    std::vector<Lanes> window(full);
+    for (std::size_t k = 0; k < at.size(); ++k) {
+        for (std::size_t j = 0; j < full; ++j) {
+            const int x = at[k] - before + int(j);
+            window[j] = Lanes{valueAt(a, x), valueAt(b, x)};
+        }
+        Lanes upper{};
+        Lanes lower{};
+        for (std::size_t i = 0; i < full; ++i) {
+            const Lanes v = window[i];
+            Lanes rank{};
+            for (std::size_t j = 0; j < i; ++j)
+                rank += window[j] <= v ? one : zero;
+            for (std::size_t j = i + 1; j < full; ++j)
+                rank += window[j] < v ? one : zero;
+            upper = rank == mid ? v : upper;
+            lower = rank == mid - 1 ? v : lower;
+        }
+        const Lanes median = mean ? (lower + upper) / 2 : upper;
+        outA[k] = median[0];
+        outB[k] = median[1];
+    }
+}
+
 bool hasNan(std::span<const double> x) noexcept
 {
     return std::any_of(x.begin(), x.end(), [](double v) { return std::isnan(v); });
@@ -192,6 +230,29 @@ void medianFilterPair(std::span<const double> a, std::span<const double> b, int 
         return;
     }
     slidingMedianPair(a, b, size, even, outA, outB);
+}
+
+void medianFilterPairAt(std::span<const double> a, std::span<const double> b, int size,
+                        EvenMedian even, std::span<const int> at, std::span<double> outA,
+                        std::span<double> outB)
+{
+    checkSize(size);
+    if (b.size() != a.size() || outA.size() != at.size() || outB.size() != at.size())
+        throw InvalidArgument("median filter pair", "the series or outputs differ in length");
+    for (const int p : at)
+        if (p < 0 || std::size_t(p) >= a.size())
+            throw InvalidArgument("median filter pair",
+                                  str("position ", p, " is outside the ", a.size(), " values"));
+    if (hasNan(a) || hasNan(b)) {
+        const std::vector<double> ma = slidingMedian(a, size, even);
+        const std::vector<double> mb = slidingMedian(b, size, even);
+        for (std::size_t k = 0; k < at.size(); ++k) {
+            outA[k] = ma[std::size_t(at[k])];
+            outB[k] = mb[std::size_t(at[k])];
+        }
+        return;
+    }
+    rankedMedianPair(a, b, size, even, at, outA, outB);
 }
 
 std::vector<double> medianFilter(std::span<const double> x, int size, EvenMedian even)

@@ -34,6 +34,16 @@ std::vector<double> medianFilter(std::span<const double> x, int size,
 void medianFilterPair(std::span<const double> a, std::span<const double> b, int size,
                       EvenMedian even, std::span<double> outA, std::span<double> outB);
 
+/// medianFilterPair at the positions `at` only: outA[k] = medianFilter(a, size, even)[at[k]]
+/// and outB[k] likewise (bit-identical), for outputs of at.size() values. Each window is
+/// ranked on its own, O(size²) per position: cheaper than sliding over every value when the
+/// positions are sparse (every 5th or 6th entry of a track). Throws InvalidArgument when
+/// size < 1, a and b differ in length, an output is not at.size() long or a position is
+/// outside a. Thread-safe.
+void medianFilterPairAt(std::span<const double> a, std::span<const double> b, int size,
+                        EvenMedian even, std::span<const int> at, std::span<double> outA,
+                        std::span<double> outB);
+
 /// `scipy.ndimage.generic_filter(x, np.nanmedian, size, mode='reflect')` (reference §2.2):
 /// the same windows, NaNs ignored, the two middle values averaged for an even count, NaN when
 /// the whole window is NaN. Throws InvalidArgument when size < 1.

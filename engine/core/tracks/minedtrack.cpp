@@ -31,48 +31,53 @@ MinedObjectTrack mineObjectTrack(ObjectTrack track, std::span<const FrameDetecti
         objectBoxes[e] = object.box;
         scoreSum += object.score;
     }
-    const std::vector<Box> objectCrops = smoothAndDilate(objectBoxes, quirks);
 
     TrackHandOptions handOptions;
     handOptions.quirks = quirks;
     const std::vector<int> hands =
         handMatches ? associateTrackHands(track, frames, *handMatches, handOptions)
                     : associateTrackHands(track, frames, handOptions);
+    // The hand boxes of the entries with a hand, compacted; where in that sequence each
+    // sampled entry with a hand sits.
+    const std::vector<int> positions = samplePositions(int(n), sampleRate);
     std::vector<Box> handBoxes;
     handBoxes.reserve(n);
-    for (std::size_t e = 0; e < n; ++e)
-        if (hands[e] >= 0)
-            handBoxes.push_back(frames[std::size_t(track.entries[e].frame)].hands[hands[e]].box);
-    const std::vector<Box> handCrops = smoothAndDilate(handBoxes, quirks);
+    std::vector<int> handPositions;
+    handPositions.reserve(positions.size());
+    std::size_t next = 0; // next sampled position
+    for (std::size_t e = 0; e < n; ++e) {
+        const bool sampled = next < positions.size() && int(e) == positions[next];
+        next += sampled ? 1 : 0;
+        if (hands[e] < 0)
+            continue;
+        if (sampled)
+            handPositions.push_back(int(handBoxes.size()));
+        handBoxes.push_back(frames[std::size_t(track.entries[e].frame)].hands[hands[e]].box);
+    }
+    // Only the sampled entries' boxes are kept, so only theirs are smoothed.
+    const std::vector<Box> objectCrops = smoothAndDilateAt(objectBoxes, positions, quirks);
+    const std::vector<Box> handCrops = smoothAndDilateAt(handBoxes, handPositions, quirks);
 
     MinedObjectTrack mined;
     mined.sampleRate = sampleRate;
     mined.meanScore = n ? scoreSum / double(n) : 0.0;
-    const std::vector<int> positions = samplePositions(int(n), sampleRate);
     mined.samples.reserve(positions.size());
-    std::size_t handAt = 0; // position in the compacted hand sequence
-    std::size_t next = 0;   // next sampled position
-    for (std::size_t e = 0; e < n && next < positions.size(); ++e) {
-        const bool hasHand = hands[e] >= 0;
-        if (int(e) == positions[next]) {
-            const TrackEntry& entry = track.entries[e];
-            const FrameDetections& frame = frames[std::size_t(entry.frame)];
-            ObjectTrackSample s;
-            s.entry = int(e);
-            s.frame = entry.frame;
-            s.objectIndex = entry.object;
-            s.object = frame.objects[std::size_t(entry.object)];
-            s.objectCrop = objectCrops[e];
-            if (hasHand) {
-                s.handIndex = hands[e];
-                s.hand = frame.hands[std::size_t(hands[e])];
-                s.handCrop = handCrops[handAt];
-            }
-            mined.samples.push_back(std::move(s));
-            ++next;
+    std::size_t handAt = 0; // position in handCrops
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+        const int e = positions[k];
+        const TrackEntry& entry = track.entries[std::size_t(e)];
+        const FrameDetections& frame = frames[std::size_t(entry.frame)];
+        ObjectTrackSample& s = mined.samples.emplace_back();
+        s.entry = e;
+        s.frame = entry.frame;
+        s.objectIndex = entry.object;
+        s.object = frame.objects[std::size_t(entry.object)];
+        s.objectCrop = objectCrops[k];
+        if (hands[std::size_t(e)] >= 0) {
+            s.handIndex = hands[std::size_t(e)];
+            s.hand = frame.hands[std::size_t(s.handIndex)];
+            s.handCrop = handCrops[handAt++];
         }
-        if (hasHand)
-            ++handAt;
     }
     mined.segments = splitSegments(int(mined.samples.size()), sampleRate);
     mined.track = std::move(track);

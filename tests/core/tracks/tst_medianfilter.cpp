@@ -165,6 +165,18 @@ private Q_SLOTS:
             medianFilterPair(a, b, size, even, ma, mb);
             QVERIFY(sameValues(ma, medianFilter(a, size, even)));
             QVERIFY(sameValues(mb, medianFilter(b, size, even)));
+            // Every third position, ranked window by window: the same values.
+            std::vector<int> at;
+            Values pickedA, pickedB;
+            for (int i = 0; i < length; i += 3) {
+                at.push_back(i);
+                pickedA.push_back(ma[std::size_t(i)]);
+                pickedB.push_back(mb[std::size_t(i)]);
+            }
+            Values ra(at.size()), rb(at.size());
+            medianFilterPairAt(a, b, size, even, at, ra, rb);
+            QVERIFY(sameValues(ra, pickedA));
+            QVERIFY(sameValues(rb, pickedB));
         }
     }
     void pairRejectsUnequalLengths()
@@ -173,6 +185,11 @@ private Q_SLOTS:
         Values ma(3), mb(3);
         QVERIFY_THROWS_EXCEPTION(InvalidArgument,
                                  medianFilterPair(a, b, 3, EvenMedian::Upper, ma, mb));
+        const Values c{1, 2, 3};
+        const std::vector<int> outside{3};
+        Values one(1), other(1);
+        QVERIFY_THROWS_EXCEPTION(
+            InvalidArgument, medianFilterPairAt(a, c, 3, EvenMedian::Upper, outside, one, other));
     }
 
     void agreesWithScipy()
@@ -239,6 +256,25 @@ private Q_SLOTS:
         }
     }
 
+    // The miner smooths only the sampled entries: the same boxes, bit for bit, in both quirk
+    // modes (upper median and mean of the even window).
+    void smoothAndDilateAtPicksTheSameBoxes()
+    {
+        hp::bench::SynthRandom random(5);
+        std::vector<Box> boxes;
+        for (int i = 0; i < 47; ++i) {
+            const double l = random.uniform(0, 0.5), t = random.uniform(0, 0.5);
+            boxes.push_back({l, t, l + 0.01 * random.below(20), t + 0.01 * random.below(30)});
+        }
+        const std::vector<int> at{0, 5, 6, 23, 45, 46};
+        for (const Quirks& quirks : {Quirks::reference(), Quirks::fixed()}) {
+            const std::vector<Box> all = smoothAndDilate(boxes, quirks);
+            const std::vector<Box> picked = smoothAndDilateAt(boxes, at, quirks);
+            QCOMPARE(picked.size(), at.size());
+            for (std::size_t k = 0; k < at.size(); ++k)
+                QCOMPARE(picked[k], all[std::size_t(at[k])]);
+        }
+    }
     void smoothAndDilateConstantBox()
     {
         // w = 0.1, h = 0.2: w' = 0.1*1.2*228 = 27.36, h' = 0.2*1.2*128 = 30.72 = side, so the
