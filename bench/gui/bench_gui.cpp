@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // bench_gui [--out DIR] [--json FILE] [--quick] [--only video|project|timeline]
+//           [--screenshot PNG] (the window in mid-drag on a proxy frame, 456x256 video)
 //
 // The video browser under load, in a real event loop (offscreen unless a display is set):
 //   * scrubbing: the mouse drags across the whole timeline of a 456x256 59.94 fps video and
@@ -7,6 +8,11 @@
 //     requested frame that reaches the screen, the time from its drag event to its paint
 //     (p50, p95, max), and (rows "... 1st") the time to the first picture painted for a drag
 //     event, a stand-in (the nearest frame at hand, with its own number) or the exact frame;
+//   * the scrub proxy: its build (ScrubProxyBuilder at nice 0 so the time means something on a
+//     loaded machine; the GUI builds at nice 19) under the stall probe, time per minute of
+//     video and size on disk; then the same drag with the proxy attached (rows "... proxy":
+//     drag event -> exact frame painted, from the proxy or the cache; "... release": button
+//     released -> full-quality frame painted);
 //   * playback at 1x and 4x: frames shown per second and request-to-paint latency;
 //   * opening a project with 100 videos and 50k object tracks: time until the browser shows
 //     its first frame and the track table holds every row;
@@ -17,6 +23,7 @@
 // frame is not the one requested at rest (frame identity check).
 #include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
+#include "core/video/scrubproxy.h"
 #include "core/video/testpattern.h"
 #include "core/video/videowriter.h"
 #include "db/connection.h"
@@ -31,6 +38,7 @@
 #include "widgets/timeline/timelineview.h"
 #include "widgets/tracks/tracktablemodel.h"
 #include "widgets/video/playbackcontroller.h"
+#include "widgets/video/scrubproxybuilder.h"
 #include "widgets/video/videoannotations.h"
 #include "widgets/video/videoplayer.h"
 #include "widgets/video/videoview.h"
@@ -233,17 +241,30 @@ std::int64_t patternNumber(const QImage& image)
 }
 
 /// Drags across the player's timeline from the first to the last frame and back, `sweepMs`
-/// each way, one mouse move every 16 ms. Returns two rows: the latencies from a drag event to
-/// its exact frame painted (`name`), and to the first picture painted for it, a stand-in or
-/// the exact frame (`name` + " 1st").
+/// each way, one mouse move every 16 ms. Returns the rows: the latencies from a drag event to
+/// its exact frame painted (`name`; with a proxy, from the proxy or the cache), to the first
+/// picture painted for it, a stand-in or the exact frame (`name` + " 1st"), and with a proxy
+/// from the release to the full-quality frame painted (`name` + " release").
 std::vector<Stats> scrub(ui::VideoPlayer& player, const std::string& name, int sweepMs,
                          bool& identityOk)
 {
     ui::TimelineView* timeline = player.timeline();
     std::vector<double> latencies;
     std::vector<double> firstPictures;
-    const auto connection = QObject::connect(&player, &ui::VideoPlayer::frameDisplayed,
-                                             [&](qint64, double ms) { latencies.push_back(ms); });
+    int proxyFrames = 0;
+    bool released = false;
+    QElapsedTimer releaseClock;
+    double releaseMs = -1;
+    const auto connection = QObject::connect(
+        &player, &ui::VideoPlayer::frameDisplayed, [&](qint64, double ms, bool proxy) {
+            if (released) {
+                if (!proxy && releaseMs < 0)
+                    releaseMs = double(releaseClock.nsecsElapsed()) / 1e6;
+                return;
+            }
+            latencies.push_back(ms);
+            proxyFrames += proxy ? 1 : 0;
+        });
     const auto pictures = QObject::connect(&player, &ui::VideoPlayer::pictureDisplayed,
                                            [&](qint64, double ms) { firstPictures.push_back(ms); });
     const int y = int(timeline->rowRect(0, 0).center().y());
@@ -270,10 +291,12 @@ std::vector<Stats> scrub(ui::VideoPlayer& player, const std::string& name, int s
             spin(16);
         }
     }
+    releaseClock.start();
+    released = true;
     send(QEvent::MouseButtonRelease, x0);
     // The last request settles; the frame shown must be exactly the one asked for.
     const qint64 target = player.controller()->position();
-    waitFor([&] { return player.displayedFrame() == target; }, 5000);
+    waitFor([&] { return player.displayedFrame() == target && !player.view()->isProxy(); }, 5000);
     spin(50);
     probe.stop();
     if (player.displayedFrame() != target ||
@@ -289,7 +312,83 @@ std::vector<Stats> scrub(ui::VideoPlayer& player, const std::string& name, int s
     s.seconds = double(clock.elapsed()) / 1000;
     Stats first = summarise(name + " 1st", firstPictures, probe);
     first.seconds = s.seconds;
-    return {s, first};
+    if (proxyFrames == 0)
+        return {s, first};
+    std::printf("%s: %d of %d exact frames from the proxy\n", name.c_str(), proxyFrames, s.samples);
+    Stats release = summarise(name + " release", {releaseMs}, probe);
+    release.seconds = s.seconds;
+    return {s, first, release};
+}
+
+/// Presses on the timeline at 40% of the video, drags to 60%, and saves `window` once the
+/// proxy frame is painted; then releases.
+void dragScreenshot(QWidget& window, ui::VideoPlayer& player, const std::string& file)
+{
+    ui::TimelineView* timeline = player.timeline();
+    const int y = int(timeline->rowRect(0, 0).center().y());
+    const double frames = double(player.meta().info.frameCount);
+    const auto send = [&](QEvent::Type type, double frame) {
+        const QPointF at(timeline->xOf(frame), y);
+        QMouseEvent event(type, at, timeline->mapToGlobal(at), Qt::LeftButton,
+                          type == QEvent::MouseButtonRelease ? Qt::NoButton : Qt::LeftButton,
+                          Qt::NoModifier);
+        QApplication::sendEvent(timeline, &event);
+    };
+    send(QEvent::MouseButtonPress, frames * 0.4);
+    for (double f = 0.4; f <= 0.6; f += 0.02) {
+        send(QEvent::MouseMove, frames * f);
+        spin(16);
+    }
+    waitFor([&] { return player.view()->isProxy(); }, 2000);
+    spin(30);
+    if (!window.grab().save(QString::fromStdString(file)))
+        std::fprintf(stderr, "cannot write %s\n", file.c_str());
+    send(QEvent::MouseButtonRelease, frames * 0.6);
+    waitFor([&] { return !player.view()->isProxy(); }, 5000);
+}
+
+struct ProxyBuild {
+    Stats stats;
+    double seconds = 0;
+    double videoMinutes = 0;
+    std::uintmax_t bytes = 0;
+    std::int64_t frames = 0;
+};
+
+/// Builds the scrub proxy of `file` into `proxyDir` with ScrubProxyBuilder (at nice 0) while
+/// `player` shows the video, under the stall probe.
+ProxyBuild buildProxy(ui::VideoPlayer& player, const fs::path& file, const fs::path& proxyDir,
+                      const std::string& name)
+{
+    const fs::path proxy = core::scrubProxyPath(proxyDir, file);
+    fs::remove(proxy);
+    ui::ScrubProxyBuilder builder(nullptr, 0);
+    bool done = false;
+    QString error;
+    QObject::connect(&builder, &ui::ScrubProxyBuilder::finished,
+                     [&](quint64, bool ok, const QString& message) {
+                         done = true;
+                         error = ok ? QString() : message;
+                     });
+    StallProbe probe;
+    probe.start();
+    QElapsedTimer clock;
+    clock.start();
+    builder.start(1, QString::fromStdString(file.string()), {},
+                  QString::fromStdString(proxy.string()));
+    waitFor([&] { return done; }, 600000);
+    ProxyBuild b;
+    b.seconds = double(clock.nsecsElapsed()) / 1e9;
+    probe.stop();
+    if (!error.isEmpty())
+        std::fprintf(stderr, "%s: %s\n", name.c_str(), qPrintable(error));
+    std::error_code ec;
+    b.bytes = fs::file_size(proxy, ec);
+    b.frames = player.meta().info.frameCount;
+    b.videoMinutes = player.meta().info.durationSeconds / 60;
+    b.stats = summarise("proxy build " + name, {b.seconds * 1000}, probe);
+    b.stats.seconds = b.seconds;
+    return b;
 }
 
 Stats play(ui::VideoPlayer& player, const std::string& name, double speed, int ms)
@@ -317,11 +416,13 @@ Stats play(ui::VideoPlayer& player, const std::string& name, double speed, int m
     return s;
 }
 
-Stats openVideo(ui::VideoPlayer& player, const fs::path& file, const std::string& name)
+Stats openVideo(ui::VideoPlayer& player, const fs::path& file, const std::string& name,
+                const fs::path& proxyDir = {})
 {
     ui::VideoSource source;
     source.code = QString::fromStdString(name);
     source.path = QString::fromStdString(file.string());
+    source.proxyDir = QString::fromStdString(proxyDir.string());
     StallProbe probe;
     probe.start();
     QElapsedTimer clock;
@@ -519,8 +620,8 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     QElapsedTimer clock;
     clock.start();
     session.setProject(std::move(project));
-    const auto connection =
-        QObject::connect(browser->player(), &ui::VideoPlayer::frameDisplayed, [&](qint64, double) {
+    const auto connection = QObject::connect(
+        browser->player(), &ui::VideoPlayer::frameDisplayed, [&](qint64, double, bool) {
             if (result.browserMs == 0)
                 result.browserMs = double(clock.nsecsElapsed()) / 1e6;
         });
@@ -579,6 +680,7 @@ int main(int argc, char** argv)
     fs::path dir = "/tmp/handprobe-bench-gui";
     std::string json;
     bool quick = false;
+    std::string screenshot;
     std::string only; // empty: every case
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -588,13 +690,15 @@ int main(int argc, char** argv)
             json = argv[++i];
         else if (a == "--quick")
             quick = true;
+        else if (a == "--screenshot" && i + 1 < argc)
+            screenshot = argv[++i];
         else if (a == "--only" && i + 1 < argc &&
                  (std::string(argv[i + 1]) == "video" || std::string(argv[i + 1]) == "project" ||
                   std::string(argv[i + 1]) == "timeline"))
             only = argv[++i];
         else {
             std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick] "
-                                 "[--only video|project|timeline]\n");
+                                 "[--only video|project|timeline] [--screenshot PNG]\n");
             return 2;
         }
     }
@@ -614,6 +718,7 @@ int main(int argc, char** argv)
         ensureProject(dir / (quick ? "quick" : "full"), smallFile, small.frames, videos, tracks);
 
     std::vector<Stats> rows;
+    std::vector<std::pair<std::string, ProxyBuild>> proxies;
     bool identityOk = true;
     const auto runs = [&only](const char* group) { return only.empty() || only == group; };
     if (runs("video")) {
@@ -632,6 +737,18 @@ int main(int argc, char** argv)
                 play(*player, std::string("play 1x ") + spec.name, 1, quick ? 1500 : 4000));
             rows.push_back(
                 play(*player, std::string("play 4x ") + spec.name, 4, quick ? 1000 : 2000));
+            ProxyBuild proxy = buildProxy(*player, file, dir / "proxies", spec.name);
+            rows.push_back(proxy.stats);
+            proxies.emplace_back(spec.name, proxy);
+            player->closeVideo();
+            openVideo(*player, file, spec.name, dir / "proxies");
+            waitFor([&] { return player->hasProxy(); }, 10000);
+            for (Stats& s : scrub(*player, std::string("scrub ") + spec.name + " proxy",
+                                  quick ? 2000 : 4000, identityOk))
+                rows.push_back(std::move(s));
+            if (!screenshot.empty() && spec.width < 960)
+                dragScreenshot(window, *player, screenshot);
+            player->closeVideo();
         }
     }
     LoadResult load;
@@ -651,6 +768,12 @@ int main(int argc, char** argv)
         "GUI-thread CPU ms during the longest stall; queued: ms of it waiting for a core)\n");
     for (const Stats& s : rows)
         printRow(s);
+    for (const auto& [name, p] : proxies)
+        std::printf("scrub proxy of %s: %lld frames built in %.1f s (%.1f s per minute of video), "
+                    "%.1f MB on disk (%.1f KB a frame)\n",
+                    name.c_str(), (long long)p.frames, p.seconds,
+                    p.videoMinutes > 0 ? p.seconds / p.videoMinutes : 0, double(p.bytes) / 1e6,
+                    p.frames > 0 ? double(p.bytes) / 1e3 / double(p.frames) : 0);
     std::printf("project with %d videos, %d tracks: Project::open %.0f ms, then browser first "
                 "frame %.0f ms, table (%d rows) %.0f ms\n",
                 videos, tracks, load.fileOpenMs, load.browserMs, load.rows, load.tableMs);
@@ -658,7 +781,15 @@ int main(int argc, char** argv)
         QJsonArray array;
         for (const Stats& s : rows)
             array.append(toJson(s));
+        QJsonArray proxyArray;
+        for (const auto& [name, p] : proxies)
+            proxyArray.append(QJsonObject{{"video", QString::fromStdString(name)},
+                                          {"frames", qint64(p.frames)},
+                                          {"build_s", p.seconds},
+                                          {"video_minutes", p.videoMinutes},
+                                          {"bytes", qint64(p.bytes)}});
         QJsonObject root{{"cases", array},
+                         {"proxies", proxyArray},
                          {"project", QJsonObject{{"videos", videos},
                                                  {"project_open_ms", load.fileOpenMs},
                                                  {"tracks", tracks},

@@ -75,8 +75,8 @@ void ScrubProxyBuilder::start(quint64 buildId, const QString& videoFile,
     QThread* thread = QThread::create(
         [self = this, feedback, niceness = m_niceness, buildId, video = videoFile.toStdString(),
          cache = indexCacheDir.toStdString(), proxy = proxyFile.toStdString()] {
-            // The lowest priority for this thread only (Linux: a thread's nice value is its own).
-            ::setpriority(PRIO_PROCESS, ::gettid(), 19);
+            // For this thread only (Linux: a thread's nice value is its own).
+            ::setpriority(PRIO_PROCESS, ::gettid(), niceness);
             bool ok = false;
             QString message;
             try {
@@ -106,7 +106,7 @@ void ScrubProxyBuilder::start(quint64 buildId, const QString& videoFile,
         }
     });
     m_builds.push_back({thread, feedback});
-    thread->start(QThread::LowestPriority);
+    thread->start(); // its nice value is set inside: QThread's priorities do nothing here
 }
 
 } // namespace hp::ui
