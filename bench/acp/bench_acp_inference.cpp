@@ -9,8 +9,9 @@
 // Rates are given per wall second and per process CPU second (with the load average): on a
 // shared machine the CPU rate is the one that compares between runs.
 // With --checkpoint and --image it instead compares the slow and fast paths of a trained model
-// on one image: max and mean |slow - fast| and the correlation of the maps (raw and after the
-// evaluator's smoothing, σ = 25 px at 1920 wide) over pixels both paths cover.
+// on one image: max and mean |slow - fast| and the correlation of the maps over the pixels both
+// paths cover, raw and smoothed inside that support (σ = 25 px at 1920 wide, the evaluator's),
+// and for comparison the earlier figure, both whole maps blurred.
 // Usage: bench_acp_inference [--backbone resnet50] [--batch 256] [--threads 2] [--device cpu]
 //                            [--grid 80x50] [--scales 30,50,80] [--skip-full] [--skip-fast]
 //                            [--checkpoint acp.pth --image frame.jpg]
@@ -22,6 +23,7 @@
 #include "ml/acp/detail/acpnet.h"
 #include "ml/acp/detail/modelcheckpoint.h"
 #include "ml/acp/heatmappredictor.h"
+#include "ml/acp/roievaluation.h"
 #include "ml/base/runtime.h"
 #include "ml/models/detail/statedict.h"
 
@@ -88,21 +90,6 @@ void printRate(const char* what, std::int64_t patches, const Timer& t, double ba
     std::printf("\n");
 }
 
-/// Pearson correlation of a and b (CV_32FC1) over the pixels where `where` is non-zero.
-double correlation(const cv::Mat& a, const cv::Mat& b, const cv::Mat& where)
-{
-    double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, n = 0;
-    for (int y = 0; y < a.rows; ++y)
-        for (int x = 0; x < a.cols; ++x) {
-            if (!where.at<std::uint8_t>(y, x))
-                continue;
-            const double u = a.at<float>(y, x), v = b.at<float>(y, x);
-            sa += u, sb += v, saa += u * u, sbb += v * v, sab += u * v, n += 1;
-        }
-    const double cov = sab / n - sa / n * sb / n;
-    return cov / std::sqrt((saa / n - sa / n * sa / n) * (sbb / n - sb / n * sb / n));
-}
-
 /// The trained-model check: slow and fast path of `checkpoint` on `imageFile`.
 int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
                    const ml::InferenceGrid& grid, const ml::PredictorOptions& options)
@@ -123,24 +110,24 @@ int compareTrained(const fs::path& checkpoint, const fs::path& imageFile,
     const ml::RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, false, feedback);
     printRate("fast path", fast.patches, tf, 0);
     const cv::Mat both = (slow.count > 0) & (fast.count > 0);
-    cv::Mat diff;
-    cv::absdiff(slow.heatmap, fast.heatmap, diff);
-    double maxDiff = 0;
-    cv::minMaxLoc(diff, nullptr, &maxDiff, nullptr, nullptr, both);
     const double sigma = 25.0 * image.cols / 1920;
-    cv::Mat slowSmooth, fastSmooth;
-    cv::GaussianBlur(slow.heatmap, slowSmooth, {0, 0}, sigma);
-    cv::GaussianBlur(fast.heatmap, fastSmooth, {0, 0}, sigma);
-    cv::Scalar slowMean, slowStd, fastMean, fastStd;
-    cv::meanStdDev(slow.heatmap, slowMean, slowStd, both);
-    cv::meanStdDev(fast.heatmap, fastMean, fastStd, both);
+    const ml::MapAgreement a = ml::compareHeatmaps(slow.heatmap, fast.heatmap, both, sigma);
+    // The figure of earlier runs: both whole maps blurred, then correlated over the support.
+    // The fast path's uncovered strips (0) leak into its blurred map there.
+    cv::Mat slowBlur, fastBlur;
+    cv::GaussianBlur(slow.heatmap, slowBlur, {0, 0}, sigma);
+    cv::GaussianBlur(fast.heatmap, fastBlur, {0, 0}, sigma);
+    const ml::MapAgreement plain = ml::compareHeatmaps(slowBlur, fastBlur, both, 1e-3);
     std::printf("%dx%d image, %.1f %% of pixels covered by both (no red rule): max |slow - fast| "
-                "%.4f, mean %.4f; slow %.4f +- %.4f, fast %.4f +- %.4f; correlation %.4f raw, "
-                "%.4f smoothed (sigma %.1f px)\n",
-                image.cols, image.rows, 100.0 * cv::countNonZero(both) / double(both.total()),
-                maxDiff, cv::mean(diff, both)[0], slowMean[0], slowStd[0], fastMean[0], fastStd[0],
-                correlation(slow.heatmap, fast.heatmap, both),
-                correlation(slowSmooth, fastSmooth, both), sigma);
+                "%.4f, mean %.4f; slow %.4f +- %.4f, fast %.4f +- %.4f; correlation %.4f raw\n"
+                "smoothed inside the common support (sigma %.1f px): slow +- %.4f, fast +- %.4f, "
+                "mean |diff| %.4f, correlation %.4f\n"
+                "plain blur of the whole maps (earlier figure): slow +- %.4f, fast +- %.4f, "
+                "correlation %.4f\n",
+                image.cols, image.rows, 100 * a.supportFraction, a.maxAbsDiff, a.meanAbsDiff,
+                a.meanA, a.stdA, a.meanB, a.stdB, a.correlation, sigma, a.smoothedStdA,
+                a.smoothedStdB, a.smoothedMeanAbsDiff, a.smoothedCorrelation, plain.stdA,
+                plain.stdB, plain.correlation);
     return 0;
 }
 

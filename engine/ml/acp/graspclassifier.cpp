@@ -55,18 +55,6 @@ std::string subjectFromName(const std::string& name)
     return std::regex_search(name, m, pattern) ? m.str(0) : std::string();
 }
 
-cv::Mat readRgb(const fs::path& file)
-{
-    const std::string bytes = core::readFile(file, std::uint64_t(64) << 20);
-    const cv::Mat bgr =
-        cv::imdecode(std::vector<std::uint8_t>(bytes.begin(), bytes.end()), cv::IMREAD_COLOR);
-    if (bgr.empty())
-        throw core::FileError(file, "not a readable JPEG or PNG image");
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    return rgb;
-}
-
 cv::Mat decodeRgb(const std::vector<std::uint8_t>& bytes, const std::string& what)
 {
     const cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);

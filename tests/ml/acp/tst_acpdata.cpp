@@ -532,6 +532,65 @@ private Q_SLOTS:
         QVERIFY(roiAveragePrecision(centre) > roiAveragePrecision(uniform));
     }
 
+    void roiCurveDiagnosticsLeaveOutTheEndPoint()
+    {
+        cv::Mat gt(256, 456, CV_8UC1, cv::Scalar(0));
+        gt(cv::Rect(180, 90, 100, 80)).setTo(255);
+        core::ScoreHistogram perfect, uniform;
+        poolRoiFrame(perfect, gt, (gt == 255), 0);
+        poolRoiFrame(uniform, gt, uniformHeatmap(gt.size()), 0);
+        const double rate = double(uniform.positiveCount()) /
+                            double(uniform.positiveCount() + uniform.negativeCount());
+        const RoiCurveDiagnostics constant = roiCurveDiagnostics(uniform);
+        QCOMPARE(constant.trapezoidNoEndPoint, 0.0);
+        QVERIFY(std::abs(constant.stepAveragePrecision - rate) < 1e-12);
+        // The mask's edges get intermediate scores from the ANTIALIAS resize, so the curve has
+        // several points, all of precision ~1. Without the end point the trapezoid starts at
+        // the top threshold's recall: the exact AP less the segment from (0, 1) to that point.
+        const RoiCurveDiagnostics exact = roiCurveDiagnostics(perfect);
+        QVERIFY(exact.stepAveragePrecision > 0.99);
+        const std::vector<core::PrPoint> curve = core::precisionRecallCurve(perfect);
+        QVERIFY(curve.size() > 3);
+        const core::PrPoint& top = curve[curve.size() - 2];
+        QVERIFY(std::abs(roiAveragePrecision(perfect) - exact.trapezoidNoEndPoint -
+                         top.recall * (1 + top.precision) / 2) < 1e-12);
+        QVERIFY(std::isnan(roiCurveDiagnostics(core::ScoreHistogram{}).stepAveragePrecision));
+    }
+
+    void heatmapAgreementIgnoresPixelsOutsideTheSupport()
+    {
+        // The same smooth map twice, one of them 0 on a strip outside the support (as the fast
+        // path leaves its right and bottom edges): inside the support they are identical, so
+        // every figure must say so. Blurring the whole maps first drags the strip's 0s in.
+        cv::Mat a(120, 200, CV_32FC1);
+        for (int y = 0; y < a.rows; ++y)
+            for (int x = 0; x < a.cols; ++x)
+                a.at<float>(y, x) = float(0.6 + 0.01 * std::sin(x / 15.0) * std::cos(y / 11.0));
+        cv::Mat b = a.clone();
+        b(cv::Rect(190, 0, 10, 120)).setTo(0);
+        cv::Mat support(a.size(), CV_8UC1, cv::Scalar(255));
+        support(cv::Rect(190, 0, 10, 120)).setTo(0);
+        const MapAgreement same = compareHeatmaps(a, b, support, 6);
+        QCOMPARE(same.maxAbsDiff, 0.0);
+        QVERIFY2(same.smoothedCorrelation > 0.999999,
+                 qPrintable(QString::number(same.smoothedCorrelation)));
+        QVERIFY(same.smoothedStdA > 0.001 &&
+                std::abs(same.smoothedStdA - same.smoothedStdB) < 1e-9);
+        QCOMPARE(same.supportFraction, 0.95);
+        cv::Mat blurA, blurB;
+        cv::GaussianBlur(a, blurA, {0, 0}, 6);
+        cv::GaussianBlur(b, blurB, {0, 0}, 6);
+        QVERIFY(compareHeatmaps(blurA, blurB, support, 1e-3).correlation < 0.5);
+        // A map against its negation, and against a constant (no correlation defined).
+        const MapAgreement opposite = compareHeatmaps(a, 1.2 - a, support, 6);
+        QVERIFY(opposite.correlation < -0.999999 && opposite.smoothedCorrelation < -0.999999);
+        const cv::Mat flat(a.size(), CV_32FC1, cv::Scalar(0.5));
+        QVERIFY(std::isnan(compareHeatmaps(a, flat, support, 6).correlation));
+        QVERIFY_THROWS_EXCEPTION(
+            core::InvalidArgument,
+            compareHeatmaps(a, b, cv::Mat(a.size(), CV_8UC1, cv::Scalar(0)), 6));
+    }
+
     void evaluatorSmoothingSigma()
     {
         // A vertical step edge at full resolution, prepared with ACP's bradius 25: at the
