@@ -4,6 +4,7 @@
 // final one, the overlay changes the pixels, a second request is a cache hit, a cancelled
 // job caches nothing, the EPIC-ROI annotation of the frame is the B side, and the request is
 // restored when the project is shown again. Also the display-size shrinking of big maps.
+#include "core/base/files.h"
 #include "db/project.h"
 #include "db/roirepository.h"
 #include "ml/acp/acptraining.h"
@@ -184,6 +185,18 @@ private Q_SLOTS:
         QCOMPARE(shown.first().at(2).toBool(), true);
         QCOMPARE(shown.first().at(3).toBool(), true);
         QCOMPARE(cachedMaps(cacheDir()), 1);
+        // The engine's lookup by key alone (no network) finds the entry, and only that one.
+        ml::HeatmapSettings settings;
+        settings.grid.scales = {40, 64};
+        settings.grid.columns = 6;
+        settings.grid.rows = 4;
+        const auto hit =
+            ml::lookupCachedHeatmap(m_checkpoint, cacheDir(), "P01_01:3", settings, 160, 96);
+        QVERIFY(hit && hit->fromCache);
+        QCOMPARE(hit->roi.cols, 160);
+        QCOMPARE(double(hit->roi.at<float>(48, 80)), m_view->canvas()->valueAt(0, {80, 48}));
+        QVERIFY(!ml::lookupCachedHeatmap(m_checkpoint, cacheDir(), "P01_01:4", settings, 160, 96));
+        QVERIFY(!ml::lookupCachedHeatmap(m_checkpoint, cacheDir(), "P01_01:3", settings, 80, 96));
     }
 
     void cancelCachesNothing()
@@ -221,6 +234,7 @@ private Q_SLOTS:
         HeatmapView again(*m_session);
         again.computer()->setPredictorOptions({"cpu", 8, 1});
         QSignalSpy shown(&again, &HeatmapView::mapShown);
+        QSignalSpy progress(m_runner.get(), &JobRunner::jobProgress);
         m_view->hide(); // it restores too, but only once shown
         Q_EMIT m_session->projectOpened();
         again.resize(640, 420);
@@ -230,6 +244,37 @@ private Q_SLOTS:
         QCOMPARE(again.checkpoint(0), QString::fromStdString(m_checkpoint.string()));
         QCOMPARE(again.scalesEdit()->text(), QStringLiteral("40,64"));
         QTRY_VERIFY_WITH_TIMEOUT(!again.property("hpLoading").toBool(), kTimeoutMs);
+        // The new view's computer has no checkpoint loaded: the hit came without loading one.
+        for (const QList<QVariant>& p : progress)
+            QVERIFY2(!p.at(2).toString().contains(QLatin1String("loading")),
+                     qPrintable(p.at(2).toString()));
+    }
+
+    void screenshotWaitsForTheRestoredMap()
+    {
+        // `handprobe gui --view heatmap --screenshot` shows the restored map (a cache hit):
+        // compared with a run whose checkpoint is unreadable (the frame alone), the overlay
+        // changes the picture. (Its settle loop once closed the window, which cancelled the job.)
+        const auto screenshot = [this](const char* name) {
+            const QString file = QString::fromStdString(test::path(m_dir, name).string());
+            const test::ProcessResult r = test::runHandprobe(
+                {"gui", "--project", QString::fromStdString(m_projectFile.string()), "--view",
+                 "heatmap", "--screenshot", file, "--size", "900x600"});
+            return r.exitCode == 0 ? QImage(file) : QImage();
+        };
+        const QImage withMap = screenshot("with-map.png");
+        QVERIFY(!withMap.isNull());
+        const std::string bytes = core::readFile(m_checkpoint);
+        const auto written = fs::last_write_time(m_checkpoint);
+        core::writeFileAtomic(m_checkpoint,
+                              std::string(bytes.size(), 'x')); // same size, unreadable
+        fs::last_write_time(m_checkpoint, written);
+        const QImage frameOnly = screenshot("frame-only.png");
+        core::writeFileAtomic(m_checkpoint, bytes);
+        fs::last_write_time(m_checkpoint, written);
+        QVERIFY(!frameOnly.isNull());
+        QVERIFY2(differingPixels(withMap, frameOnly) > 2000,
+                 qPrintable(QString::number(differingPixels(withMap, frameOnly))));
     }
 
     void bigMapsRenderShrunk()
