@@ -71,6 +71,7 @@ FrameProvider::FrameProvider(const Options& options)
     : m_options(options)
     , m_cache(options.cacheBytes)
     , m_scratch(std::make_unique<cv::Mat>())
+    , m_proxyScratch(std::make_unique<cv::Mat>())
 {
     qRegisterMetaType<hp::ui::VideoMeta>();
 }
@@ -144,8 +145,8 @@ void FrameProvider::attachProxy(quint64 openId, const QString& proxyFile)
 QImage FrameProvider::proxyImage(const Request& request)
 {
     try {
-        m_proxy->frame(request.frame, *m_scratch);
-        return toQImage(*m_scratch);
+        m_proxy->frame(request.frame, *m_proxyScratch);
+        return toQImage(*m_proxyScratch);
     } catch (const core::Error& e) {
         // Never trusted again: the drag goes on with the decoder, the player rebuilds it.
         m_proxy.reset();

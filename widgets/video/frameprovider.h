@@ -163,6 +163,7 @@ private:
     quint64 m_openId = 0;                        ///< of the open video
     core::LruCache<QImage> m_cache;              ///< provider thread only
     std::unique_ptr<cv::Mat> m_scratch;          ///< decode buffer, reused
+    std::unique_ptr<cv::Mat> m_proxyScratch;     ///< proxy frame buffer (its own size)
     qint64 m_frameCount = 0;                     ///< provider thread only
     qint64 m_lastServed = -1;
     int m_direction = 1;
