@@ -370,6 +370,12 @@ RoiResult AcpPredictor::predictRoiFast(const cv::Mat& image, const InferenceGrid
     result.heatmap = acc.heatmap(redRule ? &image : nullptr, 1e-8);
     result.sum = acc.sum();
     result.count = acc.count();
+    // The bilinear sums reach a pixel or two past the NEAREST counts at the edges of what the
+    // windows cover, and where sums and counts step at different places Σpred / Σcount can pass
+    // 1; the reference's Σpred / (Σcount + 1e-8) gives up to ~1e8 there, which its uint8 cast
+    // wraps. Uncovered pixels are 0 as on the slow path, and the map stays a probability.
+    result.heatmap.setTo(0, result.count == 0);
+    cv::min(result.heatmap, 1.0, result.heatmap);
     result.seconds = secondsSince(start);
     return result;
 }

@@ -126,7 +126,8 @@ public:
     /// unfolded with strides int((H' - 130) / (rows - 1)) and int((W' - 130) / (columns - 1));
     /// windows touching a hand pixel are dropped; the 64x64 outputs are folded (summed) back,
     /// the padding removed, sums resized bilinearly and counts NEAREST to the image size,
-    /// summed over scales, final = Σpred / (Σcount + 1e-8).
+    /// summed over scales, final = Σpred / (Σcount + 1e-8), then 0 where no window reached and
+    /// at most 1 (the bilinear sums spill past the NEAREST counts at the covered area's edges).
     RoiResult predictRoiFast(const cv::Mat& image, const InferenceGrid& grid,
                              const cv::Mat* handMask, bool redRule, core::Feedback& feedback);
 

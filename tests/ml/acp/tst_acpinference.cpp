@@ -225,6 +225,15 @@ private Q_SLOTS:
         const RoiResult slow = predictor.predictRoi(image, grid, nullptr, true, feedback);
         const RoiResult fast = predictor.predictRoiFast(image, grid, nullptr, true, feedback);
         QVERIFY(fast.patches > 0.9 * slow.patches);
+        // The fast map is a probability, 0 where no window reached (there are such pixels at
+        // the right and bottom): its bilinear sums spill past the NEAREST counts.
+        const cv::Mat uncovered = fast.count == 0;
+        QVERIFY(cv::countNonZero(uncovered) > 0);
+        double low = 0, high = 0, uncoveredMax = 0;
+        cv::minMaxLoc(fast.heatmap, &low, &high);
+        cv::minMaxLoc(fast.heatmap, nullptr, &uncoveredMax, nullptr, nullptr, uncovered);
+        QVERIFY2(low >= 0 && high <= 1, qPrintable(QStringLiteral("%1..%2").arg(low).arg(high)));
+        QCOMPARE(uncoveredMax, 0.0);
         const MapAgreement a =
             compareHeatmaps(slow.heatmap, fast.heatmap, (slow.count > 0) & (fast.count > 0),
                             25.0 * image.cols / 1920);
