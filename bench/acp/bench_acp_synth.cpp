@@ -8,7 +8,7 @@
 // that point (trapezoid, and sklearn's step AP, where a constant map scores the positive rate)
 // as labelled diagnostics. Wall and process CPU seconds per stage, with the load average.
 // Usage: bench_acp_synth [--out DIR] [--participants 4] [--held-out 1] [--videos 2]
-//   [--seconds 20] [--backbone resnet18] [--epochs 8] [--iters 32] [--batch 32] [--lr 3e-4]
+//   [--seconds 20] [--backbone resnet18] [--epochs 6] [--iters 32] [--batch 32] [--lr 3e-4]
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth]
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
@@ -114,7 +114,7 @@ int main(int argc, char** argv)
     world.seconds = 20;
     ml::AcpTrainConfig config;
     config.backbone = ml::ResNetDepth::ResNet18;
-    config.epochs = 8;
+    config.epochs = 6;
     config.itersPerEpoch = 32;
     config.batch = 32;
     config.lr = 3e-4;
