@@ -141,7 +141,12 @@ void LauncherForm::setConfig(const QJsonObject& config)
 {
     const QJsonObject defaults = defaultConfig(m_schema);
     for (const ConfigField& f : m_schema.fields) {
-        const QJsonValue v = config.contains(f.key) ? config.value(f.key) : defaults.value(f.key);
+        // A job's stored config (jobs.config, written by the command) spells keys as its
+        // config JSON does: `image_size` for the option `image-size`.
+        const QString stored = QString(f.key).replace(QLatin1Char('-'), QLatin1Char('_'));
+        const QJsonValue v = config.contains(f.key)    ? config.value(f.key)
+                             : config.contains(stored) ? config.value(stored)
+                                                       : defaults.value(f.key);
         QWidget* editor = m_editors.value(f.key);
         switch (f.type) {
         case Type::Integer:

@@ -21,7 +21,8 @@ public:
     /// The values of the editors (empty texts left out).
     QJsonObject config() const;
     /// Puts `config` into the editors; fields it lacks get their defaults, unknown keys are
-    /// ignored (a clone of an older job).
+    /// ignored (a clone of an older job). A key may also be spelt with underscores, as a
+    /// command stores its config in jobs.config (`image_size` for `image-size`).
     void setConfig(const QJsonObject& config);
     /// validateConfig() of config(), plus reals that do not parse ("lr: 'x' is not a number").
     QStringList errors() const;

@@ -58,9 +58,9 @@ NeighboursView::NeighboursView(ProjectSession& session, QWidget* parent)
 {
     auto* open = new QPushButton(tr("Open…"), this);
     auto* find = new QPushButton(tr("Find neighbours"), this);
-    m_file->setMinimumContentsLength(22);
+    m_file->setMinimumContentsLength(14);
     m_file->setToolTip(tr("Embeddings searched (object crops), from `handprobe embed`"));
-    m_queryFile->setMinimumContentsLength(18);
+    m_queryFile->setMinimumContentsLength(12);
     m_queryFile->setToolTip(tr("TSC+OHC hand -> object: embeddings of the hand crops "
                                "(`embed --network hand`) to query with"));
     m_crop->setPlaceholderText(tr("track/sample, e.g. P01_01_01_0_0/3"));

@@ -126,6 +126,12 @@ private Q_SLOTS:
         QCOMPARE(form.errors(), QStringList{QStringLiteral("lr: 'fast' is not a number")});
         lr->setText(QStringLiteral("1e-3"));
         QCOMPARE(form.config().value(QStringLiteral("lr")).toDouble(), 1e-3);
+        // A job's stored config (as the command wrote it, jobs.config) spells keys with
+        // underscores; Resume and Clone read it back into the same fields.
+        form.setConfig({{"iters_per_epoch", 3}, {"max_frames", 60}, {"epochs", 2}});
+        QCOMPARE(form.config().value(QStringLiteral("iters-per-epoch")).toInt(), 3);
+        QCOMPARE(form.config().value(QStringLiteral("max-frames")).toInt(), 60);
+        QCOMPARE(epochs->value(), 2);
     }
 
     void presetsAndClone()
