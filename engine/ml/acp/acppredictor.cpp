@@ -372,8 +372,8 @@ RoiResult AcpPredictor::predictRoiFast(const cv::Mat& image, const InferenceGrid
     result.count = acc.count();
     // The bilinear sums reach a pixel or two past the NEAREST counts at the edges of what the
     // windows cover, and where sums and counts step at different places Σpred / Σcount can pass
-    // 1; the reference's Σpred / (Σcount + 1e-8) gives up to ~1e8 there, which its uint8 cast
-    // wraps. Uncovered pixels are 0 as on the slow path, and the map stays a probability.
+    // 1; the reference's Σpred / (Σcount + 1e-8) gives up to ~1e8 there, out of range for its uint8
+    // cast. Uncovered pixels are 0 as on the slow path, and the map stays a probability.
     result.heatmap.setTo(0, result.count == 0);
     cv::min(result.heatmap, 1.0, result.heatmap);
     result.seconds = secondsSince(start);
