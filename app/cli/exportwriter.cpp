@@ -35,11 +35,10 @@ Fingerprint& Fingerprint::add(std::string_view text)
 
 Fingerprint& Fingerprint::add(std::int64_t value)
 {
-    for (int k = 0; k < 8; ++k) {
-        m_hash ^= std::uint8_t(std::uint64_t(value) >> (8 * k));
-        m_hash *= 0x100000001b3ull;
-    }
-    return *this;
+    char bytes[8];
+    for (int k = 0; k < 8; ++k)
+        bytes[k] = char(std::uint64_t(value) >> (8 * k));
+    return addBytes({bytes, 8});
 }
 
 Fingerprint& Fingerprint::addFile(const fs::path& file)
@@ -55,10 +54,7 @@ Fingerprint& Fingerprint::addFile(const fs::path& file)
 
 Fingerprint& Fingerprint::addBytes(std::string_view bytes)
 {
-    for (const char c : bytes) {
-        m_hash ^= std::uint8_t(c);
-        m_hash *= 0x100000001b3ull;
-    }
+    m_hash = core::fnv1a(bytes, m_hash);
     return *this;
 }
 

@@ -4,6 +4,8 @@
 // writes only what is missing or out of date; each run ends with one summary line.
 #pragma once
 
+#include "core/base/bytes.h"
+
 #include <nlohmann/json_fwd.hpp>
 
 #include <chrono>
@@ -40,7 +42,7 @@ public:
     std::string hex() const;
 
 private:
-    std::uint64_t m_hash = 0xcbf29ce484222325ull; // FNV-1a offset basis
+    std::uint64_t m_hash = core::kFnv1aOffset;
 };
 
 /// `id` (a video id, a segment or frame name read from a project) checked for use as one

@@ -15,6 +15,7 @@
 // Usage: bench_acp_inference [--backbone resnet50] [--batch 256] [--threads 2] [--device cpu]
 //                            [--grid 80x50] [--scales 30,50,80] [--skip-full] [--skip-fast]
 //                            [--checkpoint acp.pth --image frame.jpg]
+#include "../benchsupport.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/text.h"
@@ -32,8 +33,6 @@
 #include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -43,6 +42,8 @@
 #include <string>
 
 using namespace hp;
+using bench::cpuSeconds;
+using bench::loadAverage;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -51,23 +52,6 @@ namespace {
 double since(Clock::time_point t)
 {
     return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-/// User + system CPU seconds of the whole process (all threads).
-double cpuSeconds()
-{
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-std::string loadAverage()
-{
-    std::ifstream in("/proc/loadavg");
-    std::string one;
-    in >> one;
-    return one.empty() ? std::string("?") : one;
 }
 
 /// Wall and CPU seconds of one timed stage.

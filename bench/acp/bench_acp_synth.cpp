@@ -14,6 +14,7 @@
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
+#include "../benchsupport.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -33,8 +34,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -45,6 +44,8 @@
 #include <set>
 
 using namespace hp;
+using bench::cpuSeconds;
+using bench::loadAverage;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -53,23 +54,6 @@ namespace {
 double since(Clock::time_point t)
 {
     return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-/// User + system CPU seconds of the whole process (all threads).
-double cpuSeconds()
-{
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-           1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-std::string loadAverage()
-{
-    std::ifstream in("/proc/loadavg");
-    std::string one;
-    in >> one;
-    return one.empty() ? std::string("?") : one;
 }
 
 /// The AP figures of one pooled method: the exact metric and the two diagnostics.

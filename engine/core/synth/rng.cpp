@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/synth/rng.h"
 
+#include "core/base/bytes.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -21,17 +23,6 @@ std::uint64_t rotl(std::uint64_t x, int k) noexcept
     return (x << k) | (x >> (64 - k));
 }
 
-/// FNV-1a of a tag, so string tags name streams stably.
-std::uint64_t hashTag(std::string_view tag) noexcept
-{
-    std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (const char c : tag) {
-        h ^= std::uint8_t(c);
-        h *= 0x100000001b3ULL;
-    }
-    return h;
-}
-
 } // namespace
 
 Rng::Rng(std::uint64_t seed) noexcept
@@ -46,7 +37,7 @@ Rng::Rng(std::uint64_t seed) noexcept
 
 Rng Rng::fork(std::string_view tag) const noexcept
 {
-    return fork(hashTag(tag));
+    return fork(fnv1a(tag)); // string tags name streams stably
 }
 
 Rng Rng::fork(std::uint64_t tag) const noexcept

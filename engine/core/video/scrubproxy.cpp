@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/video/scrubproxy.h"
 
+#include "core/base/bytes.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -38,22 +39,6 @@ constexpr int kMaxSide = 16384;
 /// The build writes in chunks of about this size.
 constexpr std::size_t kWriteChunk = std::size_t(1) << 20;
 
-template <typename T>
-void put(std::string& out, T value)
-{
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    out.append(bytes, sizeof(T));
-}
-
-template <typename T>
-T get(const char* bytes)
-{
-    T value;
-    std::memcpy(&value, bytes, sizeof(T));
-    return value;
-}
-
 /// Reads exactly `size` bytes at `offset`; false on a short read or an error.
 bool readAt(int fd, std::uint64_t offset, void* data, std::size_t size)
 {
@@ -75,13 +60,13 @@ std::string header(int width, int height, std::uint64_t frames, std::uint64_t so
                    std::int64_t sourceMtimeNs)
 {
     std::string out(kMagic, sizeof kMagic);
-    put(out, kVersion);
-    put(out, std::uint32_t(width));
-    put(out, std::uint32_t(height));
-    put(out, std::uint32_t(0));
-    put(out, frames);
-    put(out, sourceSize);
-    put(out, sourceMtimeNs);
+    appendBytes(out, kVersion);
+    appendBytes(out, std::uint32_t(width));
+    appendBytes(out, std::uint32_t(height));
+    appendBytes(out, std::uint32_t(0));
+    appendBytes(out, frames);
+    appendBytes(out, sourceSize);
+    appendBytes(out, sourceMtimeNs);
     return out;
 }
 
@@ -123,34 +108,34 @@ std::unique_ptr<ScrubProxy> ScrubProxy::open(const fs::path& proxyFile, const fs
     if (std::memcmp(head, kMagic, sizeof kMagic) != 0 ||
         std::memcmp(foot + 16, kEndMagic, sizeof kEndMagic) != 0)
         return refuse("not a scrub proxy, or cut short (magic)");
-    if (get<std::uint32_t>(head + 8) != kVersion)
+    if (readBytes<std::uint32_t>(head + 8) != kVersion)
         return refuse("unknown version");
-    const auto width = get<std::uint32_t>(head + 12);
-    const auto height = get<std::uint32_t>(head + 16);
-    const auto frames = get<std::uint64_t>(head + 24);
+    const auto width = readBytes<std::uint32_t>(head + 12);
+    const auto height = readBytes<std::uint32_t>(head + 16);
+    const auto frames = readBytes<std::uint64_t>(head + 24);
     if (width == 0 || height == 0 || width > kMaxSide || height > kMaxSide || frames > kMaxFrames)
         return refuse(str("implausible size ", width, "x", height, " or ", frames, " frames"));
-    if (get<std::uint64_t>(head + 32) != sourceSize ||
-        get<std::int64_t>(head + 40) != detail::modificationNs(video))
+    if (readBytes<std::uint64_t>(head + 32) != sourceSize ||
+        readBytes<std::int64_t>(head + 40) != detail::modificationNs(video))
         return refuse("built from another version of the video (size or mtime differ)");
     if (std::int64_t(frames) != frameCount)
         return refuse(str("holds ", frames, " frames, the video ", frameCount));
-    const auto indexOffset = get<std::uint64_t>(foot);
+    const auto indexOffset = readBytes<std::uint64_t>(foot);
     if (indexOffset < kHeaderBytes || indexOffset + frames * kEntryBytes + kFooterBytes != fileSize)
         return refuse("index offset does not match the file size");
 
     std::string index(frames * kEntryBytes, '\0');
     if (!readAt(proxy->m_fd, indexOffset, index.data(), index.size()))
         return refuse("cannot read the index");
-    if (get<std::uint64_t>(foot + 8) != detail::fnv1a(std::string(head, sizeof head) + index))
+    if (readBytes<std::uint64_t>(foot + 8) != fnv1a(std::string(head, sizeof head) + index))
         return refuse("header or index checksum mismatch");
     proxy->m_entries.resize(frames);
     std::uint64_t expected = kHeaderBytes;
     for (std::uint64_t k = 0; k < frames; ++k) {
         Entry& e = proxy->m_entries[k];
-        e.offset = get<std::uint64_t>(index.data() + k * kEntryBytes);
-        e.size = get<std::uint64_t>(index.data() + k * kEntryBytes + 8);
-        e.hash = get<std::uint64_t>(index.data() + k * kEntryBytes + 16);
+        e.offset = readBytes<std::uint64_t>(index.data() + k * kEntryBytes);
+        e.size = readBytes<std::uint64_t>(index.data() + k * kEntryBytes + 8);
+        e.hash = readBytes<std::uint64_t>(index.data() + k * kEntryBytes + 16);
         if (e.offset != expected || e.size == 0 || e.size > kMaxJpegBytes)
             return refuse(str("index entry of frame ", k, " is inconsistent"));
         expected += e.size;
@@ -178,8 +163,8 @@ void ScrubProxy::frame(std::int64_t index, cv::Mat& out)
     if (!readAt(m_fd, e.offset, m_buffer.data(), m_buffer.size()))
         throw FileError(
             m_file, str("frame ", index, ": cannot read ", e.size, " bytes at offset ", e.offset));
-    if (detail::fnv1a(std::string_view(reinterpret_cast<const char*>(m_buffer.data()),
-                                       m_buffer.size())) != e.hash)
+    if (fnv1a(std::string_view(reinterpret_cast<const char*>(m_buffer.data()), m_buffer.size())) !=
+        e.hash)
         throw FileError(m_file,
                         str("frame ", index, " at offset ", e.offset, ": checksum mismatch"));
     cv::imdecode(m_buffer, cv::IMREAD_COLOR, &out);
@@ -242,9 +227,9 @@ void buildScrubProxy(VideoReader& source, const fs::path& proxyFile,
         if (!cv::imencode(".jpg", *picture, jpeg, params) || jpeg.empty())
             throw FileError(proxyFile, str("cannot encode frame ", k, " as JPEG"));
         const std::string_view bytes(reinterpret_cast<const char*>(jpeg.data()), jpeg.size());
-        put(index, offset);
-        put(index, std::uint64_t(bytes.size()));
-        put(index, detail::fnv1a(bytes));
+        appendBytes(index, offset);
+        appendBytes(index, std::uint64_t(bytes.size()));
+        appendBytes(index, fnv1a(bytes));
         offset += bytes.size();
         pending.append(bytes);
         if (pending.size() >= kWriteChunk) {
@@ -254,8 +239,8 @@ void buildScrubProxy(VideoReader& source, const fs::path& proxyFile,
         feedback.setProgress(double(k + 1), double(frames), "frames");
     }
     std::string footer;
-    put(footer, offset);
-    put(footer, detail::fnv1a(head + index));
+    appendBytes(footer, offset);
+    appendBytes(footer, fnv1a(head + index));
     footer.append(kEndMagic, sizeof kEndMagic);
     writer.write(pending);
     writer.write(index);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/video/detail/packetindex.h"
 
+#include "core/base/bytes.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -26,14 +27,6 @@ constexpr std::size_t kSeekPointBytes = 24;
 /// Largest cache file we read back (about 40 million frames).
 constexpr std::uint64_t kMaxCacheBytes = std::uint64_t(1) << 30;
 
-template <typename T>
-void put(std::string& out, T value)
-{
-    char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));
-    out.append(bytes, sizeof(T));
-}
-
 /// Reads fixed-size values from a validated buffer.
 class Cursor {
 public:
@@ -44,8 +37,7 @@ public:
     template <typename T>
     T get()
     {
-        T value;
-        std::memcpy(&value, m_data.data() + m_offset, sizeof(T));
+        const T value = readBytes<T>(m_data.data() + m_offset);
         m_offset += sizeof(T);
         return value;
     }
@@ -165,16 +157,6 @@ PacketIndex scanPackets(AVFormatContext& format, int streamIndex, Feedback* feed
     return index;
 }
 
-std::uint64_t fnv1a(std::string_view bytes) noexcept
-{
-    std::uint64_t hash = 14695981039346656037ull;
-    for (const char c : bytes) {
-        hash ^= std::uint8_t(c);
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
-
 std::int64_t modificationNs(const fs::path& file) noexcept
 {
     std::error_code ec;
@@ -272,25 +254,25 @@ void savePacketIndex(const fs::path& cacheFile, const FileStamp& stamp, const Pa
     std::string out(kMagic, sizeof kMagic);
     out.reserve(kHeaderBytes + index.framePts.size() * 8 +
                 index.seekPoints.size() * kSeekPointBytes + 8);
-    put(out, kVersion);
-    put(out, std::uint32_t(0));
-    put(out, stamp.size);
-    put(out, stamp.mtimeNs);
-    put(out, stamp.streamIndex);
-    put(out, stamp.timeBaseNum);
-    put(out, stamp.timeBaseDen);
-    put(out, std::int32_t(0));
-    put(out, index.droppedPackets);
-    put(out, std::uint64_t(index.framePts.size()));
-    put(out, std::uint64_t(index.seekPoints.size()));
+    appendBytes(out, kVersion);
+    appendBytes(out, std::uint32_t(0));
+    appendBytes(out, stamp.size);
+    appendBytes(out, stamp.mtimeNs);
+    appendBytes(out, stamp.streamIndex);
+    appendBytes(out, stamp.timeBaseNum);
+    appendBytes(out, stamp.timeBaseDen);
+    appendBytes(out, std::int32_t(0));
+    appendBytes(out, index.droppedPackets);
+    appendBytes(out, std::uint64_t(index.framePts.size()));
+    appendBytes(out, std::uint64_t(index.seekPoints.size()));
     for (const std::int64_t pts : index.framePts)
-        put(out, pts);
+        appendBytes(out, pts);
     for (const SeekPoint& point : index.seekPoints) {
-        put(out, point.firstFrame);
-        put(out, point.pts);
-        put(out, point.dts);
+        appendBytes(out, point.firstFrame);
+        appendBytes(out, point.pts);
+        appendBytes(out, point.dts);
     }
-    put(out, fnv1a(out));
+    appendBytes(out, fnv1a(out));
     std::error_code ec;
     fs::create_directories(cacheFile.parent_path(), ec);
     if (ec)

@@ -55,9 +55,6 @@ struct FileStamp {
 /// A read error ends the scan early (a truncated file indexes the frames it has).
 PacketIndex scanPackets(AVFormatContext& format, int streamIndex, Feedback* feedback);
 
-/// 64-bit FNV-1a of `bytes` (cache file names and checksums; not cryptographic).
-std::uint64_t fnv1a(std::string_view bytes) noexcept;
-
 /// Modification time of `file` in ns since the epoch; 0 when unknown.
 std::int64_t modificationNs(const std::filesystem::path& file) noexcept;
 
