@@ -7,6 +7,7 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QSet>
 #include <QTextStream>
 
 #include <map>
@@ -45,6 +46,22 @@ QStringList splitCsv(const QString& line)
 }
 
 } // namespace
+
+int EmbeddingSet::defaultColourColumn() const
+{
+    constexpr qsizetype kMaxGroups = 64;
+    for (qsizetype c = 0; c < labels.size(); ++c) {
+        QSet<QString> distinct;
+        for (const QString& v : labels[c]) {
+            distinct.insert(v);
+            if (distinct.size() > kMaxGroups)
+                break;
+        }
+        if (distinct.size() <= kMaxGroups && distinct.size() < labels[c].size())
+            return int(c);
+    }
+    return -1;
+}
 
 QVector<int> EmbeddingSet::categories(int column, QStringList* names) const
 {

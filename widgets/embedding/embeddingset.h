@@ -24,6 +24,10 @@ struct EmbeddingSet {
 
     /// Categories of `column`: each row's index into `names` (sorted distinct values).
     QVector<int> categories(int column, QStringList* names) const;
+    /// The column to colour by when the user has not chosen: the first that groups rows (at
+    /// most 64 distinct values and fewer than the rows), so a per-row id such as `row` or
+    /// `id` is passed over; -1 when no column groups.
+    int defaultColourColumn() const;
 };
 
 /// Reads `npyPath` (2-D float32 or float64) and its optional sidecar CSV. Throws core::Error

@@ -103,6 +103,9 @@ void LossPlot::rebuild()
         smooth->setPen(QPen(run.colour, 2));
         smooth->setName(run.name);
         smooth->setData(run.steps, smoothSeries(run.values, m_smoothing), true);
+        // A line needs two points: a run's first value is drawn as a dot until the second.
+        if (run.steps.size() == 1)
+            smooth->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
     }
     m_plot->rescaleAxes();
     m_plot->replot(QCustomPlot::rpQueuedReplot);

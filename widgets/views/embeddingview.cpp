@@ -143,7 +143,7 @@ void EmbeddingView::setEmbeddings(EmbeddingSet set)
         m_colour->clear();
         m_colour->addItem(tr("(none)"));
         m_colour->addItems(m_set.columns);
-        m_colour->setCurrentIndex(m_set.columns.isEmpty() ? 0 : 1);
+        m_colour->setCurrentIndex(m_set.defaultColourColumn() + 1);
     }
     m_grid->clear();
     m_method->setCurrentIndex(0);

@@ -63,6 +63,18 @@ private Q_SLOTS:
         QCOMPARE(cats[119], 0);
     }
 
+    /// A fresh file is coloured by its first grouping column, not by a per-row id.
+    void defaultColourSkipsPerRowIds()
+    {
+        EmbeddingSet set;
+        set.rows = 4;
+        set.columns = {QStringLiteral("row"), QStringLiteral("video"), QStringLiteral("track")};
+        set.labels = {{"0", "1", "2", "3"}, {"P01", "P01", "P02", "P02"}, {"a", "b", "c", "d"}};
+        QCOMPARE(set.defaultColourColumn(), 1);
+        set.labels[1] = {"v0", "v1", "v2", "v3"};
+        QCOMPARE(set.defaultColourColumn(), -1);
+    }
+
     void refusesMismatchedLabels()
     {
         QTemporaryDir dir;

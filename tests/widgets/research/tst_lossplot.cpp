@@ -83,6 +83,27 @@ private Q_SLOTS:
         QVERIFY(!plot.saveCsv(dir.filePath(QStringLiteral("missing/dir/x.csv")), &error));
         QVERIFY(error.contains(QStringLiteral("x.csv")));
     }
+
+    /// A run with one value so far is drawn (as a dot): a line of one point paints nothing.
+    void singlePointRunIsDrawn()
+    {
+        LossPlot plot;
+        plot.setRuns({MetricRun{QStringLiteral("#3 first step"), {0}, {4.5}, Qt::blue}});
+        QTemporaryDir dir;
+        const QString png = dir.filePath(QStringLiteral("one.png"));
+        QString error;
+        QVERIFY2(plot.savePng(png, {320, 200}, &error), qPrintable(error));
+        const QImage image(png);
+        // The axes centre on the lone point; the legend (with its line sample) is in a corner.
+        int blue = 0;
+        const QRect centre(image.width() / 2 - 40, image.height() / 2 - 40, 80, 80);
+        for (int y = centre.top(); y <= centre.bottom(); ++y)
+            for (int x = centre.left(); x <= centre.right(); ++x) {
+                const QRgb p = image.pixel(x, y);
+                blue += qBlue(p) > 200 && qRed(p) < 60 && qGreen(p) < 60;
+            }
+        QVERIFY2(blue >= 12, qPrintable(QString::number(blue)));
+    }
 };
 
 QTEST_MAIN(TestLossPlot)
