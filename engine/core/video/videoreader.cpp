@@ -66,6 +66,15 @@ bool VideoReader::readNext(cv::Mat& out)
     return true;
 }
 
+bool VideoReader::skipNext()
+{
+    if (m_position >= m_info.frameCount)
+        return false;
+    skipFrame(m_position);
+    ++m_position;
+    return true;
+}
+
 void VideoReader::seek(std::int64_t index)
 {
     checkIndex(index, m_info.frameCount + 1);

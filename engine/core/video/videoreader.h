@@ -113,6 +113,14 @@ public:
     /// does not fill the decoded-frame cache (use it for whole-video passes). On a FileError
     /// (damaged frame) position() stays at that frame; seek(position() + 1) skips it.
     bool readNext(cv::Mat& out);
+    /// Advances past the frame at position() as readNext() does, without making its image: a
+    /// file's frame is still decoded in sequence (later frames are predicted from it), only
+    /// the colour conversion and copy are left out; a frame folder's file is not read at all.
+    /// So a pass that needs a few frames of a stretch reads those and skips the others at the
+    /// cost of plain decoding. False at the end. Throws FileError when a file's frame cannot
+    /// be decoded, exactly where readNext() would (position() then stays at that frame); a
+    /// damaged frame-folder file is not noticed.
+    bool skipNext();
     /// Moves position() to `index` in [0, frameCount]; the next readNext() returns it.
     /// Throws InvalidArgument outside that range.
     void seek(std::int64_t index);
@@ -141,6 +149,8 @@ protected:
 
     /// Decodes frame `index` (already range-checked) into `out`.
     virtual void readFrame(std::int64_t index, cv::Mat& out, Access access) = 0;
+    /// Moves a sequential read past frame `index` (already range-checked) without output.
+    virtual void skipFrame(std::int64_t index) = 0;
     /// Seconds from the first frame to frame `index` (already range-checked).
     virtual double timeOf(std::int64_t index) const = 0;
     /// decodeFrom() of `index` (already range-checked); `index` unless overridden.

@@ -192,6 +192,125 @@ private Q_SLOTS:
         }
     }
 
+    void skippedFramesLeaveTheNextReadExact_data() { fixtures_data(); }
+    void skippedFramesLeaveTheNextReadExact()
+    {
+        // Runs of skips of every length 0..6 between reads, from a seek into the middle of a
+        // GOP: each read frame is byte for byte frame(k) of another reader.
+        QFETCH(int, fixture);
+        const Fixture& f = kFixtures[fixture];
+        const auto reader = VideoReader::open(file(f.name));
+        const auto random = VideoReader::open(file(f.name));
+        reader->seek(3);
+        cv::Mat frame;
+        int reads = 0;
+        for (int gap = 0; reader->position() < f.frames; gap = (gap + 1) % 7) {
+            for (int i = 0; i < gap && reader->skipNext(); ++i) {
+            }
+            const std::int64_t k = reader->position();
+            if (!reader->readNext(frame))
+                break;
+            QVERIFY2(bytesDifferent(frame, random->frame(k)) == 0,
+                     qPrintable(QString("frame %1 after %2 skips differs").arg(k).arg(gap)));
+            ++reads;
+        }
+        QVERIFY(reads > f.frames / 5);
+        QCOMPARE(reader->position(), std::int64_t(f.frames));
+        // Skipping decodes what reading every frame decodes (it is not a seek).
+        const auto plain = VideoReader::open(file(f.name));
+        plain->seek(3);
+        while (plain->readNext(frame)) {
+        }
+        QCOMPARE(reader->stats().decodedFrames, plain->stats().decodedFrames);
+        QCOMPARE(reader->stats().seeks, std::int64_t(1));
+    }
+
+    void skipNextStopsAtTheEnd_data()
+    {
+        QTest::addColumn<bool>("folder");
+        QTest::newRow("file") << false;
+        QTest::newRow("frame folder") << true;
+    }
+    void skipNextStopsAtTheEnd()
+    {
+        QFETCH(bool, folder);
+        QTemporaryDir dir;
+        const fs::path frames = fs::path(dir.path().toStdString()) / "frames";
+        if (folder)
+            hp::test::writePatternFolder(frames, 64, 32, 5);
+        const auto reader = VideoReader::open(folder ? frames : file("closed.mp4"));
+        const std::int64_t count = reader->info().frameCount;
+        reader->seek(count - 2);
+        QVERIFY(reader->skipNext());
+        cv::Mat frame;
+        QVERIFY(reader->readNext(frame));
+        QCOMPARE(TestPattern(frame.cols, frame.rows).readNumber(frame), count - 1);
+        QVERIFY(!reader->skipNext());
+        QVERIFY(!reader->readNext(frame));
+        QCOMPARE(reader->position(), count);
+        reader->seek(count - 1);
+        QVERIFY(reader->skipNext());
+        QVERIFY(!reader->skipNext());
+    }
+
+    void skipNextFailsWhereReadNextFails_data()
+    {
+        QTest::addColumn<QString>("name");
+        for (const char* name : {"closed.mp4", "longgop.mkv", "mpeg4.avi"})
+            QTest::newRow(name) << name;
+    }
+    void skipNextFailsWhereReadNextFails()
+    {
+        // Garbage inside the stream: skipping every frame fails at exactly the frames that
+        // reading them fails at, stays on a failed frame, and goes on after seek(+1).
+        QFETCH(QString, name);
+        QTemporaryDir dir;
+        const fs::path bad = fs::path(dir.path().toStdString()) / qPrintable(name);
+        std::string bytes = hp::test::readBytes(file(qPrintable(name)));
+        std::mt19937 rng(7);
+        for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 4000; ++i)
+            bytes[i] = char(rng());
+        hp::test::writeBytes(bad, bytes);
+        bool wellFormed = true; // every error names the file and leaves position() on it
+        const auto failures = [&](bool skip) {
+            const auto reader = VideoReader::open(bad);
+            std::vector<std::int64_t> failed;
+            cv::Mat frame;
+            for (;;) {
+                const std::int64_t at = reader->position();
+                try {
+                    if (!(skip ? reader->skipNext() : reader->readNext(frame)))
+                        break;
+                } catch (const FileError& e) {
+                    wellFormed = wellFormed && e.path() == bad && reader->position() == at;
+                    failed.push_back(at);
+                    reader->seek(at + 1);
+                }
+            }
+            return failed;
+        };
+        const std::vector<std::int64_t> read = failures(false);
+        QCOMPARE(failures(true), read);
+        QVERIFY(wellFormed);
+        qInfo("%zu damaged frames", read.size());
+    }
+
+    void skipNextInAFolderDoesNotReadTheFile()
+    {
+        QTemporaryDir dir;
+        const fs::path folder = fs::path(dir.path().toStdString()) / "frames";
+        hp::test::writePatternFolder(folder, 64, 32, 5);
+        hp::test::writeBytes(folder / "frame_0000000002.png", "garbage");
+        const auto reader = VideoReader::open(folder);
+        cv::Mat frame;
+        QVERIFY(reader->readNext(frame));
+        QVERIFY(reader->skipNext()); // the damaged frame_0000000002.png
+        QVERIFY(reader->readNext(frame));
+        QCOMPARE(TestPattern(64, 32).readNumber(frame), std::int64_t(2));
+        reader->seek(1);
+        QVERIFY_THROWS_EXCEPTION(FileError, reader->readNext(frame));
+    }
+
     void decodedCacheMakesStepsBackCheap()
     {
         const Fixture& f = kFixtures[2]; // long GOP: stepping back without it re-decodes

@@ -253,10 +253,19 @@ double FileVideoReader::timeOf(std::int64_t index) const
 
 void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out, Access access)
 {
+    convert(decodeFrame(index, access), out);
+}
+
+void FileVideoReader::skipFrame(std::int64_t index)
+{
+    decodeFrame(index, Access::Sequential);
+}
+
+const AVFrame& FileVideoReader::decodeFrame(std::int64_t index, Access access)
+{
     if (SharedFrame* cached = m_cache.find(index)) {
         ++m_stats.cacheHits;
-        convert(**cached, out);
-        return;
+        return **cached;
     }
     if (shouldSeek(index))
         seekTo(index, access);
@@ -273,10 +282,8 @@ void FileVideoReader::readFrame(std::int64_t index, cv::Mat& out, Access access)
             m_cache.insert(m_lastOutput,
                            SharedFrame(copy, [](AVFrame* f) noexcept { av_frame_free(&f); }), 1);
         }
-        if (m_lastOutput == index) {
-            convert(*frame, out);
-            return;
-        }
+        if (m_lastOutput == index)
+            return *frame;
         if (m_lastOutput > index)
             missing(index, "the decoder produced no picture for it");
     }

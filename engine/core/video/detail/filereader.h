@@ -23,6 +23,7 @@ public:
 
 protected:
     void readFrame(std::int64_t index, cv::Mat& out, Access access) override;
+    void skipFrame(std::int64_t index) override;
     double timeOf(std::int64_t index) const override;
     std::int64_t firstDecodedFor(std::int64_t index) const override;
 
@@ -37,6 +38,9 @@ private:
     /// The decoder for `access`, opened on first use.
     AVCodecContext* decoderFor(Access access);
 
+    /// Frame `index` as decoded (from the cache or the decoder for `access`); valid until the
+    /// next decode. Throws FileError when it cannot be decoded.
+    const AVFrame& decodeFrame(std::int64_t index, Access access);
     bool shouldSeek(std::int64_t target) const;
     /// Seeks to `target`'s keyframe and starts a run on the decoder for `access`.
     void seekTo(std::int64_t target, Access access);

@@ -53,6 +53,10 @@ void decodeInto(const fs::path& file, std::string& bytes, cv::Mat& out)
 {
     bytes = readFile(file, kMaxImageBytes);
     const cv::Mat encoded(1, int(bytes.size()), CV_8UC1, bytes.data());
+    // imdecode leaves its output as it was when it cannot read the header (garbage, a wrong
+    // signature), so decoding into a reused buffer would hide the damage behind the previous
+    // frame.
+    out.release();
     cv::imdecode(encoded, cv::IMREAD_COLOR, &out);
     if (out.empty())
         throw FileError(file, "cannot decode the image (damaged, or not a JPEG/PNG)");

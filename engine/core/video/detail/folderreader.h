@@ -24,6 +24,8 @@ public:
 
 protected:
     void readFrame(std::int64_t index, cv::Mat& out, Access access) override;
+    /// Nothing to do: frame files are independent pictures.
+    void skipFrame(std::int64_t) override {}
     double timeOf(std::int64_t index) const override;
 
 private:
