@@ -44,14 +44,18 @@ int submitEmbedJob(JobRunner& runner, db::Project& project, EmbedJobRequest& req
         [request, strips, hands](core::Feedback& feedback) {
             ml::Embedder embedder = ml::Embedder::load(
                 QFile::encodeName(request.checkpoint).toStdString(), request.options);
-            const ml::CropEmbeddings e = ml::embedStripCrops(
-                embedder, request.options.batch, *strips, hands, core::Shard{}, feedback);
-            if (e.index.empty())
+            const std::vector<ml::EmbeddingIndexRow> index =
+                ml::stripCropIndex(*strips, hands, core::Shard{});
+            if (index.empty())
                 throw core::Error(hands ? "nothing to embed: the project has no hand strips"
                                         : "nothing to embed: the project has no track strips");
             const fs::path out = QFile::encodeName(request.out).toStdString();
             fs::create_directories(out.parent_path());
-            ml::writeEmbeddings(out, e.values, e.dim, e.index);
+            ml::EmbeddingFileWriter file(out, embedder.dim(), index);
+            ml::embedStripCrops(
+                embedder, request.options.batch, *strips, hands, core::Shard{},
+                [&](std::span<const float> rows) { file.append(rows); }, feedback);
+            file.commit();
         },
         JobRunner::Pool::Compute);
 }

@@ -8,10 +8,10 @@
 
 namespace hp::app {
 
+using ml::EmbeddingFileWriter;
 using ml::EmbeddingIndexRow;
 using ml::Embeddings;
 using ml::indexPath;
 using ml::readEmbeddings;
-using ml::writeEmbeddings;
 
 } // namespace hp::app

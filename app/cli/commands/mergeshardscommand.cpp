@@ -221,17 +221,17 @@ int mergeEmbed(const Args& args, CommandContext& ctx)
     }
     std::sort(rows.begin(), rows.end(),
               [](const Row& a, const Row& b) { return rowKey(*a.index) < rowKey(*b.index); });
-    std::vector<float> values;
-    values.reserve(rows.size() * std::size_t(dim));
     std::vector<EmbeddingIndexRow> index;
     index.reserve(rows.size());
-    for (const Row& r : rows) {
-        values.insert(values.end(), r.values, r.values + dim);
+    for (const Row& r : rows)
         index.push_back(*r.index);
-    }
     if (index.empty())
         throw core::Error("the parts hold no embeddings");
-    writeEmbeddings(out, values, dim, index);
+    // Rows go from the parts straight into the file: no merged copy of the matrix.
+    EmbeddingFileWriter file(out, dim, index);
+    for (const Row& r : rows)
+        file.append({r.values, std::size_t(dim)});
+    file.commit();
     return report(
         ctx, {},
         {{"out", out.string()},

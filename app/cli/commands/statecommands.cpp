@@ -305,13 +305,18 @@ int runEmbed(const Args& args, CommandContext& ctx)
                  {"crops", args.value("crops")},
                  {"image_size", args.intValue("image-size")}};
     ctx.feedback.setStage("embed");
-    ml::CropEmbeddings embedded;
+    // Rows stream into the file a batch at a time: memory holds one batch, not the matrix.
+    std::vector<EmbeddingIndexRow> index;
+    std::function<void(const ml::EmbeddingRowSink&)> embed;
     if (args.has("project")) {
         db::Project project = db::Project::open(args.value("project"));
         const bool hands = args.value("crops") == "hand" ||
                            (args.value("crops").empty() && args.value("network") == "hand");
-        embedded = ml::embedStripCrops(embedder, options.batch, ui::projectStrips(project), hands,
-                                       shard, ctx.feedback);
+        auto strips = ui::projectStrips(project);
+        index = ml::stripCropIndex(strips, hands, shard);
+        embed = [&, strips = std::move(strips), hands](const ml::EmbeddingRowSink& sink) {
+            ml::embedStripCrops(embedder, options.batch, strips, hands, shard, sink, ctx.feedback);
+        };
         json videos = json::array();
         for (const db::VideoRecord& v : db::VideoRepository(project.connection()).list())
             if (shard.contains(v.code))
@@ -322,14 +327,18 @@ int runEmbed(const Args& args, CommandContext& ctx)
         std::vector<fs::path> files = ml::listImageFiles(args.value("images"));
         std::erase_if(files,
                       [&](const fs::path& f) { return !shard.contains(f.filename().string()); });
-        embedded = ml::embedImageFiles(embedder, options.batch, files, ctx.feedback);
+        index = ml::imageFileIndex(files);
+        embed = [&, files = std::move(files)](const ml::EmbeddingRowSink& sink) {
+            ml::embedImageFiles(embedder, options.batch, files, sink, ctx.feedback);
+        };
         part["images"] = fs::absolute(args.value("images")).lexically_normal().string();
     }
-    const std::vector<EmbeddingIndexRow>& index = embedded.index;
     // A shard may own no strip at all; the whole job must have some.
     if (index.empty() && shard.whole())
         throw core::Error("nothing to embed: the project has no track strips");
-    writeEmbeddings(out, embedded.values, embedder.dim(), index);
+    EmbeddingFileWriter file(out, embedder.dim(), index);
+    embed([&](std::span<const float> rows) { file.append(rows); });
+    file.commit();
     if (!shard.whole()) {
         part["rows"] = index.size();
         writePartManifest(partManifestPath(out), "embed", shard, part);
@@ -611,7 +620,12 @@ ProbeInputs probeInputs(const Args& args, CommandContext& ctx)
         for (const auto& f : files)
             paths.push_back(core::resolveInside(dir, f));
         ctx.feedback.setStage("embed crops");
-        in.features = ml::embedImageFiles(embedder, options.batch, paths, ctx.feedback).values;
+        ml::embedImageFiles(
+            embedder, options.batch, paths,
+            [&](std::span<const float> rows) {
+                in.features.insert(in.features.end(), rows.begin(), rows.end());
+            },
+            ctx.feedback);
         in.dim = embedder.dim();
         in.model = embedder.describe();
     }

@@ -202,17 +202,28 @@ NdArray finish(const Header& h, std::vector<std::byte> data)
     return array;
 }
 
-std::string headerText(const NdArray& array)
+std::string headerText(DType dtype, std::span<const std::int64_t> shape)
 {
-    std::string shape = "(";
-    for (std::size_t k = 0; k < array.shape.size(); ++k)
-        shape += (k ? ", " : "") + std::to_string(array.shape[k]);
-    if (array.shape.size() == 1)
-        shape += ',';
-    shape += ')';
-    const char order = dtypeSize(array.dtype) == 1 ? '|' : '<';
-    return str("{'descr': '", order, dtypeCode(array.dtype),
-               "', 'fortran_order': False, 'shape': ", shape, ", }");
+    std::string dims = "(";
+    for (std::size_t k = 0; k < shape.size(); ++k)
+        dims += (k ? ", " : "") + std::to_string(shape[k]);
+    if (shape.size() == 1)
+        dims += ',';
+    dims += ')';
+    const char order = dtypeSize(dtype) == 1 ? '|' : '<';
+    return str("{'descr': '", order, dtypeCode(dtype), "', 'fortran_order': False, 'shape': ", dims,
+               ", }");
+}
+
+std::uint64_t dataBytesOf(DType dtype, std::span<const std::int64_t> shape)
+{
+    std::uint64_t bytes = dtypeSize(dtype);
+    for (const std::int64_t d : shape) {
+        if (d < 0)
+            throw InvalidArgument("shape", str("negative dimension ", d));
+        bytes *= std::uint64_t(d);
+    }
+    return bytes;
 }
 
 } // namespace
@@ -264,7 +275,14 @@ std::string encodeNpy(const NdArray& array)
         std::uint64_t(array.elementCount()) * dtypeSize(array.dtype) != array.data.size())
         throw InvalidArgument(
             "array", str(array.data.size(), " data bytes do not fill shape ", array.shapeText()));
-    std::string header = headerText(array);
+    std::string out = npyHeader(array.dtype, array.shape);
+    out.append(reinterpret_cast<const char*>(array.data.data()), array.data.size());
+    return out;
+}
+
+std::string npyHeader(DType dtype, std::span<const std::int64_t> shape)
+{
+    std::string header = headerText(dtype, shape);
     // Pad with spaces and end with '\n' so the data starts at a multiple of 64.
     const bool v2 = header.size() + 1 + 10 > 65535;
     const std::size_t preamble = v2 ? 12 : 10;
@@ -276,13 +294,42 @@ std::string encodeNpy(const NdArray& array)
     for (std::size_t k = 0; k < (v2 ? 4u : 2u); ++k)
         out += char((header.size() >> (8 * k)) & 0xFF);
     out += header;
-    out.append(reinterpret_cast<const char*>(array.data.data()), array.data.size());
     return out;
 }
 
 void writeNpy(const std::filesystem::path& path, const NdArray& array)
 {
     writeFileAtomic(path, encodeNpy(array));
+}
+
+NpyStreamWriter::NpyStreamWriter(std::filesystem::path path, DType dtype,
+                                 std::vector<std::int64_t> shape)
+    : m_file(std::move(path))
+    , m_dtype(dtype)
+    , m_expected(dataBytesOf(dtype, shape))
+{
+    m_file.write(npyHeader(dtype, shape));
+}
+
+void NpyStreamWriter::appendBytes(std::span<const std::byte> bytes, DType dtype)
+{
+    if (dtype != m_dtype)
+        throw InvalidArgument("values", str("appending ", dtypeCode(dtype), " data to a ",
+                                            dtypeCode(m_dtype), " .npy"));
+    if (m_written + bytes.size() > m_expected)
+        throw InvalidArgument("values",
+                              str(m_file.target().string(), ": ", m_written + bytes.size(),
+                                  " data bytes for a shape of ", m_expected));
+    m_file.write({reinterpret_cast<const char*>(bytes.data()), bytes.size()});
+    m_written += bytes.size();
+}
+
+void NpyStreamWriter::commit()
+{
+    if (m_written != m_expected)
+        throw InvalidArgument("values", str(m_file.target().string(), ": ", m_written,
+                                            " data bytes written, the shape needs ", m_expected));
+    m_file.commit();
 }
 
 } // namespace hp::core

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "core/base/files.h"
 #include "core/io/ndarray.h"
 
 #include <cstddef>
@@ -8,6 +9,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace hp::core {
 
@@ -31,5 +33,39 @@ std::string encodeNpy(const NdArray& array);
 
 /// Writes encodeNpy(array) atomically (see AtomicFileWriter). Throws core::FileError.
 void writeNpy(const std::filesystem::path& path, const NdArray& array);
+
+/// The bytes encodeNpy() writes before the data of an array of `dtype` and `shape`.
+std::string npyHeader(DType dtype, std::span<const std::int64_t> shape);
+
+/// Writes a .npy whose shape is known before its data, a slice at a time, so a large array
+/// never has to be in memory whole (the same bytes as writeNpy). Atomic: the file appears at
+/// commit() with all its data; destroyed without commit() it leaves nothing. Not thread-safe.
+class NpyStreamWriter {
+public:
+    /// Creates the temporary file and writes the header. Throws core::FileError, or
+    /// core::InvalidArgument for a negative dimension.
+    NpyStreamWriter(std::filesystem::path path, DType dtype, std::vector<std::int64_t> shape);
+
+    /// Appends `values` (C order, continuing where the last call stopped). Throws
+    /// core::InvalidArgument for another dtype or more data than the shape holds,
+    /// core::FileError when writing fails.
+    template <typename T>
+    void append(std::span<const T> values)
+    {
+        appendBytes(std::as_bytes(values), dtypeOf<T>());
+    }
+
+    /// Renames the file into place. Throws core::InvalidArgument (nothing is written) when
+    /// the data does not fill the shape, core::FileError when the rename fails.
+    void commit();
+
+private:
+    void appendBytes(std::span<const std::byte> bytes, DType dtype);
+
+    AtomicFileWriter m_file;
+    DType m_dtype;
+    std::uint64_t m_expected = 0;
+    std::uint64_t m_written = 0;
+};
 
 } // namespace hp::core

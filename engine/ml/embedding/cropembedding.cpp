@@ -19,64 +19,86 @@ namespace {
 /// Embeds `count` crops in batches of `batch` but never a crop alone when batch > 1: LibTorch's
 /// CPU convolution of a single image takes another path whose results differ in the last bits,
 /// so a lone last crop would embed differently in a sharded run than in the whole one (and
-/// `merge-shards` could not reproduce the unsharded file). Such a crop runs beside a copy.
-std::vector<float> embedWithoutLoneCrop(Embedder& embedder, int batch, std::int64_t count,
-                                        const std::function<cv::Mat(std::int64_t)>& crop,
-                                        core::Feedback& feedback)
+/// `merge-shards` could not reproduce the unsharded file). Such a crop runs beside a copy,
+/// whose row is not passed on.
+void embedWithoutLoneCrop(Embedder& embedder, int batch, std::int64_t count,
+                          const std::function<cv::Mat(std::int64_t)>& crop,
+                          const EmbeddingRowSink& sink, core::Feedback& feedback)
 {
     if (count == 0)
-        return {};
+        return;
     const bool pad = batch > 1 && count % batch == 1;
-    std::vector<float> values = embedder.embed(
-        count + pad, [&](std::int64_t i) { return crop(std::min(i, count - 1)); }, feedback);
-    values.resize(std::size_t(count) * std::size_t(embedder.dim()));
-    return values;
+    const std::size_t dim = std::size_t(embedder.dim());
+    std::size_t left = std::size_t(count) * dim;
+    embedder.embed(
+        count + pad, [&](std::int64_t i) { return crop(std::min(i, count - 1)); },
+        [&](std::span<const float> rows) {
+            rows = rows.first(std::min(rows.size(), left));
+            left -= rows.size();
+            sink(rows);
+        },
+        feedback);
+}
+
+struct StripCropRef {
+    const TrackStrip* strip;
+    int k;
+};
+
+std::vector<StripCropRef> stripCrops(const std::vector<TrackStrip>& strips, bool hands,
+                                     const core::Shard& shard)
+{
+    std::vector<StripCropRef> crops;
+    for (const auto& s : strips)
+        if (!(hands && s.handStrip.empty()) && shard.contains(s.video))
+            for (int k = 0; k < s.length; ++k)
+                crops.push_back({&s, k});
+    return crops;
 }
 
 } // namespace
 
-CropEmbeddings embedStripCrops(Embedder& embedder, int batch, const std::vector<TrackStrip>& strips,
-                               bool hands, const core::Shard& shard, core::Feedback& feedback)
+std::vector<EmbeddingIndexRow> stripCropIndex(const std::vector<TrackStrip>& strips, bool hands,
+                                              const core::Shard& shard)
 {
-    struct Crop {
-        const TrackStrip* strip;
-        int k;
-    };
-    std::vector<Crop> crops;
-    CropEmbeddings out;
-    out.dim = embedder.dim();
-    for (const auto& s : strips) {
-        if ((hands && s.handStrip.empty()) || !shard.contains(s.video))
-            continue;
-        for (int k = 0; k < s.length; ++k) {
-            crops.push_back({&s, k});
-            out.index.push_back({core::str(s.name, "/", k), s.name, s.video, s.participant, k});
-        }
-    }
+    std::vector<EmbeddingIndexRow> index;
+    for (const StripCropRef& c : stripCrops(strips, hands, shard))
+        index.push_back({core::str(c.strip->name, "/", c.k), c.strip->name, c.strip->video,
+                         c.strip->participant, c.k});
+    return index;
+}
+
+void embedStripCrops(Embedder& embedder, int batch, const std::vector<TrackStrip>& strips,
+                     bool hands, const core::Shard& shard, const EmbeddingRowSink& sink,
+                     core::Feedback& feedback)
+{
+    const std::vector<StripCropRef> crops = stripCrops(strips, hands, shard);
     StripCache cache(std::size_t(256) << 20);
-    out.values = embedWithoutLoneCrop(
+    embedWithoutLoneCrop(
         embedder, batch, std::int64_t(crops.size()),
         [&](std::int64_t i) {
-            const Crop& c = crops[std::size_t(i)];
+            const StripCropRef& c = crops[std::size_t(i)];
             const auto strip =
                 cache.strip(hands ? c.strip->handStrip : c.strip->objectStrip, c.strip->length);
             return stripCrop(*strip, c.k).clone();
         },
-        feedback);
-    return out;
+        sink, feedback);
 }
 
-CropEmbeddings embedImageFiles(Embedder& embedder, int batch, const std::vector<fs::path>& files,
-                               core::Feedback& feedback)
+std::vector<EmbeddingIndexRow> imageFileIndex(const std::vector<fs::path>& files)
 {
-    CropEmbeddings out;
-    out.dim = embedder.dim();
+    std::vector<EmbeddingIndexRow> index;
     for (const auto& f : files)
-        out.index.push_back({f.filename().string(), "", "", "", -1});
-    out.values = embedWithoutLoneCrop(
+        index.push_back({f.filename().string(), "", "", "", -1});
+    return index;
+}
+
+void embedImageFiles(Embedder& embedder, int batch, const std::vector<fs::path>& files,
+                     const EmbeddingRowSink& sink, core::Feedback& feedback)
+{
+    embedWithoutLoneCrop(
         embedder, batch, std::int64_t(files.size()),
-        [&](std::int64_t i) { return readRgbImage(files[std::size_t(i)]); }, feedback);
-    return out;
+        [&](std::int64_t i) { return readRgbImage(files[std::size_t(i)]); }, sink, feedback);
 }
 
 std::vector<fs::path> listImageFiles(const fs::path& dir)

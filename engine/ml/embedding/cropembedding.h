@@ -13,6 +13,8 @@
 #include <opencv2/core/mat.hpp>
 
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <vector>
 
 namespace hp::core {
@@ -21,27 +23,32 @@ class Feedback;
 
 namespace hp::ml {
 
-/// Embeddings in memory: rows x dim row-major, one index row per embedding.
-struct CropEmbeddings {
-    std::vector<float> values;
-    int dim = 0;
-    std::vector<EmbeddingIndexRow> index;
-};
+/// Receives embeddings in row order, one batch at a time (n x dim row-major floats, valid
+/// during the call): an EmbeddingFileWriter, or a vector for a caller that needs them all.
+using EmbeddingRowSink = std::function<void(std::span<const float> rows)>;
 
-/// Embeds every crop of `strips` in their order, crop k of a strip after crop k - 1: the
-/// object strips, or with `hands` the hand strips (strips without one are skipped); only the
-/// strips whose video `shard` contains. Index ids are "track/k". Strips are decoded through a
-/// 256 MB cache. Blocking; progress in crops, cancellable per batch (core::CanceledError).
-/// Throws core::FileError for a missing or malformed strip. Uses `embedder` from this thread.
-CropEmbeddings embedStripCrops(Embedder& embedder, int batch, const std::vector<TrackStrip>& strips,
-                               bool hands, const core::Shard& shard, core::Feedback& feedback);
+/// The index rows of the crops embedStripCrops() embeds, in its order: every crop of `strips`,
+/// crop k of a strip after crop k - 1, of the object strips or with `hands` the hand strips
+/// (strips without one are skipped), of the strips whose video `shard` contains. Ids are
+/// "track/k".
+std::vector<EmbeddingIndexRow> stripCropIndex(const std::vector<TrackStrip>& strips, bool hands,
+                                              const core::Shard& shard);
 
-/// Embeds the images `files` (any size, resized by the embedder) in that order; index ids are
-/// the file names. Blocking, as embedStripCrops(); throws core::FileError naming a file that
-/// does not decode.
-CropEmbeddings embedImageFiles(Embedder& embedder, int batch,
-                               const std::vector<std::filesystem::path>& files,
-                               core::Feedback& feedback);
+/// Embeds the crops stripCropIndex() lists and passes their rows to `sink`. Strips are decoded
+/// through a 256 MB cache. Blocking; progress in crops, cancellable per batch
+/// (core::CanceledError). Throws core::FileError for a missing or malformed strip. Uses
+/// `embedder` (whose batch size is `batch`) from this thread.
+void embedStripCrops(Embedder& embedder, int batch, const std::vector<TrackStrip>& strips,
+                     bool hands, const core::Shard& shard, const EmbeddingRowSink& sink,
+                     core::Feedback& feedback);
+
+/// The index rows of `files` for embedImageFiles(): ids are the file names.
+std::vector<EmbeddingIndexRow> imageFileIndex(const std::vector<std::filesystem::path>& files);
+
+/// Embeds the images `files` (any size, resized by the embedder) in that order. Blocking, as
+/// embedStripCrops(); throws core::FileError naming a file that does not decode.
+void embedImageFiles(Embedder& embedder, int batch, const std::vector<std::filesystem::path>& files,
+                     const EmbeddingRowSink& sink, core::Feedback& feedback);
 
 /// The .jpg/.jpeg/.png files of `dir` (not recursive) in sorted name order. Throws
 /// core::FileError when `dir` is not a folder or holds no such image.

@@ -17,19 +17,49 @@ fs::path indexPath(const fs::path& npy)
     return p;
 }
 
-void writeEmbeddings(const fs::path& out, const std::vector<float>& values, int dim,
-                     const std::vector<EmbeddingIndexRow>& index)
+namespace {
+
+int checkedDim(int dim)
 {
-    const std::int64_t rows = std::int64_t(index.size());
-    core::writeNpy(out, core::NdArray::from<float>({rows, dim}, values));
+    if (dim < 1)
+        throw core::InvalidArgument("dim", core::str("embedding dimension ", dim));
+    return dim;
+}
+
+} // namespace
+
+EmbeddingFileWriter::EmbeddingFileWriter(const fs::path& out, int dim,
+                                         const std::vector<EmbeddingIndexRow>& index)
+    : m_dim(checkedDim(dim))
+    , m_npy(out, core::DType::Float32, {std::int64_t(index.size()), dim})
+    , m_index(indexPath(out))
+{
     std::string csv = "row,id,track,video,participant,sample\n";
-    for (std::int64_t r = 0; r < rows; ++r) {
-        const auto& i = index[std::size_t(r)];
+    for (std::size_t r = 0; r < index.size(); ++r) {
+        const auto& i = index[r];
         csv += core::str(r, ",", core::csvQuote(i.id), ",", core::csvQuote(i.track), ",",
                          core::csvQuote(i.video), ",", core::csvQuote(i.participant), ",",
                          i.sample >= 0 ? std::to_string(i.sample) : std::string(), "\n");
+        if (csv.size() >= (std::size_t(1) << 20)) {
+            m_index.write(csv);
+            csv.clear();
+        }
     }
-    core::writeFileAtomic(indexPath(out), csv);
+    m_index.write(csv);
+}
+
+void EmbeddingFileWriter::append(std::span<const float> rows)
+{
+    if (rows.size() % std::size_t(m_dim) != 0)
+        throw core::InvalidArgument(
+            "rows", core::str(rows.size(), " floats are not whole rows of ", m_dim));
+    m_npy.append(rows);
+}
+
+void EmbeddingFileWriter::commit()
+{
+    m_npy.commit();
+    m_index.commit();
 }
 
 Embeddings readEmbeddings(const fs::path& file)

@@ -22,10 +22,29 @@ struct EmbeddingIndexRow {
     int sample = -1; ///< crop index within the track's strip; -1 for folder images
 };
 
-/// Writes `values` (rows x dim, row-major float32, rows = index.size()) as X.npy and the
-/// sidecar X.index.csv, each atomically. Throws core::FileError.
-void writeEmbeddings(const std::filesystem::path& out, const std::vector<float>& values, int dim,
-                     const std::vector<EmbeddingIndexRow>& index);
+/// Writes X.npy and its sidecar X.index.csv with the rows known up front (`index`) and the
+/// embeddings streamed in row order, so an embedding run holds one batch, not the whole
+/// matrix. Both files appear at commit(), each atomically; without commit() neither does.
+/// Not thread-safe.
+class EmbeddingFileWriter {
+public:
+    /// Creates both temporary files and writes the sidecar. Throws core::FileError, or
+    /// core::InvalidArgument for dim < 1.
+    EmbeddingFileWriter(const std::filesystem::path& out, int dim,
+                        const std::vector<EmbeddingIndexRow>& index);
+
+    /// Appends whole rows (a multiple of dim floats). Throws core::InvalidArgument for a
+    /// partial row or more rows than the index, core::FileError when writing fails.
+    void append(std::span<const float> rows);
+
+    /// Throws core::InvalidArgument when fewer rows than the index were appended.
+    void commit();
+
+private:
+    int m_dim;
+    core::NpyStreamWriter m_npy;
+    core::AtomicFileWriter m_index;
+};
 
 struct Embeddings {
     core::NdArray array;

@@ -148,9 +148,9 @@ std::string Embedder::describe() const
     return m_impl->description;
 }
 
-std::vector<float> Embedder::embed(std::int64_t count,
-                                   const std::function<cv::Mat(std::int64_t)>& crop,
-                                   core::Feedback& feedback)
+void Embedder::embed(std::int64_t count, const std::function<cv::Mat(std::int64_t)>& crop,
+                     const std::function<void(std::span<const float>)>& onBatch,
+                     core::Feedback& feedback)
 {
     Impl& m = *m_impl;
     const int size = m.options.imageSize;
@@ -168,7 +168,6 @@ std::vector<float> Embedder::embed(std::int64_t count,
         }
         return input;
     };
-    std::vector<float> out(std::size_t(std::max<std::int64_t>(count, 0)) * std::size_t(m.dim));
     torch::NoGradGuard noGrad;
     std::future<std::vector<float>> next;
     if (count > 0)
@@ -182,10 +181,21 @@ std::vector<float> Embedder::embed(std::int64_t count,
         const torch::Tensor x =
             torch::from_blob(input.data(), {n, 3, size, size}, torch::kFloat).to(m.device);
         const torch::Tensor y = m.forward(x).to(torch::kCPU).contiguous();
-        std::memcpy(out.data() + std::size_t(first) * m.dim, y.data_ptr<float>(),
-                    std::size_t(n) * m.dim * sizeof(float));
+        onBatch({y.data_ptr<float>(), std::size_t(n) * std::size_t(m.dim)});
         feedback.setProgress(double(first + n), double(count), "crops");
     }
+}
+
+std::vector<float> Embedder::embed(std::int64_t count,
+                                   const std::function<cv::Mat(std::int64_t)>& crop,
+                                   core::Feedback& feedback)
+{
+    std::vector<float> out;
+    out.reserve(std::size_t(std::max<std::int64_t>(count, 0)) * std::size_t(m_impl->dim));
+    embed(
+        count, crop,
+        [&](std::span<const float> rows) { out.insert(out.end(), rows.begin(), rows.end()); },
+        feedback);
     return out;
 }
 

@@ -65,8 +65,14 @@ public:
     std::string describe() const;
 
     /// Embeds `count` crops, fetching crop i with `crop(i)` (8-bit RGB) on a loader thread
-    /// while the previous batch runs. Returns count x dim row-major floats. Polls `feedback`
-    /// per batch and reports progress in crops. Throws what `crop` throws.
+    /// while the previous batch runs, and hands each batch's rows (n x dim row-major floats,
+    /// valid during the call) to `onBatch` in order, so only one batch is held. Polls
+    /// `feedback` per batch and reports progress in crops. Throws what `crop` or `onBatch`
+    /// throws.
+    void embed(std::int64_t count, const std::function<cv::Mat(std::int64_t)>& crop,
+               const std::function<void(std::span<const float>)>& onBatch,
+               core::Feedback& feedback);
+    /// The same, collected: count x dim row-major floats.
     std::vector<float> embed(std::int64_t count, const std::function<cv::Mat(std::int64_t)>& crop,
                              core::Feedback& feedback);
     /// The same for crops in memory.

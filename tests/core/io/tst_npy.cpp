@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/base/error.h"
+#include "core/base/files.h"
 #include "core/io/npy.h"
 
 #include "iotestutil.h"
@@ -96,6 +97,46 @@ private Q_SLOTS:
                            "print(a.dtype, a.shape, a.flags['C_CONTIGUOUS'], a[1, 2, 3])"),
             QString::fromStdString(file.string()));
         QCOMPARE(out.trimmed(), QStringLiteral("float32 (2, 3, 4) True 22.5"));
+    }
+
+    void streamsTheBytesWriteNpyWrites()
+    {
+        QTemporaryDir dir;
+        std::vector<float> values(5 * 3);
+        for (std::size_t k = 0; k < values.size(); ++k)
+            values[k] = float(k) * 0.25f;
+        const auto whole = hp::test::path(dir, "whole.npy");
+        writeNpy(whole, NdArray::from<float>({5, 3}, values));
+        const auto streamed = hp::test::path(dir, "streamed.npy");
+        NpyStreamWriter writer(streamed, DType::Float32, {5, 3});
+        const std::span<const float> all(values);
+        writer.append(all.first(6));
+        QVERIFY(!std::filesystem::exists(streamed)); // nothing visible before commit()
+        writer.append(all.subspan(6));
+        writer.commit();
+        QCOMPARE(hp::core::readFile(streamed), hp::core::readFile(whole));
+    }
+
+    void streamRefusesDataThatDoesNotFillTheShape()
+    {
+        QTemporaryDir dir;
+        const auto file = hp::test::path(dir, "short.npy");
+        const std::vector<float> row(3, 1.0f);
+        {
+            NpyStreamWriter writer(file, DType::Float32, {2, 3});
+            writer.append(std::span<const float>(row));
+            QVERIFY_THROWS_EXCEPTION(hp::core::InvalidArgument, writer.commit());
+            QVERIFY_THROWS_EXCEPTION(
+                hp::core::InvalidArgument,
+                writer.append(std::span<const double>(std::vector<double>(3))));
+            writer.append(std::span<const float>(row));
+            QVERIFY_THROWS_EXCEPTION(hp::core::InvalidArgument,
+                                     writer.append(std::span<const float>(row)));
+        }
+        QVERIFY(!std::filesystem::exists(file)); // abandoned: no file, no temporary left
+        QCOMPARE(std::distance(std::filesystem::directory_iterator(dir.path().toStdString()),
+                               std::filesystem::directory_iterator{}),
+                 std::ptrdiff_t(0));
     }
 
     void refusesBadFiles_data()
