@@ -7,10 +7,16 @@
 // point gives any constant map (1 + positive rate) / 2, the same curves are also given without
 // that point (trapezoid, and sklearn's step AP, where a constant map scores the positive rate)
 // as labelled diagnostics. Wall and process CPU seconds per stage, with the load average.
+// Diagnostics of why an AP is what it is: the ROI head on its own task (pixel AUC against the
+// §5.1 targets of held-out patches, next to a map that only knows where in the square targets
+// tend to lie, and the patch AUC of hand-centred against random squares), and the supervision
+// against the ground truth (how much of the regions the frame's kept object and hand boxes
+// cover, and the AP of that mask as a heatmap); overlay_*.png show both.
 // Usage: bench_acp_synth [--out DIR] [--participants 4] [--held-out 1] [--videos 2]
 //   [--seconds 20] [--backbone resnet18] [--epochs 6] [--iters 32] [--batch 32] [--lr 3e-4]
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
-//   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth]
+//   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
+//   [--overlays 4]
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -29,6 +35,7 @@
 #include "ml/acp/heatmapaccumulator.h"
 #include "ml/acp/roievaluation.h"
 #include "ml/base/runtime.h"
+#include "ml/states/samplerng.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -39,9 +46,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
+#include <span>
 
 using namespace hp;
 using bench::cpuSeconds;
@@ -87,6 +96,157 @@ private:
     Clock::time_point m_last = Clock::now();
 };
 
+/// ROC AUC of scores against labels (Mann-Whitney U, tied scores count half); NaN without
+/// both classes.
+double rocAuc(std::vector<std::pair<float, bool>> samples)
+{
+    std::sort(samples.begin(), samples.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    double u = 0, negativesBelow = 0, positives = 0;
+    for (std::size_t i = 0; i < samples.size();) {
+        std::size_t j = i;
+        double p = 0, n = 0;
+        for (; j < samples.size() && samples[j].first == samples[i].first; ++j)
+            (samples[j].second ? p : n) += 1;
+        u += p * (negativesBelow + 0.5 * n);
+        negativesBelow += n;
+        positives += p;
+        i = j;
+    }
+    const double negatives = negativesBelow;
+    return positives > 0 && negatives > 0 ? u / (positives * negatives)
+                                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The sampling of the diagnostics: the training sampler without flips and motion blur (the
+/// square then lies in the frame as it is, so the predictor can cut it again).
+ml::AcpSamplingOptions plainSampling(ml::AcpSamplingOptions options)
+{
+    options.flip = false;
+    options.motionBlur = false;
+    return options;
+}
+
+/// The mean 64x64 target of `count` training patches: what a network that only learnt where
+/// in the square positives tend to lie would predict (CV_32FC1).
+cv::Mat targetPrior(const ml::AcpDataset& data, const ml::AcpSamplingOptions& options, int count)
+{
+    cv::Mat sum(64, 64, CV_32FC1, cv::Scalar(0));
+    int n = 0;
+    ml::SampleRng pick(101);
+    for (int k = 0; k < count; ++k) {
+        const std::size_t item = std::size_t(pick.index(std::int64_t(data.size())));
+        ml::SampleRng rng(102, 0, std::uint64_t(k));
+        const auto sample = ml::sampleAcpPatch(data.image(item), data.record(item), options, rng);
+        if (!sample)
+            continue;
+        cv::Mat t;
+        sample->target.convertTo(t, CV_32F);
+        sum += t;
+        ++n;
+    }
+    return n > 0 ? cv::Mat(sum / double(n)) : sum;
+}
+
+/// The ROI head on its own task (§5.1 patches of held-out participants, no jitter): pixel AUC
+/// of the 64x64 output against the target, the same for the target prior, and the patch AUC of
+/// the mean output of hand-centred (positive) against hand-sized random (negative) squares.
+nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDataset& heldOut,
+                                const cv::Mat& prior, const ml::AcpSamplingOptions& options,
+                                int count, core::Feedback& feedback)
+{
+    std::vector<std::pair<float, bool>> pixels, priorPixels, patches;
+    std::map<std::string, int> kinds;
+    double targetPositive = 0, targetNegative = 0, meanPositive = 0, meanNegative = 0;
+    ml::SampleRng pick(201);
+    // Eight patches per frame go through the network together.
+    constexpr int kPerFrame = 8;
+    for (int k = 0; k < count; k += kPerFrame) {
+        const std::size_t item = std::size_t(pick.index(std::int64_t(heldOut.size())));
+        const cv::Mat image = heldOut.image(item);
+        std::vector<ml::AcpSample> samples;
+        for (int j = k; j < std::min(count, k + kPerFrame); ++j) {
+            ml::SampleRng rng(202, 0, std::uint64_t(j));
+            if (auto sample = ml::sampleAcpPatch(image, heldOut.record(item), options, rng))
+                samples.push_back(std::move(*sample));
+        }
+        std::vector<core::Box> squares;
+        for (const ml::AcpSample& sample : samples)
+            squares.push_back(sample.square);
+        predictor.runSquares(image, squares, false, feedback, [&](const ml::PatchOutputs& out) {
+            for (int b = 0; b < out.count; ++b) {
+                const ml::AcpSample& sample = samples[std::size_t(out.first + b)];
+                ++kinds[std::string(ml::patchKindName(sample.kind))];
+                const float* roi = out.roi.data() + std::size_t(b) * 64 * 64;
+                double mean = 0;
+                for (int i = 0; i < 64 * 64; ++i) {
+                    const bool label = sample.target.data[i] != 0;
+                    pixels.emplace_back(roi[i], label);
+                    priorPixels.emplace_back(prior.ptr<float>()[i], label);
+                    mean += roi[i];
+                }
+                mean /= 64 * 64;
+                const double target = cv::mean(sample.target)[0];
+                if (sample.kind == ml::PatchKind::HandPositive) {
+                    patches.emplace_back(float(mean), true);
+                    meanPositive += mean;
+                    targetPositive += target;
+                } else if (sample.kind == ml::PatchKind::HandNegative) {
+                    patches.emplace_back(float(mean), false);
+                    meanNegative += mean;
+                    targetNegative += target;
+                }
+            }
+        });
+    }
+    const double positives = kinds["hand"], negatives = kinds["negative"];
+    return {{"patches", pixels.size() / (64 * 64)},
+            {"kinds", kinds},
+            {"pixel_auc", rocAuc(std::move(pixels))},
+            {"prior_pixel_auc", rocAuc(std::move(priorPixels))},
+            {"hand_patch_auc", rocAuc(std::move(patches))},
+            {"mean_output_hand_positive", meanPositive / std::max(1.0, positives)},
+            {"mean_output_hand_negative", meanNegative / std::max(1.0, negatives)},
+            {"mean_target_hand_positive", targetPositive / std::max(1.0, positives)},
+            {"mean_target_hand_negative", targetNegative / std::max(1.0, negatives)}};
+}
+
+/// What ACP's supervision would mark on a frame (§5.1 step 6 on its detections): 255 in every
+/// kept object box and the best hand box per side, 0 elsewhere (CV_8UC1, width x height).
+cv::Mat supervisionMask(const core::FrameDetections& detections, int width, int height,
+                        const ml::AcpSamplingOptions& options)
+{
+    const std::vector<core::AcpFrame> records =
+        core::acpFrames(std::span(&detections, 1), /*contactOnly=*/false);
+    core::AcpFrame record = records.empty() ? core::AcpFrame{} : records.front();
+    if (records.empty())
+        for (const core::ObjectDetection& o : detections.objects) {
+            record.objects.push_back(o.box);
+            record.objectScores.push_back(o.score);
+        }
+    return ml::acpTargetMask(ml::acpFrameBoxes(record, width, height, options), width, height, true,
+                             true);
+}
+
+/// The frame with the ground-truth regions in red, hands in blue and the supervision mask
+/// tinted green, beside the prediction (RGB in, BGR out for imwrite).
+cv::Mat overlay(const cv::Mat& rgb, const cv::Mat& gt, const cv::Mat& supervision,
+                const cv::Mat& prediction8)
+{
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    cv::Mat marked = bgr.clone();
+    marked.setTo(cv::Scalar(0, 255, 0), supervision);
+    cv::addWeighted(bgr, 0.6, marked, 0.4, 0, marked);
+    marked.setTo(cv::Scalar(255, 0, 0), gt == 128);
+    marked.setTo(cv::Scalar(0, 0, 255), gt == 255);
+    cv::Mat pred;
+    cv::cvtColor(prediction8, pred, cv::COLOR_GRAY2BGR);
+    cv::Mat out;
+    cv::hconcat(std::vector<cv::Mat>{bgr, marked, pred}, out);
+    return out;
+}
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -106,7 +266,7 @@ int main(int argc, char** argv)
     config.checkpointEvery = 0;
     ml::InferenceGrid grid{{30, 50, 80}, 16, 9};
     std::int64_t maxFrames = 4000;
-    int heldOutCount = 1, evalFrames = 24;
+    int heldOutCount = 1, evalFrames = 24, diagnosticPatches = 512, overlays = 4;
     bool fastPath = false;
     fs::path worldDir, checkpoint;
     for (int i = 1; i < argc; ++i) {
@@ -120,6 +280,10 @@ int main(int argc, char** argv)
             heldOutCount = std::stoi(next());
         else if (a == "--eval-frames")
             evalFrames = std::stoi(next());
+        else if (a == "--patches")
+            diagnosticPatches = std::stoi(next());
+        else if (a == "--overlays")
+            overlays = std::stoi(next());
         else if (a == "--fast")
             fastPath = true;
         else if (a == "--world")
@@ -189,26 +353,31 @@ int main(int argc, char** argv)
         std::set<std::string> heldOut;
         for (int p = world.participants - heldOutCount; p < world.participants; ++p)
             heldOut.insert(core::participantId(p));
-        std::vector<ml::AcpVideoSource> train;
+        std::vector<ml::AcpVideoSource> train, testSources;
         std::vector<const core::SynthVideoSummary*> test;
         for (const core::SynthVideoSummary& v : summary.videos) {
+            ml::AcpVideoSource source{v.videoId, v.participantId, dir / v.video,
+                                      core::readHoaPickle(dir / v.detections)};
             if (heldOut.count(v.participantId)) {
                 test.push_back(&v);
-                continue;
+                testSources.push_back(std::move(source));
+            } else {
+                train.push_back(std::move(source));
             }
-            train.push_back({v.videoId, v.participantId, dir / v.video,
-                             core::readHoaPickle(dir / v.detections)});
         }
         const fs::path ckpt = checkpoint.empty() ? out / "acp.pth" : checkpoint;
         ml::AcpTrainResult r;
         double trainWall = 0, trainCpu = 0;
-        if (checkpoint.empty()) {
-            ml::AcpDatasetOptions data;
-            data.maxItems = maxFrames;
-            const ml::AcpDataset trainSet = ml::AcpDataset::build(train, data, feedback);
+        ml::AcpDatasetOptions data;
+        data.maxItems = maxFrames;
+        ml::AcpDataset trainSet;
+        if (checkpoint.empty() || diagnosticPatches > 0) {
+            trainSet = ml::AcpDataset::build(train, data, feedback);
             std::printf("training: %zu frames of %zu videos (%zu participants), %s in memory\n",
                         trainSet.size(), train.size(), trainSet.participants().size(),
                         core::formatBytes(double(trainSet.memoryBytes())).c_str());
+        }
+        if (checkpoint.empty()) {
             ml::TrainingObserver observer;
             const auto t1 = Clock::now();
             const double cpu1 = cpuSeconds();
@@ -241,6 +410,34 @@ int main(int argc, char** argv)
             masks = std::move(kept);
         }
         ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
+        nlohmann::json patchFigures;
+        if (diagnosticPatches > 0) {
+            const auto t = Clock::now();
+            const double cpu = cpuSeconds();
+            ml::AcpDatasetOptions testData = data;
+            testData.maxItems = 1000;
+            const ml::AcpDataset testSet = ml::AcpDataset::build(testSources, testData, feedback);
+            const ml::AcpSamplingOptions sampling = plainSampling(config.sampling);
+            const cv::Mat prior = targetPrior(trainSet, sampling, 4 * diagnosticPatches);
+            patchFigures =
+                patchDiagnostics(predictor, testSet, prior, sampling, diagnosticPatches, feedback);
+            std::printf("patch diagnostics (%s held-out patches of %zu frames, %.0f s wall, %.0f "
+                        "s CPU): pixel AUC %.3f (target prior %.3f), hand patch AUC %.3f; mean "
+                        "output %.3f hand / %.3f negative (targets %.3f / %.3f)\n",
+                        patchFigures["patches"].dump().c_str(), testSet.size(), since(t),
+                        cpuSeconds() - cpu, patchFigures["pixel_auc"].get<double>(),
+                        patchFigures["prior_pixel_auc"].get<double>(),
+                        patchFigures["hand_patch_auc"].get<double>(),
+                        patchFigures["mean_output_hand_positive"].get<double>(),
+                        patchFigures["mean_output_hand_negative"].get<double>(),
+                        patchFigures["mean_target_hand_positive"].get<double>(),
+                        patchFigures["mean_target_hand_negative"].get<double>());
+        }
+        std::map<std::string, const ml::AcpVideoSource*> sources;
+        for (const ml::AcpVideoSource& v : testSources)
+            sources[v.videoId] = &v;
+        core::ScoreHistogram supervised;
+        double gtPositive = 0, gtSupervised = 0, supervisedPixels = 0, framePixels = 0;
         core::ScoreHistogram acp, acpSharp, uniform, centre;
         int frames = 0;
         std::int64_t patches = 0;
@@ -263,6 +460,17 @@ int main(int argc, char** argv)
             patches += roi.patches;
             const cv::Mat pred = ml::heatmapToGray8(roi.heatmap);
             cv::imwrite((out / ("final_" + stem + ".png")).string(), pred);
+            const cv::Mat supervision =
+                supervisionMask(sources.at(v->videoId)->detections.at(std::size_t(index)), gt.cols,
+                                gt.rows, config.sampling);
+            gtPositive += cv::countNonZero(gt == 255);
+            gtSupervised += cv::countNonZero((gt == 255) & supervision);
+            supervisedPixels += cv::countNonZero(supervision);
+            framePixels += double(gt.total());
+            ml::poolRoiFrame(supervised, gt, supervision, ml::kAcpBlurRadius);
+            if (frames < overlays)
+                cv::imwrite((out / ("overlay_" + stem + ".png")).string(),
+                            overlay(rgb, gt, supervision, pred));
             ml::poolRoiFrame(acp, gt, pred, ml::kAcpBlurRadius);
             ml::poolRoiFrame(acpSharp, gt, pred, 0);
             ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
@@ -284,9 +492,14 @@ int main(int argc, char** argv)
              {{"acp_blur25", apFigures(acp)},
               {"acp", apFigures(acpSharp)},
               {"centre_bias", apFigures(centre)},
+              {"supervision_mask", apFigures(supervised)},
               {"uniform", apFigures(uniform)}}},
             {"positive_rate", double(uniform.positiveCount()) /
                                   double(uniform.positiveCount() + uniform.negativeCount())},
+            {"supervision",
+             {{"gt_recall", gtSupervised / std::max(1.0, gtPositive)},
+              {"frame_fraction", supervisedPixels / std::max(1.0, framePixels)}}},
+            {"patch_diagnostics", patchFigures},
             {"checkpoint", ckpt.string()},
             {"train",
              {{"config",
@@ -308,6 +521,10 @@ int main(int argc, char** argv)
                     frames, heldOutText.c_str(), 100 * result["positive_rate"].get<double>(),
                     (out / "results.json").string().c_str(), "method", "AP",
                     "trapezoid w/o end point", "step AP");
+        std::printf("supervision mask (kept object boxes + hands from the detections): %.1f %% of "
+                    "the frame, holds %.1f %% of the ground-truth region pixels\n",
+                    100 * result["supervision"]["frame_fraction"].get<double>(),
+                    100 * result["supervision"]["gt_recall"].get<double>());
         for (const auto& [name, ap] : result["ap"].items())
             std::printf("  %-12s %6.1f   %23.1f %7.1f\n", name.c_str(),
                         100 * ap["ap"].get<double>(),
