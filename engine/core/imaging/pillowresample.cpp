@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <list>
 #include <numbers>
 #include <optional>
 
@@ -182,62 +184,144 @@ horizontalGreyRow(const unsigned char* in, unsigned char* out, const FixedTaps& 
     }
 }
 
-__attribute__((target_clones("avx2", "default"))) void
-accumulateRow(const unsigned char* in, std::int32_t weight, std::int32_t* sums, int count)
+// Eight 32-bit sums (GCC/Clang vector extension: one AVX2 register in the avx2 clone, two SSE2
+// registers otherwise).
+using Sums8 = std::int32_t __attribute__((vector_size(32)));
+
+/// sum += eight bytes widened to 32 bits (one vpmovzxbd) times `weight`; inlined so that it
+/// compiles for each clone.
+[[gnu::always_inline]] inline void addProduct(Sums8& sum, const unsigned char* in,
+                                              std::int32_t weight)
 {
-    for (int i = 0; i < count; ++i)
-        sums[i] += std::int32_t(in[i]) * weight;
+    sum += Sums8{in[0], in[1], in[2], in[3], in[4], in[5], in[6], in[7]} * weight;
 }
 
-/// Horizontal pass over source rows [rowBegin, rowEnd).
-cv::Mat resampleHorizontal(const cv::Mat& src, int outWidth, int rowBegin, int rowEnd,
-                           const Coefficients& c)
+/// out[i] = clip8(bias + sum over taps t of rows[t][i] * weights[t]) for i < count: one output
+/// row of a pass whose taps are whole rows. Blocks of 32 values keep their sums in registers
+/// across all taps, so no sum goes through memory until it is rounded.
+__attribute__((target_clones("avx2", "default"))) void
+convolveRows(const unsigned char* const* rows, const std::int32_t* weights, int taps,
+             unsigned char* __restrict out, int count)
 {
+    constexpr int kBlock = 32;
+    constexpr std::int32_t kBias = 1 << (kPrecisionBits - 1);
+    int begin = 0;
+    for (; begin + kBlock <= count; begin += kBlock) {
+        Sums8 s[kBlock / 8];
+        for (Sums8& v : s)
+            v = Sums8{} + kBias;
+        for (int t = 0; t < taps; ++t) {
+            const unsigned char* in = rows[t] + begin;
+            const std::int32_t w = weights[t];
+            for (int j = 0; j < kBlock / 8; ++j)
+                addProduct(s[j], in + 8 * j, w);
+        }
+        std::int32_t sums[kBlock];
+        std::memcpy(sums, s, sizeof sums);
+        for (int i = 0; i < kBlock; ++i) // vectorised: packs with saturation
+            out[begin + i] = clip8(sums[i]);
+    }
+    for (int i = begin; i < count; ++i) {
+        std::int32_t sum = kBias;
+        for (int t = 0; t < taps; ++t)
+            sum += std::int32_t(rows[t][i]) * weights[t];
+        out[i] = clip8(sum);
+    }
+}
+
+/// The coefficients of one axis, with the grey kernel layout made on first use.
+struct AxisKernel {
+    Coefficients coefficients;
+    bool fixedTried = false; ///< `fixed` was made (it stays empty for tiny images)
+    std::optional<FixedTaps> fixed;
+};
+
+} // namespace
+
+/// The kernels of recent axes and the working buffers.
+struct PillowResizer::State {
+    struct Entry {
+        int inSize;
+        int outSize;
+        PillowFilter filter;
+        AxisKernel kernel;
+    };
+    std::size_t capacity = 2;
+    /// Most recently used first; a list, so a kernel in use stays put while another is added.
+    std::list<Entry> entries;
+    cv::Mat intermediate;  ///< horizontal pass output when a vertical pass follows
+    cv::Mat transposed;    ///< multi-channel source rows, one source column per row
+    cv::Mat transposedOut; ///< their horizontal pass, one output column per row
+    std::vector<const unsigned char*> rows; ///< the source rows of one output row's taps
+
+    AxisKernel& kernel(int inSize, int outSize, PillowFilter filter)
+    {
+        const auto it = std::find_if(entries.begin(), entries.end(), [&](const Entry& e) {
+            return e.inSize == inSize && e.outSize == outSize && e.filter == filter;
+        });
+        if (it != entries.end()) {
+            entries.splice(entries.begin(), entries, it);
+        } else {
+            if (entries.size() == capacity)
+                entries.pop_back();
+            entries.push_front({inSize,
+                                outSize,
+                                filter,
+                                {precompute(inSize, outSize, filterFor(filter)), false, {}}});
+        }
+        return entries.front().kernel;
+    }
+};
+
+namespace {
+
+/// The horizontal pass of source rows [rowBegin, rowEnd) into `out` (rowEnd - rowBegin rows).
+/// Grey rows use the fixed-length kernels; images with channels are transposed first, so that
+/// each output column is a weighted sum of whole source columns (rows of the transposed image,
+/// convolveRows), and the result is transposed back.
+void resampleHorizontal(const cv::Mat& src, int rowBegin, int rowEnd, AxisKernel& kernel,
+                        cv::Mat& out, cv::Mat& transposed, cv::Mat& transposedOut,
+                        std::vector<const unsigned char*>& rows)
+{
+    const Coefficients& c = kernel.coefficients;
     const int channels = src.channels();
-    cv::Mat out(rowEnd - rowBegin, outWidth, src.type());
     if (channels == 1) {
-        if (const std::optional<FixedTaps> f = fixedTaps(c, src.cols)) {
+        if (!kernel.fixedTried) {
+            kernel.fixed = fixedTaps(c, src.cols);
+            kernel.fixedTried = true;
+        }
+        if (kernel.fixed) {
             for (int y = rowBegin; y < rowEnd; ++y)
                 horizontalGreyRow(src.ptr<unsigned char>(y), out.ptr<unsigned char>(y - rowBegin),
-                                  *f);
-            return out;
+                                  *kernel.fixed);
+            return;
         }
     }
-    for (int y = rowBegin; y < rowEnd; ++y) {
-        const unsigned char* in = src.ptr<unsigned char>(y);
-        unsigned char* dst = out.ptr<unsigned char>(y - rowBegin);
-        for (int xx = 0; xx < outWidth; ++xx) {
-            const std::int32_t* k = &c.weights[std::size_t(xx) * c.taps];
-            const unsigned char* line = in + std::size_t(c.first[xx]) * channels;
-            const int n = c.count[xx];
-            for (int ch = 0; ch < channels; ++ch) {
-                std::int32_t sum = 1 << (kPrecisionBits - 1);
-                for (int x = 0; x < n; ++x)
-                    sum += std::int32_t(line[x * channels + ch]) * k[x];
-                dst[xx * channels + ch] = clip8(sum);
-            }
-        }
+    cv::transpose(src.rowRange(rowBegin, rowEnd), transposed);
+    transposedOut.create(out.cols, rowEnd - rowBegin, src.type());
+    const int values = (rowEnd - rowBegin) * channels;
+    rows.resize(std::size_t(c.taps));
+    for (int xx = 0; xx < out.cols; ++xx) {
+        for (int x = 0; x < c.count[xx]; ++x)
+            rows[std::size_t(x)] = transposed.ptr<unsigned char>(c.first[xx] + x);
+        convolveRows(rows.data(), &c.weights[std::size_t(xx) * c.taps], c.count[xx],
+                     transposedOut.ptr<unsigned char>(xx), values);
     }
-    return out;
+    cv::transpose(transposedOut, out);
 }
 
-/// Vertical pass; `rowOffset` is the source row that `src` row 0 stands for.
-cv::Mat resampleVertical(const cv::Mat& src, int outHeight, int rowOffset, const Coefficients& c)
+/// Vertical pass into `out`; `rowOffset` is the source row that `src` row 0 stands for.
+void resampleVertical(const cv::Mat& src, int rowOffset, const Coefficients& c, cv::Mat& out,
+                      std::vector<const unsigned char*>& rows)
 {
     const int values = src.cols * src.channels();
-    cv::Mat out(outHeight, src.cols, src.type());
-    std::vector<std::int32_t> sums(values);
-    for (int yy = 0; yy < outHeight; ++yy) {
-        const std::int32_t* k = &c.weights[std::size_t(yy) * c.taps];
-        std::fill(sums.begin(), sums.end(), 1 << (kPrecisionBits - 1));
+    rows.resize(std::size_t(c.taps));
+    for (int yy = 0; yy < out.rows; ++yy) {
         for (int y = 0; y < c.count[yy]; ++y)
-            accumulateRow(src.ptr<unsigned char>(c.first[yy] - rowOffset + y), k[y], sums.data(),
-                          values);
-        unsigned char* dst = out.ptr<unsigned char>(yy);
-        for (int i = 0; i < values; ++i)
-            dst[i] = clip8(sums[i]);
+            rows[std::size_t(y)] = src.ptr<unsigned char>(c.first[yy] - rowOffset + y);
+        convolveRows(rows.data(), &c.weights[std::size_t(yy) * c.taps], c.count[yy],
+                     out.ptr<unsigned char>(yy), values);
     }
-    return out;
 }
 
 void checkSizes(int inSize, int outSize)
@@ -246,19 +330,25 @@ void checkSizes(int inSize, int outSize)
         throw InvalidArgument("size", str("cannot resample ", inSize, " to ", outSize, " pixels"));
 }
 
-cv::Mat resizeNearest(const cv::Mat& src, cv::Size size)
+void checkResize(const cv::Mat& src, cv::Size size)
 {
-    const std::vector<int> xs = pillowNearestIndices(src.cols, size.width);
-    const std::vector<int> ys = pillowNearestIndices(src.rows, size.height);
+    if (src.type() != CV_8UC1 && src.type() != CV_8UC3)
+        throw InvalidArgument("image", "Pillow resampling needs an 8-bit L or RGB image");
+    checkSizes(src.cols, size.width);
+    checkSizes(src.rows, size.height);
+}
+
+void resizeNearest(const cv::Mat& src, cv::Mat& out)
+{
+    const std::vector<int> xs = pillowNearestIndices(src.cols, out.cols);
+    const std::vector<int> ys = pillowNearestIndices(src.rows, out.rows);
     const std::size_t pixelBytes = src.elemSize();
-    cv::Mat out(size, src.type());
-    for (int y = 0; y < size.height; ++y) {
+    for (int y = 0; y < out.rows; ++y) {
         const unsigned char* in = src.ptr<unsigned char>(ys[y]);
         unsigned char* dst = out.ptr<unsigned char>(y);
-        for (int x = 0; x < size.width; ++x)
+        for (int x = 0; x < out.cols; ++x)
             std::copy_n(in + xs[x] * pixelBytes, pixelBytes, dst + x * pixelBytes);
     }
-    return out;
 }
 
 } // namespace
@@ -288,32 +378,56 @@ std::vector<int> torchNearestIndices(int inSize, int outSize)
     return index;
 }
 
+PillowResizer::PillowResizer(std::size_t cachedAxes)
+    : m_state(std::make_unique<State>())
+{
+    // The two axes of one resize must both stay in the cache while it runs.
+    m_state->capacity = std::max<std::size_t>(cachedAxes, 2);
+}
+
+PillowResizer::~PillowResizer() = default;
+
+void PillowResizer::resize(const cv::Mat& src, cv::Mat& dst, PillowFilter filter)
+{
+    checkResize(src, dst.size());
+    if (dst.type() != src.type())
+        throw InvalidArgument("image", "the output of a resize must have the input's type");
+    if (dst.size() == src.size()) {
+        src.copyTo(dst);
+        return;
+    }
+    if (filter == PillowFilter::Nearest) {
+        resizeNearest(src, dst);
+        return;
+    }
+    State& state = *m_state;
+    const bool needHorizontal = dst.cols != src.cols;
+    const bool needVertical = dst.rows != src.rows;
+    if (!needVertical) {
+        resampleHorizontal(src, 0, src.rows, state.kernel(src.cols, dst.cols, filter), dst,
+                           state.transposed, state.transposedOut, state.rows);
+        return;
+    }
+    const Coefficients& vertical = state.kernel(src.rows, dst.rows, filter).coefficients;
+    if (!needHorizontal) {
+        resampleVertical(src, 0, vertical, dst, state.rows);
+        return;
+    }
+    // Only the source rows the vertical pass reads are resampled horizontally.
+    const int rowBegin = vertical.first.front();
+    const int rowEnd = vertical.first.back() + vertical.count.back();
+    state.intermediate.create(rowEnd - rowBegin, dst.cols, src.type());
+    resampleHorizontal(src, rowBegin, rowEnd, state.kernel(src.cols, dst.cols, filter),
+                       state.intermediate, state.transposed, state.transposedOut, state.rows);
+    resampleVertical(state.intermediate, rowBegin, vertical, dst, state.rows);
+}
+
 cv::Mat pillowResize(const cv::Mat& src, cv::Size size, PillowFilter filter)
 {
-    if (src.type() != CV_8UC1 && src.type() != CV_8UC3)
-        throw InvalidArgument("image", "Pillow resampling needs an 8-bit L or RGB image");
-    checkSizes(src.cols, size.width);
-    checkSizes(src.rows, size.height);
-    if (size == src.size())
-        return src.clone();
-    if (filter == PillowFilter::Nearest)
-        return resizeNearest(src, size);
-
-    const Filter f = filterFor(filter);
-    const Coefficients vertical = precompute(src.rows, size.height, f);
-    const bool needHorizontal = size.width != src.cols;
-    const bool needVertical = size.height != src.rows;
-    cv::Mat image = src;
-    int rowOffset = 0;
-    if (needHorizontal) {
-        // Only the source rows the vertical pass reads are resampled horizontally.
-        const int rowBegin = needVertical ? vertical.first.front() : 0;
-        const int rowEnd = needVertical ? vertical.first.back() + vertical.count.back() : src.rows;
-        image = resampleHorizontal(src, size.width, rowBegin, rowEnd,
-                                   precompute(src.cols, size.width, f));
-        rowOffset = rowBegin;
-    }
-    return needVertical ? resampleVertical(image, size.height, rowOffset, vertical) : image;
+    checkResize(src, size);
+    cv::Mat out(size, src.type());
+    PillowResizer(2).resize(src, out, filter);
+    return out;
 }
 
 cv::Mat pillowCrop(const cv::Mat& src, double left, double top, double right, double bottom)

@@ -3,6 +3,8 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace hp::core {
@@ -24,6 +26,33 @@ enum class PillowFilter { Nearest, Box, Bilinear, Hamming, Bicubic, Lanczos };
 ///
 /// Throws InvalidArgument for another type or a size below 1x1. Thread-safe.
 cv::Mat pillowResize(const cv::Mat& src, cv::Size size, PillowFilter filter);
+
+/// pillowResize for many images in a row (the crops of a video), bit for bit the same: the
+/// filter coefficients of the most recently used axes (input size, output size, filter) are
+/// kept, so a crop of a size seen before computes no coefficients (Lanczos: two `sin` per tap),
+/// and the working buffers are reused, so it allocates nothing once warm. The output is
+/// written in place, e.g. straight into a slot of a strip image. Memory: the kept coefficients
+/// (output size x taps x 4 bytes per axis, 9 KiB for 181 -> 128 Lanczos) plus buffers of the
+/// largest image seen. Not thread-safe: use one per thread.
+class PillowResizer {
+public:
+    /// Keeps the kernels of up to `cachedAxes` axes (at least 2), dropping the least recently
+    /// used.
+    explicit PillowResizer(std::size_t cachedAxes = 64);
+    PillowResizer(const PillowResizer&) = delete;
+    PillowResizer& operator=(const PillowResizer&) = delete;
+    ~PillowResizer();
+
+    /// pillowResize(src, dst.size(), filter) written into `dst`, which must already have its
+    /// size and src's type and may be a view into a larger image (src may be a view too; the
+    /// two must not overlap). Throws InvalidArgument like pillowResize, or when the types
+    /// differ.
+    void resize(const cv::Mat& src, cv::Mat& dst, PillowFilter filter);
+
+private:
+    struct State;
+    std::unique_ptr<State> m_state;
+};
 
 /// The source index Pillow's NEAREST resize reads for each destination index along one axis of
 /// `inSize` -> `outSize` (e.g. 1920 -> 384 reads 2, 7, 12, ...). Throws InvalidArgument when a

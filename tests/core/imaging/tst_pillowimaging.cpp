@@ -125,6 +125,16 @@ std::vector<Case> cases()
     out.push_back(resizeCase(
         "lanczos rgb crop 181x181 to 128x128", [] { return smoothImage(181, 181, 3); }, 128, 128,
         "lanczos"));
+    // The multi-channel passes one at a time, and the hand-track crops' BICUBIC upscale.
+    out.push_back(resizeCase(
+        "lanczos rgb width only 300x90 to 128x90", [] { return randomImage(300, 90, 3, 40); }, 128,
+        90, "lanczos"));
+    out.push_back(resizeCase(
+        "lanczos rgb height only 70x300 to 70x128", [] { return randomImage(70, 300, 3, 41); }, 70,
+        128, "lanczos"));
+    out.push_back(resizeCase(
+        "bicubic rgb up 37x23 to 128x128", [] { return randomImage(37, 23, 3, 42); }, 128, 128,
+        "bicubic"));
     for (const char* f : {"box", "bilinear", "hamming", "bicubic"}) {
         out.push_back(resizeCase(
             QStringLiteral("%1 down 300x200 to 77x51").arg(f),
@@ -505,6 +515,59 @@ private Q_SLOTS:
         QVERIFY(std::abs(pillowGaussianBoxRadius(5, 3) - 4.45f) < 1e-5f);
         QVERIFY(std::abs(pillowGaussianBoxRadius(25, 3) - 24.49f) < 1e-4f);
         QCOMPARE(pillowGaussianBoxRadius(0, 3), 0.0f);
+    }
+
+    void resizerEqualsPillowResize_data()
+    {
+        QTest::addColumn<int>("channels");
+        QTest::addColumn<int>("cachedAxes");
+        QTest::newRow("rgb, kernels kept") << 3 << 64;
+        QTest::newRow("rgb, 3 axes kept (evictions)") << 3 << 3;
+        QTest::newRow("grey, 3 axes kept (evictions)") << 1 << 3;
+    }
+    void resizerEqualsPillowResize()
+    {
+        // One resizer over many crops of random boxes of a frame, a few sizes repeating, each
+        // written into a slot of a strip: every slot equals pillowResize of the same crop, and
+        // nothing outside the slot is written.
+        QFETCH(int, channels);
+        QFETCH(int, cachedAxes);
+        const cv::Mat frame = randomImage(456, 256, channels, 50 + channels);
+        PillowResizer resizer{std::size_t(cachedAxes)};
+        cv::RNG rng(cachedAxes * 7 + channels);
+        const PillowFilter filters[] = {PillowFilter::Lanczos, PillowFilter::Bicubic,
+                                        PillowFilter::Bilinear, PillowFilter::Nearest};
+        cv::Mat strip(128, 128 * 4, frame.type());
+        for (int i = 0; i < 120; ++i) {
+            // Half the crops reuse one of four sizes, the others are new.
+            const int w = i % 2 ? 20 + 37 * (i % 4) : rng.uniform(1, 300);
+            const int h = i % 2 ? 15 + 29 * (i % 4) : rng.uniform(1, 220);
+            const cv::Rect box(rng.uniform(0, 456 - std::min(w, 455)),
+                               rng.uniform(0, 256 - std::min(h, 255)), std::min(w, 456),
+                               std::min(h, 256));
+            cv::Rect inside = box & cv::Rect(0, 0, 456, 256);
+            if (i % 7 == 0) // a same-size "resize" (a copy)
+                inside &= cv::Rect(inside.tl(), cv::Size(128, 128));
+            const cv::Size size = i % 7 == 0 ? inside.size() : cv::Size(128, 128 - i % 3);
+            const PillowFilter filter = filters[i % 4];
+            strip.setTo(cv::Scalar::all(77));
+            cv::Mat slot = strip(cv::Rect(cv::Point(128 * (i % 4), 0), size));
+            resizer.resize(frame(inside), slot, filter);
+            const QString diff =
+                firstDifference(slot, pillowResize(frame(inside).clone(), size, filter));
+            QVERIFY2(diff.isEmpty(), qPrintable(QStringLiteral("crop %1 (%2x%3 to %4x%5): %6")
+                                                    .arg(i)
+                                                    .arg(inside.width)
+                                                    .arg(inside.height)
+                                                    .arg(size.width)
+                                                    .arg(size.height)
+                                                    .arg(diff)));
+            slot.setTo(cv::Scalar::all(77));
+            QCOMPARE(cv::countNonZero(strip.reshape(1) != 77), 0);
+        }
+        cv::Mat otherType(8, 8, channels == 1 ? CV_8UC3 : CV_8UC1);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument,
+                                 resizer.resize(frame, otherType, PillowFilter::Box));
     }
 
     void refusesUnsupportedInput()
