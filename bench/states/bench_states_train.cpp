@@ -4,14 +4,24 @@
 //               loader thread, step), steps after the first;
 //   pure:       the same model's forward/backward/step on random tensors;
 //   PyTorch:    the same step in Python (bench/states/pytorch_step.py, /usr/bin/python3).
-// Goals: end to end / pure >= 0.9, C++ pure / PyTorch >= 1.0.
+//   loader:     CPU-ms per training image of the loader (one thread, thread CPU time, so
+//               the figure hardly depends on the machine's load) next to the step's CPU-ms
+//               per image; --loader-only prints the loader's stages one by one.
+// Goals: end to end / pure >= 0.9, C++ pure / PyTorch >= 1.0; on two cores the loader's CPU
+// per image is what the step loses, so it must stay below ~10 % of the step's.
 // Usage: bench_states_train [--methods tsc,tsc+ohc] [--batch 64] [--image-size 128]
-//        [--threads 2] [--steps 4] [--workers 1] [--no-python] [--json FILE]
+//        [--threads 2] [--steps 4] [--workers 1] [--no-python] [--loader-only] [--json FILE]
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
+#include "core/imaging/pillowresample.h"
+#include "ml/states/augment.h"
+#include "ml/states/dataset.h"
+#include "ml/states/samplers.h"
 #include "ml/states/trainer.h"
+
+#include "../benchsupport.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -19,6 +29,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <random>
@@ -95,6 +106,95 @@ double endToEnd(const ml::TrainConfig& base, const std::vector<ml::TrackStrip>& 
     return double(groups) * c.batch * double(timer.at.size() - 1) / seconds;
 }
 
+/// CPU seconds of the calling thread.
+double threadCpuSeconds()
+{
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+/// The loader's CPU-ms per training image: StatesDataset::build of `items` items on this
+/// thread, every strip decoded (a cache that keeps nothing, as in a first epoch over more
+/// strips than the cache holds).
+double loaderCpuMsPerImage(const ml::TrainConfig& c, const std::vector<ml::TrackStrip>& strips,
+                           int items)
+{
+    const ml::StatesDataset dataset(c.method, strips, c.imageSize,
+                                    std::make_shared<ml::StripCache>(0));
+    items = int(std::min<std::int64_t>(items, dataset.size()));
+    ml::Batch batch(ml::batchLayout(c.method), items, c.imageSize);
+    const double start = threadCpuSeconds();
+    for (int i = 0; i < items; ++i) {
+        ml::SampleRng rng(7, 0, std::uint64_t(i));
+        dataset.build(i, rng, batch, i);
+    }
+    return 1e3 * (threadCpuSeconds() - start) / double(batch.imageCount());
+}
+
+/// The TSC loader's stages one by one (CPU-ms per training image): the public steps that
+/// StatesDataset::build runs for a TSC item (one strip, two SimCLR views).
+void printLoaderStages(const std::vector<ml::TrackStrip>& strips, int size, int items)
+{
+    enum Stage { Decode, Resize, ToFloat, Flip, Jitter, Gray, Blur, Normalise, Count };
+    const char* names[Count] = {"strip read + JPEG decode + BGR->RGB",
+                                "crop + Pillow bilinear resize (uint8)",
+                                "to float planes",
+                                "flip",
+                                "colour jitter",
+                                "grayscale",
+                                "Gaussian blur",
+                                "normalise into the batch"};
+    double spent[Count] = {};
+    ml::StripCache cache(0);
+    std::vector<float> out(std::size_t(3) * size * size);
+    int images = 0;
+    items = std::min<int>(items, int(strips.size()));
+    for (int i = 0; i < items; ++i) {
+        ml::SampleRng rng(7, 0, std::uint64_t(i));
+        const ml::TrackStrip& s = strips[std::size_t(i)];
+        double t = threadCpuSeconds();
+        auto lap = [&](Stage stage) {
+            const double now = threadCpuSeconds();
+            spent[stage] += now - t;
+            t = now;
+        };
+        const auto strip = cache.strip(s.objectStrip, s.length);
+        lap(Decode);
+        const ml::FramePair pair = ml::drawTscPair(s.length, rng, 100);
+        for (int k : {pair.first, pair.second}) {
+            const cv::Mat crop = ml::stripCrop(*strip, k);
+            const ml::SimClrParams p = ml::drawSimClrParams(crop.cols, crop.rows, rng);
+            const cv::Mat resized = core::pillowResize(
+                crop(cv::Rect(p.crop.left, p.crop.top, p.crop.width, p.crop.height)),
+                cv::Size(size, size), core::PillowFilter::Bilinear);
+            lap(Resize);
+            ml::RgbImage image = ml::toRgbImage(resized);
+            lap(ToFloat);
+            if (p.flip)
+                ml::flipHorizontal(image);
+            lap(Flip);
+            ml::applyColorJitter(image, p.jitter);
+            lap(Jitter);
+            if (p.grayscale)
+                ml::toGrayscale(image);
+            lap(Gray);
+            ml::gaussianBlur(image, ml::blurKernelSize(size), p.sigma);
+            lap(Blur);
+            ml::writeNormalized(image, out.data());
+            lap(Normalise);
+            ++images;
+        }
+    }
+    double total = 0;
+    for (double v : spent)
+        total += v;
+    std::printf("TSC loader stages, CPU-ms per image (%d images, %d px):\n", images, size);
+    for (int k = 0; k < Count; ++k)
+        std::printf("  %-40s %7.3f\n", names[k], 1e3 * spent[k] / images);
+    std::printf("  %-40s %7.3f\n", "total", 1e3 * total / images);
+}
+
 double python(const ml::TrainConfig& c, int steps)
 {
     const std::string cmd =
@@ -119,7 +219,7 @@ int main(int argc, char** argv)
 {
     std::vector<std::string> methods{"tsc", "tsc+ohc"};
     int batch = 64, size = 128, threads = 2, steps = 4, workers = 1;
-    bool withPython = true;
+    bool withPython = true, loaderOnly = false;
     std::string jsonOut;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -142,12 +242,14 @@ int main(int argc, char** argv)
             workers = int(core::parseInt(next(), a));
         else if (a == "--no-python")
             withPython = false;
+        else if (a == "--loader-only")
+            loaderOnly = true;
         else if (a == "--json")
             jsonOut = next();
         else {
             std::cerr << "usage: bench_states_train [--methods tsc,tsc+ohc] [--batch N] "
                          "[--image-size PX] [--threads N] [--steps N] [--workers N] "
-                         "[--no-python] [--json FILE]\n";
+                         "[--no-python] [--loader-only] [--json FILE]\n";
             return 2;
         }
     }
@@ -156,8 +258,22 @@ int main(int argc, char** argv)
     // Enough tracks that no batch repeats a track: (steps + 1) batches.
     const auto strips = makeStrips(dir, batch * (steps + 1), 24);
     nlohmann::json results = nlohmann::json::array();
-    std::printf("%-8s %6s %5s %4s | %10s %10s %7s | %10s %7s\n", "method", "batch", "px", "thr",
-                "e2e img/s", "pure img/s", "ratio", "torch img/s", "C++/py");
+    if (loaderOnly) {
+        printLoaderStages(strips, size, batch);
+        std::printf("%-8s | %18s | load %s\n", "method", "loader CPU-ms/img",
+                    bench::loadAverage().c_str());
+        for (const std::string& name : methods) {
+            ml::TrainConfig c;
+            c.method = ml::parseStatesMethod(name);
+            c.imageSize = size;
+            std::printf("%-8s | %18.3f\n", name.c_str(), loaderCpuMsPerImage(c, strips, batch));
+        }
+        fs::remove_all(dir);
+        return 0;
+    }
+    std::printf("%-8s %6s %5s %4s | %10s %10s %7s | %10s %7s | %9s %9s %6s | load %s\n", "method",
+                "batch", "px", "thr", "e2e img/s", "pure img/s", "ratio", "torch img/s", "C++/py",
+                "step ms", "loader ms", "share", bench::loadAverage().c_str());
     for (const std::string& name : methods) {
         ml::TrainConfig c;
         c.method = ml::parseStatesMethod(name);
@@ -165,11 +281,18 @@ int main(int argc, char** argv)
         c.imageSize = size;
         c.threads = threads;
         c.workers = workers;
+        // CPU-ms per image of the pure step (all threads, its warm-up step included).
+        const double cpu0 = bench::cpuSeconds();
         const double pure = ml::measureTrainingStepRate(c, steps);
+        const double stepMs = 1e3 * (bench::cpuSeconds() - cpu0) /
+                              (double(ml::batchLayout(c.method).groups) * batch * (steps + 1));
         const double e2e = endToEnd(c, strips, dir, steps);
+        const double loaderMs = loaderCpuMsPerImage(c, strips, batch);
         const double py = withPython ? python(c, steps) : -1;
-        std::printf("%-8s %6d %5d %4d | %10.1f %10.1f %7.3f | %10.1f %7.3f\n", name.c_str(), batch,
-                    size, threads, e2e, pure, e2e / pure, py, py > 0 ? pure / py : 0.0);
+        std::printf("%-8s %6d %5d %4d | %10.1f %10.1f %7.3f | %10.1f %7.3f | %9.2f %9.3f %5.1f%%\n",
+                    name.c_str(), batch, size, threads, e2e, pure, e2e / pure, py,
+                    py > 0 ? pure / py : 0.0, stepMs, loaderMs, 100 * loaderMs / stepMs);
+        std::fflush(stdout);
         results.push_back({{"method", name},
                            {"batch", batch},
                            {"image_size", size},
@@ -178,7 +301,10 @@ int main(int argc, char** argv)
                            {"pure_img_per_s", pure},
                            {"end_to_end_over_pure", e2e / pure},
                            {"pytorch_img_per_s", py},
-                           {"cpp_over_pytorch", py > 0 ? pure / py : 0.0}});
+                           {"cpp_over_pytorch", py > 0 ? pure / py : 0.0},
+                           {"step_cpu_ms_per_img", stepMs},
+                           {"loader_cpu_ms_per_img", loaderMs},
+                           {"load_average", bench::loadAverage()}});
     }
     fs::remove_all(dir);
     if (!jsonOut.empty())

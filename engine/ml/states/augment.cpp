@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
 
 namespace hp::ml {
@@ -174,61 +176,58 @@ void adjustSaturation(RgbImage& image, double factor)
 
 void adjustHue(RgbImage& image, double factor)
 {
-    // torchvision functional_tensor _rgb2hsv / _hsv2rgb, per pixel.
-    float* rp = image.plane(0);
-    float* gp = image.plane(1);
-    float* bp = image.plane(2);
-    const float shift = float(factor);
-    for (std::size_t i = 0; i < image.planeSize(); ++i) {
-        const float r = rp[i], g = gp[i], b = bp[i];
-        const float maxc = std::max(r, std::max(g, b));
-        const float minc = std::min(r, std::min(g, b));
-        const bool equal = maxc == minc;
-        const float cr = maxc - minc;
-        const float s = cr / (equal ? 1.0f : maxc);
-        const float divisor = equal ? 1.0f : cr;
-        const float rc = (maxc - r) / divisor;
-        const float gc = (maxc - g) / divisor;
-        const float bc = (maxc - b) / divisor;
-        float h;
-        if (maxc == r)
-            h = bc - gc;
-        else if (maxc == g)
-            h = 2.0f + rc - bc;
-        else
-            h = 4.0f + gc - rc;
-        h = std::fmod(h / 6.0f + 1.0f, 1.0f);
-        h = std::fmod(h + shift, 1.0f);
-        if (h < 0)
-            h += 1.0f;
-        const float v = maxc;
-        const float h6 = h * 6.0f;
-        const float fl = std::floor(h6);
-        const float f = h6 - fl;
-        const int sector = int(fl) % 6;
-        const float p = clamp01(v * (1 - s));
-        const float q = clamp01(v * (1 - s * f));
-        const float t = clamp01(v * (1 - s * (1 - f)));
-        switch (sector) {
-        case 0:
-            rp[i] = v, gp[i] = t, bp[i] = p;
-            break;
-        case 1:
-            rp[i] = q, gp[i] = v, bp[i] = p;
-            break;
-        case 2:
-            rp[i] = p, gp[i] = v, bp[i] = t;
-            break;
-        case 3:
-            rp[i] = p, gp[i] = q, bp[i] = v;
-            break;
-        case 4:
-            rp[i] = t, gp[i] = p, bp[i] = v;
-            break;
-        default:
-            rp[i] = v, gp[i] = p, bp[i] = q;
-            break;
-        }
+    // torchvision functional_tensor _rgb2hsv / _hsv2rgb, four pixels at a time (GCC/Clang
+    // vector extensions: each lane computes exactly the scalar float expressions, in
+    // torchvision's order, so the result is that of a per-pixel loop to the bit). The two
+    // fmod(·, 1) are exact subtractions here: h/6 + 1 lies in [5/6, 11/6] and h + shift in
+    // (-1/2, 3/2) (a negative remainder gets + 1, as torchvision's % does).
+    if (!(std::abs(factor) <= 0.5))
+        throw core::InvalidArgument("hue factor", "must be in [-0.5, 0.5] (torchvision)");
+    using F4 = float __attribute__((vector_size(16)));
+    using I4 = std::int32_t __attribute__((vector_size(16)));
+    const F4 zero{}, one = zero + 1.0f, shift = zero + float(factor);
+    auto vmax = [](F4 a, F4 b) { return a < b ? b : a; }; // std::max
+    auto vmin = [](F4 a, F4 b) { return b < a ? b : a; }; // std::min
+    auto clamp = [&](F4 v) { return vmin(one, vmax(zero, v)); };
+    auto hsv = [&](F4 r, F4 g, F4 b, F4& ro, F4& go, F4& bo) {
+        const F4 maxc = vmax(r, vmax(g, b));
+        const F4 minc = vmin(r, vmin(g, b));
+        const auto equal = maxc == minc;
+        const F4 cr = maxc - minc;
+        const F4 s = cr / (equal ? one : maxc);
+        const F4 divisor = equal ? one : cr;
+        const F4 rc = (maxc - r) / divisor;
+        const F4 gc = (maxc - g) / divisor;
+        const F4 bc = (maxc - b) / divisor;
+        const F4 h0 = maxc == r ? bc - gc : (maxc == g ? 2.0f + rc - bc : 4.0f + gc - rc);
+        F4 h = h0 / 6.0f + 1.0f;
+        h = h >= one ? h - 1.0f : h;
+        h = h + shift;
+        h = h < zero ? h + 1.0f : (h >= one ? h - 1.0f : h);
+        const F4 h6 = h * 6.0f;
+        const I4 whole = __builtin_convertvector(h6, I4); // h6 >= 0: truncation is floor
+        const F4 f = h6 - __builtin_convertvector(whole, F4);
+        const I4 sector = whole == 6 ? I4{} : whole;
+        const F4 v = maxc;
+        const F4 p = clamp(v * (1.0f - s));
+        const F4 q = clamp(v * (1.0f - s * f));
+        const F4 t = clamp(v * (1.0f - s * (1.0f - f)));
+        // Sector 0..5: (v,t,p) (q,v,p) (p,v,t) (p,q,v) (t,p,v) (v,p,q).
+        ro = sector == 0 || sector == 5 ? v : (sector == 1 ? q : (sector == 4 ? t : p));
+        go = sector == 1 || sector == 2 ? v : (sector == 0 ? t : (sector == 3 ? q : p));
+        bo = sector == 3 || sector == 4 ? v : (sector == 2 ? t : (sector == 5 ? q : p));
+    };
+    float* planes[3] = {image.plane(0), image.plane(1), image.plane(2)};
+    const std::size_t n = image.planeSize();
+    for (std::size_t i = 0; i < n; i += 4) {
+        // The last group may be partial: it goes through a zero-padded copy.
+        const std::size_t lanes = std::min<std::size_t>(4, n - i);
+        F4 in[3] = {}, out[3];
+        for (int c = 0; c < 3; ++c)
+            std::memcpy(&in[c], planes[c] + i, lanes * sizeof(float));
+        hsv(in[0], in[1], in[2], out[0], out[1], out[2]);
+        for (int c = 0; c < 3; ++c)
+            std::memcpy(planes[c] + i, &out[c], lanes * sizeof(float));
     }
 }
 
@@ -302,12 +301,15 @@ void gaussianBlur(RgbImage& image, int kernelSize, double sigma)
             const float* row = p + std::size_t(y) * W;
             for (int x = -radius; x < W + radius; ++x)
                 padded[std::size_t(x + radius)] = row[reflect(x, W)];
+            // Tap by tap over the whole row (vectorises); per pixel the sum runs over k in
+            // the same order as a per-pixel loop, so the result is the same to the bit.
             float* out = tmp.data() + std::size_t(y) * W;
-            for (int x = 0; x < W; ++x) {
-                float acc = 0;
-                for (int k = 0; k < kernelSize; ++k)
-                    acc += weights[std::size_t(k)] * padded[std::size_t(x + k)];
-                out[x] = acc;
+            std::fill(out, out + W, 0.0f);
+            for (int k = 0; k < kernelSize; ++k) {
+                const float w = weights[std::size_t(k)];
+                const float* src = padded.data() + k;
+                for (int x = 0; x < W; ++x)
+                    out[x] += w * src[x];
             }
         }
         for (int y = 0; y < H; ++y) {
