@@ -3,7 +3,7 @@
 //
 //   bench_heatmap_preview CHECKPOINT IMAGE [--kind roi|grasp|affordance] [--threads N]
 //                         [--scales 30,50,80] [--grid 80x50] [--coarse 96] [--first-only]
-//                         [--cache DIR] [--frame-id ID]
+//                         [--cache DIR] [--frame-id ID] [--cancel-chunk N]
 //   bench_heatmap_preview --view-screenshot OUT.png PROJECT
 //
 // The second form opens PROJECT in a HeatmapView of 1280x640 (what the main window gives the
@@ -12,7 +12,9 @@
 // --first-only cancels each request once its first pass is shown (the coarse-preview latency
 // of the full §5.7 grid without waiting minutes for the final map on a CPU). --cache DIR and
 // --frame-id ID (e.g. a project's `<name>.data/heatmaps` and "P01_01:120") leave the maps in
-// that cache under the heatmap view's key for the warm frame.
+// that cache under the heatmap view's key for the warm frame. --cancel-chunk N: patches per
+// network call between cancellation checks (the view's 32 by default; 0: whole batches, as
+// before), i.e. how long a cancelled request keeps the compute pool from the next one.
 // Runs three requests through HeatmapComputer on a JobRunner, as the heatmap view does: cold
 // (the checkpoint is loaded in the job), warm (same checkpoint, another frame id: no load) and
 // a repeat of the warm one (a cache hit). For each it prints the time from the request to the
@@ -116,6 +118,9 @@ int main(int argc, char** argv)
     ui::HeatmapComputer computer(runner);
     ml::PredictorOptions options;
     options.threads = option(args, QStringLiteral("--threads"), QStringLiteral("0")).toInt();
+    options.cancelChunk = option(args, QStringLiteral("--cancel-chunk"),
+                                 QString::number(ui::HeatmapComputer::kCancelChunk))
+                              .toInt();
     computer.setPredictorOptions(options);
     ui::HeatmapCanvas canvas;
     canvas.resize(1280, 720);
@@ -164,8 +169,11 @@ int main(int argc, char** argv)
             });
         computer.start(0, {args[1], frame, frameId, settings, cache});
         loop.exec();
+        double drain = -1;
         if (firstOnly) { // the event loop keeps running (and timed) until the job stops
             const int job = computer.job(0);
+            QElapsedTimer canceled;
+            canceled.start();
             QEventLoop stopped;
             const auto onStop = QObject::connect(&runner, &ui::JobRunner::jobFinished, [&](int id) {
                 if (id == job)
@@ -173,12 +181,16 @@ int main(int argc, char** argv)
             });
             computer.cancel(0);
             stopped.exec();
+            drain = canceled.elapsed() / 1000.0;
             QObject::disconnect(onStop);
         }
         QObject::disconnect(onUpdate);
         QObject::disconnect(onFinish);
-        std::printf("%-6s first pass %.2f s, final %.2f s, %d deliveries of %d passes%s\n", label,
+        std::printf("%-6s first pass %.2f s, final %.2f s, %d deliveries of %d passes%s", label,
                     first, t.elapsed() / 1000.0, deliveries, passes, cached ? " (cache hit)" : "");
+        if (drain >= 0) // how long the cancelled job kept the compute pool
+            std::printf(", stopped %.2f s after the cancel", drain);
+        std::printf("\n");
     };
     std::printf("%s on %s (%dx%d), %s, %lld patches, coarse pass <= %d\n", qPrintable(args[1]),
                 qPrintable(args[2]), frame.width(), frame.height(), qPrintable(kind),

@@ -34,7 +34,7 @@ struct HeatmapComputer::Shared {
     };
     std::mutex mutex;
     std::deque<Pending> pending;
-    ml::PredictorOptions options;
+    ml::PredictorOptions options{.cancelChunk = kCancelChunk};
 
     /// Compute thread only: the compute pool runs one job at a time.
     struct Loaded {
@@ -57,7 +57,7 @@ struct HeatmapComputer::Shared {
         const std::string key = core::str(
             checkpoint.string(), "|", cacheDir.string(), "|", fs::file_size(checkpoint, ec), "|",
             fs::last_write_time(checkpoint, ec).time_since_epoch().count(), "|", options.device,
-            "|", options.batch, "|", options.threads);
+            "|", options.batch, "|", options.threads, "|", options.cancelChunk);
         for (auto it = loaded.begin(); it != loaded.end(); ++it)
             if (it->key == key) {
                 std::rotate(it, it + 1, loaded.end());

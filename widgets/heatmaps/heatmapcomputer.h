@@ -51,6 +51,12 @@ struct HeatmapDelivery {
 class HeatmapComputer : public QObject {
     Q_OBJECT
 public:
+    /// Patches per network call between cancellation checks (PredictorOptions::cancelChunk)
+    /// unless setPredictorOptions() says otherwise: a superseded or cancelled job gives the
+    /// compute pool back after at most this many (~0.5 s of ResNet-18 on two cores) instead of
+    /// a whole batch of 256, so the next request's coarse preview is not queued behind it.
+    static constexpr int kCancelChunk = 32;
+
     explicit HeatmapComputer(JobRunner& runner, QObject* parent = nullptr);
     ~HeatmapComputer() override;
 
@@ -63,7 +69,8 @@ public:
     int job(int layer) const noexcept { return m_jobs[std::size_t(layer & 1)]; }
     bool busy() const noexcept { return m_jobs[0] || m_jobs[1]; }
 
-    /// Device, batch and threads of the checkpoints loaded from now on (tests: small batches).
+    /// Device, batch, threads and cancellation chunk of the checkpoints loaded from now on
+    /// (tests: small batches); replaces the default (CPU, automatic batch, kCancelChunk).
     void setPredictorOptions(const ml::PredictorOptions& options);
 
 Q_SIGNALS:

@@ -139,6 +139,10 @@ struct AcpPredictor::Impl {
     torch::Device device{torch::kCPU};
     std::optional<detail::AcpInference> net;
     int batch = 256;
+    int chunk = 0; ///< PredictorOptions::cancelChunk
+
+    /// Patches per network call: the batch, or the cancellation chunk when smaller.
+    int callSize() const { return chunk > 0 ? std::min(batch, chunk) : batch; }
 
     /// Runs `count` patches, `prepare(i, out)` writing patch i's normalised floats.
     void run(std::int64_t count, const std::function<void(std::int64_t, float*)>& prepare,
@@ -155,27 +159,30 @@ struct AcpPredictor::Impl {
             p.input = torch::empty({p.count, 3, kAcpInputSize, kAcpInputSize},
                                    torch::TensorOptions().pinned_memory(pinned));
             float* data = p.input.data_ptr<float>();
-            for (int k = 0; k < p.count; ++k)
+            // A cancelled run never reaches the network again (cancellation is sticky and
+            // forward() polls it first), so the rest of this batch is left uncut.
+            for (int k = 0; k < p.count && !feedback.isCanceled(); ++k)
                 prepare(p.first + k, data + k * kInputFloats);
             return p;
         });
         torch::NoGradGuard noGrad;
         std::int64_t done = 0;
         while (std::optional<Prepared> p = loader.next()) {
-            feedback.throwIfCanceled();
-            forward(*p, grasp, onBatch);
+            forward(*p, grasp, feedback, onBatch);
             done += p->count;
             feedback.setProgress(double(done), double(count), "patches");
         }
     }
 
-    /// One prepared batch through the network; on CUDA out-of-memory the batch size is halved
-    /// for this and later calls.
-    void forward(const Prepared& p, bool grasp,
+    /// One prepared batch through the network in calls of callSize() patches, polling
+    /// cancellation before each; on CUDA out-of-memory the batch size is halved for this and
+    /// later calls.
+    void forward(const Prepared& p, bool grasp, core::Feedback& feedback,
                  const std::function<void(const PatchOutputs&)>& onBatch)
     {
         for (std::int64_t start = 0; start < p.count;) {
-            const std::int64_t n = std::min<std::int64_t>(batch, p.count - start);
+            feedback.throwIfCanceled();
+            const std::int64_t n = std::min<std::int64_t>(callSize(), p.count - start);
             try {
                 const torch::Tensor x = p.input.slice(0, start, start + n).to(device, true);
                 const detail::AcpOutput out = net->forward(x, grasp);
@@ -222,6 +229,9 @@ AcpPredictor::AcpPredictor(const fs::path& checkpoint, const PredictorOptions& o
     if (options.batch < 0 || options.batch > 65536)
         throw core::InvalidArgument("--batch", "must be 0..65536");
     m_impl->batch = options.batch > 0 ? options.batch : (m_impl->device.is_cuda() ? 512 : 256);
+    if (options.cancelChunk < 0 || options.cancelChunk > 65536)
+        throw core::InvalidArgument("cancel chunk", "must be 0..65536");
+    m_impl->chunk = options.cancelChunk;
 }
 
 AcpPredictor::AcpPredictor(AcpPredictor&&) noexcept = default;
@@ -247,6 +257,10 @@ bool AcpPredictor::graspTrained() const noexcept
 int AcpPredictor::batchSize() const noexcept
 {
     return m_impl->batch;
+}
+int AcpPredictor::chunkSize() const noexcept
+{
+    return m_impl->callSize();
 }
 
 void AcpPredictor::runSquares(const cv::Mat& image, std::span<const core::Box> squares, bool grasp,

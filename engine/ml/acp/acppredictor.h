@@ -54,6 +54,11 @@ struct PredictorOptions {
     /// out-of-memory until it fits).
     int batch = 0;
     int threads = 0; ///< LibTorch intra-op threads (0: all cores, or $HP_THREADS)
+    /// Patches per network call inside a batch, cancellation polled before each call (0: the
+    /// whole batch in one call). A small value lets a cancelled job give the device back after
+    /// one such chunk instead of a whole batch (the GUI uses 32); outputs are the same up to
+    /// float rounding (each patch is computed on its own, batch norm is in eval mode).
+    int cancelChunk = 0;
 };
 
 /// The network outputs of one batch of patches, in patch order.
@@ -89,8 +94,10 @@ struct AffordanceResult {
 };
 
 /// An ACP checkpoint loaded for inference. Images are CV_8UC3 RGB of any size. Every predict
-/// call is blocking, reports progress in patches and polls cancellation once per batch.
-/// Patches are cut and normalised on a background thread while the network runs.
+/// call is blocking, reports progress in patches and polls cancellation before every network
+/// call (once per batch, or per PredictorOptions::cancelChunk patches); a cancelled call throws
+/// core::CanceledError. Patches are cut and normalised on a background thread while the
+/// network runs; it stops cutting as soon as it sees the cancellation.
 /// Not thread-safe: one predictor per thread (the GUI keeps one on its compute thread).
 class AcpPredictor {
 public:
@@ -108,9 +115,13 @@ public:
     /// The grasp head learnt from GUN-71 labels (else its outputs are meaningless).
     bool graspTrained() const noexcept;
     int batchSize() const noexcept;
+    /// Patches per network call between cancellation checks (PredictorOptions::cancelChunk,
+    /// at most the batch).
+    int chunkSize() const noexcept;
 
     /// The network on the context patches of `squares` (§5.7: Pillow crop, ANTIALIAS to 128,
-    /// the block zeroed, normalised); `onBatch` gets the outputs on the calling thread.
+    /// the block zeroed, normalised); `onBatch` gets the outputs of each network call (at most
+    /// chunkSize() patches, in order) on the calling thread.
     void runSquares(const cv::Mat& image, std::span<const core::Box> squares, bool grasp,
                     core::Feedback& feedback,
                     const std::function<void(const PatchOutputs&)>& onBatch);

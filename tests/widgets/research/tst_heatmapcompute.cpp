@@ -3,7 +3,11 @@
 // network, 48 patches on a 160x96 picture): the coarse pass reaches the canvas before the
 // final one, the overlay changes the pixels, a second request is a cache hit, a cancelled
 // job caches nothing, the EPIC-ROI annotation of the frame is the B side, and the request is
-// restored when the project is shown again. Also the display-size shrinking of big maps.
+// restored when the project is shown again. Also the display-size shrinking of big maps, and
+// the predictor's cancellation chunks (what lets a superseded request free the compute pool):
+// the same outputs as whole batches, and a cancel stops after one chunk.
+#include "core/base/error.h"
+#include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "db/project.h"
 #include "db/roirepository.h"
@@ -74,6 +78,35 @@ int cachedMaps(const fs::path& dir)
         for (const auto& entry : fs::directory_iterator(dir))
             n += entry.path().string().ends_with(".roi.png");
     return n;
+}
+
+/// The ROI and grasp outputs of every network call of `predictor` on 16 squares, in order.
+struct CallOutputs {
+    std::vector<float> roi;
+    std::vector<float> grasp;
+    std::vector<int> counts; ///< patches per call
+};
+
+CallOutputs runSixteenSquares(ml::AcpPredictor& predictor)
+{
+    const cv::Mat image = rgbMat(picture(160, 96, 0));
+    const std::vector<core::Box> squares = ml::inferenceSquares(160, 96, {{64}, 4, 4});
+    CallOutputs out;
+    core::Feedback feedback;
+    predictor.runSquares(image, squares, true, feedback, [&](const ml::PatchOutputs& o) {
+        out.roi.insert(out.roi.end(), o.roi.begin(), o.roi.end());
+        out.grasp.insert(out.grasp.end(), o.grasp.begin(), o.grasp.end());
+        out.counts.push_back(o.count);
+    });
+    return out;
+}
+
+float maxAbsDiff(const std::vector<float>& a, const std::vector<float>& b)
+{
+    float m = a.size() == b.size() ? 0.0f : INFINITY;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        m = std::max(m, std::abs(a[i] - b[i]));
+    return m;
 }
 
 int differingPixels(const QImage& a, const QImage& b)
@@ -215,6 +248,55 @@ private Q_SLOTS:
         QVERIFY(!shown.isEmpty());
         QCOMPARE(shown.last().at(3).toBool(), false);
         QCOMPARE(cachedMaps(cacheDir()), 2);
+    }
+
+    void chunkedCallsEqualWholeBatches()
+    {
+        // One batch of 16 patches in one network call, and in calls of 5 (5, 5, 5, 1).
+        ml::AcpPredictor whole(m_checkpoint, {"cpu", 16, 1, 0});
+        ml::AcpPredictor chunked(m_checkpoint, {"cpu", 16, 1, 5});
+        QCOMPARE(whole.chunkSize(), 16);
+        QCOMPARE(chunked.chunkSize(), 5);
+        const CallOutputs a = runSixteenSquares(whole);
+        const CallOutputs b = runSixteenSquares(chunked);
+        QCOMPARE(a.counts, std::vector<int>{16});
+        QCOMPARE(b.counts, (std::vector<int>{5, 5, 5, 1}));
+        QCOMPARE(a.roi.size(), std::size_t(16 * 64 * 64));
+        QCOMPARE(a.grasp.size(), std::size_t(16 * ml::kGraspCount));
+        QVERIFY2(maxAbsDiff(a.roi, b.roi) <= 1e-5f,
+                 qPrintable(QString::number(maxAbsDiff(a.roi, b.roi))));
+        QVERIFY2(maxAbsDiff(a.grasp, b.grasp) <= 1e-5f,
+                 qPrintable(QString::number(maxAbsDiff(a.grasp, b.grasp))));
+    }
+
+    void cancelStopsAfterOneChunk()
+    {
+        // Cancelled during the first call of a 16-patch batch: nothing more reaches the
+        // network (whole batches would have run all 16 before the next check).
+        ml::AcpPredictor predictor(m_checkpoint, {"cpu", 16, 1, 4});
+        const cv::Mat image = rgbMat(picture(160, 96, 0));
+        const std::vector<core::Box> squares = ml::inferenceSquares(160, 96, {{64}, 4, 4});
+        core::Feedback feedback;
+        int calls = 0, patches = 0;
+        bool canceled = false;
+        try {
+            predictor.runSquares(image, squares, false, feedback, [&](const ml::PatchOutputs& o) {
+                ++calls;
+                patches += o.count;
+                feedback.cancel(); // what the Jobs dock's Cancel does from the GUI thread
+            });
+        } catch (const core::CanceledError&) {
+            canceled = true;
+        }
+        QVERIFY(canceled);
+        QCOMPARE(calls, 1);
+        QCOMPARE(patches, 4);
+        // Cancelled before it starts: no call at all.
+        calls = 0;
+        QVERIFY_THROWS_EXCEPTION(core::CanceledError,
+                                 predictor.runSquares(image, squares, false, feedback,
+                                                      [&](const ml::PatchOutputs&) { ++calls; }));
+        QCOMPARE(calls, 0);
     }
 
     void epicRoiTruthIsTheSecondMap()
