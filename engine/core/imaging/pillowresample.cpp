@@ -430,22 +430,34 @@ cv::Mat pillowResize(const cv::Mat& src, cv::Size size, PillowFilter filter)
     return out;
 }
 
-cv::Mat pillowCrop(const cv::Mat& src, double left, double top, double right, double bottom)
+cv::Rect pillowCropRect(double left, double top, double right, double bottom)
 {
-    if (src.depth() != CV_8U)
-        throw InvalidArgument("image", "pillowCrop needs an 8-bit image");
     for (double v : {left, top, right, bottom})
         if (!std::isfinite(v) || std::abs(v) > 1e9)
             throw InvalidArgument("box", "crop box must be finite");
     // Python's round() rounds halves to even, as std::nearbyint does in the default mode.
     const int x0 = int(std::nearbyint(left));
     const int y0 = int(std::nearbyint(top));
-    const int width = std::max(int(std::nearbyint(right)) - x0, 0);
-    const int height = std::max(int(std::nearbyint(bottom)) - y0, 0);
-    cv::Mat out = cv::Mat::zeros(height, width, src.type());
-    const cv::Rect inside = cv::Rect(x0, y0, width, height) & cv::Rect(0, 0, src.cols, src.rows);
+    return {x0, y0, std::max(int(std::nearbyint(right)) - x0, 0),
+            std::max(int(std::nearbyint(bottom)) - y0, 0)};
+}
+
+void pillowCrop(const cv::Mat& src, const cv::Rect& rect, cv::Mat& out)
+{
+    if (src.depth() != CV_8U)
+        throw InvalidArgument("image", "pillowCrop needs an 8-bit image");
+    out.create(rect.size(), src.type());
+    const cv::Rect inside = rect & cv::Rect(0, 0, src.cols, src.rows);
+    if (inside.size() != rect.size())
+        out.setTo(cv::Scalar::all(0));
     if (inside.area() > 0)
-        src(inside).copyTo(out(inside - cv::Point(x0, y0)));
+        src(inside).copyTo(out(inside - rect.tl()));
+}
+
+cv::Mat pillowCrop(const cv::Mat& src, double left, double top, double right, double bottom)
+{
+    cv::Mat out;
+    pillowCrop(src, pillowCropRect(left, top, right, bottom), out);
     return out;
 }
 

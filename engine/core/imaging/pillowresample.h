@@ -69,4 +69,12 @@ std::vector<int> torchNearestIndices(int inSize, int outSize);
 /// with right < left (or bottom < top) gives an empty dimension, as in Pillow.
 cv::Mat pillowCrop(const cv::Mat& src, double left, double top, double right, double bottom);
 
+/// The pixels pillowCrop cuts for a box: its corners rounded half to even, an inverted side
+/// giving an empty dimension; it may reach outside the image. Throws InvalidArgument when a
+/// value is not finite (or beyond 1e9).
+cv::Rect pillowCropRect(double left, double top, double right, double bottom);
+
+/// pillowCrop of `rect` into `out`, reusing its buffer when it already has the size and type.
+void pillowCrop(const cv::Mat& src, const cv::Rect& rect, cv::Mat& out);
+
 } // namespace hp::core

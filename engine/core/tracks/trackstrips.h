@@ -66,8 +66,8 @@ struct CropJob {
 struct CropPassStats {
     long long crops = 0;
     long long strips = 0;
-    long long framesDecoded = 0;
-    double seconds = 0; ///< wall time of the whole pass
+    long long framesDecoded = 0; ///< from the first needed frame to the last, read or skipped
+    double seconds = 0;          ///< wall time of the whole pass
 };
 
 /// JPEG quality of written strips.
@@ -76,8 +76,11 @@ inline constexpr int kStripJpegQuality = 90;
 /// Renders every strip in one sequential decode pass over `video`: the jobs are sorted by
 /// frame, the reader seeks once to the first needed frame and then only reads forward. A
 /// strip's image exists only from its first crop to its last (then it is encoded and
-/// written), so memory follows the strips open at a time, not the video length. Frames are
-/// decoded on a second thread while crops are cut, so the pass runs at decode speed.
+/// written; its buffer then serves a later strip), so memory follows the strips open at a
+/// time, not the video length. Frames are decoded on a second thread while crops are cut, so
+/// the pass runs at decode speed; frames no crop needs are decoded but not converted
+/// (VideoReader::skipNext). Crops are resized straight into their strip slot with one
+/// PillowResizer, so repeated box sizes reuse their filter coefficients.
 ///
 /// Throws FileError when the video ends before a needed frame or a strip cannot be written,
 /// InvalidArgument when a job names a strip or slot outside the plans, CanceledError when

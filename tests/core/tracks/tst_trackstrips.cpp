@@ -171,6 +171,58 @@ private Q_SLOTS:
         QVERIFY(cv::mean(b(cv::Rect(128, 0, 128, 128)))[0] < 3); // black
     }
 
+    void laterStripsReuseBuffersAndStayBlackWhereEmpty()
+    {
+        // c is written at frame 6, before d (frame 20) and e (frame 30) open: both are cut in
+        // c's buffer, and their slots without a crop must be black, not c's old pixels.
+        QTemporaryDir dir;
+        const fs::path clip = writeClip(dir, 40);
+        const std::vector<StripPlan> plans{{hp::test::path(dir, "c.jpg"), 3},
+                                           {hp::test::path(dir, "d.jpg"), 2},
+                                           {hp::test::path(dir, "e.jpg"), 3}};
+        const Box box{0.2, 0.2, 0.4, 0.5};
+        const std::vector<CropJob> jobs{{5, 0, 0, box, CropStyle::Strip},
+                                        {5, 0, 1, box, CropStyle::Strip},
+                                        {6, 0, 2, box, CropStyle::Strip},
+                                        {20, 1, 0, box, CropStyle::Strip},
+                                        {30, 2, 2, box, CropStyle::HandTrack}};
+        const auto reader = VideoReader::open(clip);
+        Feedback feedback;
+        QCOMPARE(renderStrips(*reader, plans, jobs, feedback).strips, 3LL);
+        const cv::Mat c = cv::imread(plans[0].file.string());
+        const cv::Mat d = cv::imread(plans[1].file.string());
+        const cv::Mat e = cv::imread(plans[2].file.string());
+        QCOMPARE(d.size(), cv::Size(256, 128));
+        QCOMPARE(e.size(), cv::Size(384, 128));
+        QVERIFY(cv::mean(c(cv::Rect(128, 0, 128, 128)))[0] > 20); // what d and e must not show
+        QVERIFY(cv::mean(d(cv::Rect(128, 0, 128, 128)))[0] < 3);
+        QVERIFY(cv::mean(e(cv::Rect(0, 0, 256, 128)))[0] < 3);
+        const auto reference = VideoReader::open(clip);
+        QVERIFY(meanAbsDiff(d(cv::Rect(0, 0, 128, 128)), stripCrop(reference->frame(20), box)) < 4);
+        QVERIFY(meanAbsDiff(e(cv::Rect(256, 0, 128, 128)),
+                            handTrackCrop(reference->frame(30), box)) < 4);
+    }
+
+    void cancelWhileSkipping()
+    {
+        // Cancelled after the first crop, while the decoder skips towards frame 85.
+        class CancelOnProgress final : public Feedback {
+        protected:
+            void onProgress(const Progress&) override { cancel(); }
+        };
+        QTemporaryDir dir;
+        const fs::path clip = writeClip(dir, 90);
+        const std::vector<StripPlan> plans{{hp::test::path(dir, "a.jpg"), 2}};
+        const auto reader = VideoReader::open(clip);
+        CancelOnProgress feedback;
+        QVERIFY_THROWS_EXCEPTION(CanceledError,
+                                 renderStrips(*reader, plans,
+                                              {{0, 0, 0, {0.1, 0.1, 0.5, 0.5}, CropStyle::Strip},
+                                               {85, 0, 1, {0.1, 0.1, 0.5, 0.5}, CropStyle::Strip}},
+                                              feedback));
+        QVERIFY(reader->position() < 85);
+    }
+
     void badJobsAndShortVideos()
     {
         QTemporaryDir dir;
