@@ -16,6 +16,7 @@ packages=(
     cmake ninja-build g++ pkg-config git
     qt6-base-dev qt6-svg-dev libqcustomplot-dev
     libopencv-dev libtorch-dev libeigen3-dev libsqlite3-dev liblzma-dev nlohmann-json3-dev libdeflate-dev
+    libjpeg62-turbo-dev
     libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
     libopenblas0-pthread libgoogle-perftools-dev libbenchmark-dev
     xvfb xauth dpkg-dev desktop-file-utils appstream

@@ -18,6 +18,7 @@
 #include "core/imaging/pillowresample.h"
 #include "ml/states/augment.h"
 #include "ml/states/dataset.h"
+#include "ml/states/loader.h"
 #include "ml/states/samplers.h"
 #include "ml/states/trainer.h"
 
@@ -114,22 +115,23 @@ double threadCpuSeconds()
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
-/// The loader's CPU-ms per training image: StatesDataset::build of `items` items on this
-/// thread, every strip decoded (a cache that keeps nothing, as in a first epoch over more
-/// strips than the cache holds).
+/// The loader's CPU-ms per training image: `batches` batches built by one BatchLoader worker
+/// while this thread only takes and recycles them (it sleeps in next(), so the process CPU
+/// time is the worker's), every crop decoded (a cache that keeps nothing, as in a first epoch
+/// over more strips than the cache holds).
 double loaderCpuMsPerImage(const ml::TrainConfig& c, const std::vector<ml::TrackStrip>& strips,
-                           int items)
+                           int batchSize, int batches)
 {
     const ml::StatesDataset dataset(c.method, strips, c.imageSize,
                                     std::make_shared<ml::StripCache>(0));
-    items = int(std::min<std::int64_t>(items, dataset.size()));
-    ml::Batch batch(ml::batchLayout(c.method), items, c.imageSize);
-    const double start = threadCpuSeconds();
-    for (int i = 0; i < items; ++i) {
-        ml::SampleRng rng(7, 0, std::uint64_t(i));
-        dataset.build(i, rng, batch, i);
+    const double start = bench::cpuSeconds();
+    ml::BatchLoader loader(dataset, dataset.epochOrder(7, 0), batchSize, batches, 7, 0, 1, 2);
+    std::int64_t images = 0;
+    while (auto batch = loader.next()) {
+        images += batch->imageCount();
+        loader.recycle(std::move(batch));
     }
-    return 1e3 * (threadCpuSeconds() - start) / double(batch.imageCount());
+    return 1e3 * (bench::cpuSeconds() - start) / double(images);
 }
 
 /// The TSC loader's stages one by one (CPU-ms per training image): the public steps that
@@ -137,7 +139,7 @@ double loaderCpuMsPerImage(const ml::TrainConfig& c, const std::vector<ml::Track
 void printLoaderStages(const std::vector<ml::TrackStrip>& strips, int size, int items)
 {
     enum Stage { Decode, Resize, ToFloat, Flip, Jitter, Gray, Blur, Normalise, Count };
-    const char* names[Count] = {"strip read + JPEG decode + BGR->RGB",
+    const char* names[Count] = {"strip read + JPEG decode of the 2 crops",
                                 "crop + Pillow bilinear resize (uint8)",
                                 "to float planes",
                                 "flip",
@@ -159,11 +161,10 @@ void printLoaderStages(const std::vector<ml::TrackStrip>& strips, int size, int 
             spent[stage] += now - t;
             t = now;
         };
-        const auto strip = cache.strip(s.objectStrip, s.length);
-        lap(Decode);
         const ml::FramePair pair = ml::drawTscPair(s.length, rng, 100);
-        for (int k : {pair.first, pair.second}) {
-            const cv::Mat crop = ml::stripCrop(*strip, k);
+        const auto crops = cache.crops(s.objectStrip, s.length, {pair.first, pair.second});
+        lap(Decode);
+        for (const cv::Mat& crop : crops) {
             const ml::SimClrParams p = ml::drawSimClrParams(crop.cols, crop.rows, rng);
             const cv::Mat resized = core::pillowResize(
                 crop(cv::Rect(p.crop.left, p.crop.top, p.crop.width, p.crop.height)),
@@ -266,7 +267,8 @@ int main(int argc, char** argv)
             ml::TrainConfig c;
             c.method = ml::parseStatesMethod(name);
             c.imageSize = size;
-            std::printf("%-8s | %18.3f\n", name.c_str(), loaderCpuMsPerImage(c, strips, batch));
+            std::printf("%-8s | %18.3f\n", name.c_str(),
+                        loaderCpuMsPerImage(c, strips, batch, steps + 1));
         }
         fs::remove_all(dir);
         return 0;
@@ -287,7 +289,7 @@ int main(int argc, char** argv)
         const double stepMs = 1e3 * (bench::cpuSeconds() - cpu0) /
                               (double(ml::batchLayout(c.method).groups) * batch * (steps + 1));
         const double e2e = endToEnd(c, strips, dir, steps);
-        const double loaderMs = loaderCpuMsPerImage(c, strips, batch);
+        const double loaderMs = loaderCpuMsPerImage(c, strips, batch, steps + 1);
         const double py = withPython ? python(c, steps) : -1;
         std::printf("%-8s %6d %5d %4d | %10.1f %10.1f %7.3f | %10.1f %7.3f | %9.2f %9.3f %5.1f%%\n",
                     name.c_str(), batch, size, threads, e2e, pure, e2e / pure, py,

@@ -87,40 +87,39 @@ std::vector<std::int64_t> StatesDataset::epochOrder(std::uint64_t seed, int epoc
 
 void StatesDataset::build(std::int64_t item, SampleRng& rng, Batch& batch, int slot) const
 {
+    // Frame indices are drawn first, so that each strip is decoded once, across the crops the
+    // item needs only (StripCache::crops); the view parameters follow.
     const int size = m_imageSize;
+    auto simclrView = [&](const cv::Mat& crop, int group, int row) {
+        simClrTransform(crop, drawSimClrParams(crop.cols, crop.rows, rng), size,
+                        batch.image(group, row));
+    };
     if (m_method == StatesMethod::SimClr) {
         // The strip holding crop `item`, and the crop's position in it.
         const auto it = std::upper_bound(m_cropStart.begin(), m_cropStart.end(), item) - 1;
         const TrackStrip& s = m_strips[std::size_t(it - m_cropStart.begin())];
-        const auto strip = m_cache->strip(s.objectStrip, s.length);
-        const cv::Mat crop = stripCrop(*strip, int(item - *it));
+        const cv::Mat crop = m_cache->crops(s.objectStrip, s.length, {int(item - *it)})[0];
         for (int view = 0; view < 2; ++view)
-            simClrTransform(crop, drawSimClrParams(crop.cols, crop.rows, rng), size,
-                            batch.image(view, slot));
+            simclrView(crop, view, slot);
         return;
     }
     const TrackStrip& s = m_strips[std::size_t(item)];
-    const auto strip = m_cache->strip(s.objectStrip, s.length);
-    auto simclrView = [&](int k, int group, int row) {
-        const cv::Mat crop = stripCrop(*strip, k);
-        simClrTransform(crop, drawSimClrParams(crop.cols, crop.rows, rng), size,
-                        batch.image(group, row));
-    };
     switch (m_method) {
     case StatesMethod::Tsc: {
         const FramePair p = drawTscPair(s.length, rng, kTscMaxLength);
-        simclrView(p.first, 0, slot);
-        simclrView(p.second, 1, slot);
+        const auto crops = m_cache->crops(s.objectStrip, s.length, {p.first, p.second});
+        simclrView(crops[0], 0, slot);
+        simclrView(crops[1], 1, slot);
         return;
     }
     case StatesMethod::TscOhc: {
         const FramePair p = drawTscPair(s.length, rng, kTscMaxLength);
-        simclrView(p.first, 0, slot);
-        simclrView(p.second, 1, slot);
         const FramePair oh = drawOhcPair(s.handValid, s.length, rng);
-        const auto hands = m_cache->strip(s.handStrip, s.length);
-        const cv::Mat object = stripCrop(*strip, oh.first);
-        const cv::Mat hand = stripCrop(*hands, oh.second);
+        const auto objects = m_cache->crops(s.objectStrip, s.length, {p.first, p.second, oh.first});
+        const cv::Mat hand = m_cache->crops(s.handStrip, s.length, {oh.second})[0];
+        simclrView(objects[0], 0, slot);
+        simclrView(objects[1], 1, slot);
+        const cv::Mat& object = objects[2];
         // One shared parameter set without flip; only the blur sigma is drawn per crop.
         SimClrParams shared = drawSimClrParams(object.cols, object.rows, rng, false);
         simClrTransform(object, shared, size, batch.image(2, slot));
@@ -138,9 +137,10 @@ void StatesDataset::build(std::int64_t item, SampleRng& rng, Batch& batch, int s
     }
     case StatesMethod::Tcn: {
         const FrameTriplet t = drawTcnTriplet(s.length, rng, kTcnMaxLength);
-        const int frames[3] = {t.anchor, t.positive, t.negative};
+        const auto crops =
+            m_cache->crops(s.objectStrip, s.length, {t.anchor, t.positive, t.negative});
         for (int g = 0; g < 3; ++g) {
-            const cv::Mat crop = stripCrop(*strip, frames[g]);
+            const cv::Mat& crop = crops[std::size_t(g)];
             tcnTransform(crop, drawTcnParams(crop.cols, crop.rows, rng), size,
                          batch.image(g, slot));
         }
@@ -148,9 +148,10 @@ void StatesDataset::build(std::int64_t item, SampleRng& rng, Batch& batch, int s
     }
     case StatesMethod::SimClrTcn: {
         const FramePair p = drawSimClrTcnPair(s.length, rng);
+        const auto crops = m_cache->crops(s.objectStrip, s.length, {p.first, p.second});
         for (int view = 0; view < 2; ++view) {
-            simclrView(p.first, view, slot);
-            simclrView(p.second, view, slot + batch.items);
+            simclrView(crops[0], view, slot);
+            simclrView(crops[1], view, slot + batch.items);
         }
         return;
     }

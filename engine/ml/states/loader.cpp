@@ -57,8 +57,17 @@ void BatchLoader::work()
             const std::int64_t first = index * m_batchSize;
             const int items =
                 int(std::min<std::int64_t>(m_batchSize, std::int64_t(m_order.size()) - first));
-            auto batch = std::make_unique<Batch>(batchLayout(m_dataset.method()), items,
-                                                 m_dataset.imageSize());
+            std::unique_ptr<Batch> batch;
+            {
+                std::lock_guard lock(m_mutex);
+                if (!m_free.empty() && m_free.back()->items == items) {
+                    batch = std::move(m_free.back()); // build() overwrites every value
+                    m_free.pop_back();
+                }
+            }
+            if (!batch)
+                batch = std::make_unique<Batch>(batchLayout(m_dataset.method()), items,
+                                                m_dataset.imageSize());
             for (int slot = 0; slot < items; ++slot) {
                 SampleRng rng(m_seed, std::uint64_t(m_epoch), std::uint64_t(first + slot));
                 m_dataset.build(m_order[std::size_t(first + slot)], rng, *batch, slot);
@@ -77,6 +86,13 @@ void BatchLoader::work()
         }
         m_changed.notify_all();
     }
+}
+
+void BatchLoader::recycle(std::unique_ptr<Batch> batch)
+{
+    std::lock_guard lock(m_mutex);
+    if (batch && m_free.size() < m_threads.size() + std::size_t(m_queueDepth))
+        m_free.push_back(std::move(batch));
 }
 
 std::unique_ptr<Batch> BatchLoader::next()

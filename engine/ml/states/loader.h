@@ -34,6 +34,11 @@ public:
     /// The next batch, or nullptr after the last. Rethrows the first exception a worker hit
     /// (an unreadable strip, as core::FileError).
     std::unique_ptr<Batch> next();
+    /// Hands a batch from next() back once nothing reads it any more (after the step): a
+    /// later batch of the same size is built into its buffers, so steady-state loading
+    /// neither allocates nor page-faults a fresh batch (~25 MB at batch 64, 128 px, 2 views).
+    /// Optional; thread-safe with the workers.
+    void recycle(std::unique_ptr<Batch> batch);
 
 private:
     void work();
@@ -51,6 +56,7 @@ private:
     std::int64_t m_nextToBuild = 0;
     std::int64_t m_nextToTake = 0;
     std::map<std::int64_t, std::unique_ptr<Batch>> m_ready;
+    std::vector<std::unique_ptr<Batch>> m_free; ///< recycled, at most m_queueDepth + workers
     std::exception_ptr m_error;
     bool m_stop = false;
     std::vector<std::thread> m_threads;

@@ -50,6 +50,17 @@ public:
     /// not an image, or not `length` square crops wide.
     std::shared_ptr<const cv::Mat> strip(const std::filesystem::path& path, int length);
 
+    /// Crops `ks` (each in [0, length)) of the strip at `path`, in that order: the pixels of
+    /// stripCrop(*strip(path, length), k), each crop owning its memory and cached on its own
+    /// (callers must not write to them). A JPEG strip is decoded only across the columns from
+    /// the first to the last crop asked for, one MCU wider on each side, so that chroma
+    /// upsampling sees the neighbours a full decode sees (bit-identical, tested): the entropy
+    /// decoding still reads the whole file, the inverse DCT and colour conversion run only on
+    /// those columns. Other formats are decoded whole. Throws core::FileError like strip(), and
+    /// for corrupt or truncated JPEG data; core::InvalidArgument for a k out of range.
+    std::vector<cv::Mat> crops(const std::filesystem::path& path, int length,
+                               const std::vector<int>& ks);
+
     std::size_t bytes() const;
 
 private:
@@ -57,6 +68,12 @@ private:
         std::shared_ptr<const cv::Mat> image;
         std::list<std::string>::iterator position;
     };
+    /// The cached image under `key`, made most recent, or nullptr. Needs m_mutex held.
+    std::shared_ptr<const cv::Mat> findLocked(const std::string& key);
+    /// Keeps `image` under `key` (unless one is there already, which is returned instead) and
+    /// evicts the least recent entries down to the byte bound. Needs m_mutex held.
+    std::shared_ptr<const cv::Mat> insertLocked(const std::string& key,
+                                                std::shared_ptr<const cv::Mat> image);
     std::size_t m_maxBytes;
     mutable std::mutex m_mutex;
     std::unordered_map<std::string, Entry> m_entries;

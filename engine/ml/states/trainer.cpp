@@ -204,6 +204,7 @@ private:
                 seconds(runStart) / double(stepsDone) * double(totalSteps - stepsDone);
             m_observer.onStep(step);
             m_feedback.setProgress(double(stepsDone), double(totalSteps), "steps");
+            loader.recycle(std::move(batch)); // backward has released the graph's views
         }
         EpochSummary summary;
         summary.epoch = m_epoch;
@@ -233,6 +234,7 @@ private:
                 continue; // NT-Xent of a single pair has no negatives
             sum += m_model->loss(*batch, m_device).item<double>();
             ++count;
+            loader.recycle(std::move(batch));
         }
         m_model->train(true);
         if (count == 0)

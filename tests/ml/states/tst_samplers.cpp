@@ -2,6 +2,7 @@
 // Sampling of each method (reference.md §3.4-§3.8, §2.4), the datasets built on strips, and
 // the threaded batch loader.
 #include "core/base/error.h"
+#include "core/base/files.h"
 #include "ml/states/dataset.h"
 #include "ml/states/loader.h"
 #include "ml/states/samplers.h"
@@ -217,6 +218,63 @@ private Q_SLOTS:
             QCOMPARE(cache.strip(s.objectStrip, 8)->cols, 256);
         QVERIFY(cache.bytes() <= std::size_t(2 * 32 * 32 * 8 * 3));
         QVERIFY_THROWS_EXCEPTION(hp::core::FileError, cache.strip(strips[0].objectStrip, 7));
+    }
+
+    void stripCacheCropsMatchFullDecode_data()
+    {
+        QTest::addColumn<QString>("extension");
+        QTest::addColumn<int>("side");
+        // 32 px crops start on 16 px MCU boundaries; 40 px ones do not.
+        QTest::newRow("jpeg, MCU-aligned crops") << QStringLiteral(".jpg") << 32;
+        QTest::newRow("jpeg, unaligned crops") << QStringLiteral(".jpg") << 40;
+        QTest::newRow("png, decoded whole") << QStringLiteral(".png") << 32;
+    }
+    void stripCacheCropsMatchFullDecode()
+    {
+        QFETCH(QString, extension);
+        QFETCH(int, side);
+        QTemporaryDir dir;
+        constexpr int kLength = 9;
+        std::vector<cv::Mat> crops;
+        for (int k = 0; k < kLength; ++k) {
+            cv::Mat crop(side, side, CV_8UC3);
+            cv::randu(crop, 0, 255); // colour noise: chroma upsampling needs its neighbours
+            crops.push_back(crop);
+        }
+        const fs::path file = (dir.path() + QStringLiteral("/s") + extension).toStdString();
+        writeStrip(file, crops);
+        const cv::Mat whole = *StripCache(0).strip(file, kLength);
+        StripCache cache;
+        for (const std::vector<int>& ks :
+             std::vector<std::vector<int>>{{0}, {8}, {4}, {2, 6}, {7, 1, 3}, {0, 8}, {5, 5}}) {
+            const std::vector<cv::Mat> got = cache.crops(file, kLength, ks);
+            QCOMPARE(got.size(), ks.size());
+            for (std::size_t i = 0; i < ks.size(); ++i) {
+                QCOMPARE(got[i].size(), cv::Size(side, side));
+                QCOMPARE(cv::norm(got[i], stripCrop(whole, ks[i]), cv::NORM_INF), 0.0);
+            }
+        }
+        // Cached per crop: asked again, the same pixels come back without a decode.
+        const cv::Mat first = cache.crops(file, kLength, {3})[0];
+        QCOMPARE(cache.crops(file, kLength, {3})[0].data, first.data);
+        QVERIFY_THROWS_EXCEPTION(hp::core::InvalidArgument, cache.crops(file, kLength, {9}));
+        QVERIFY_THROWS_EXCEPTION(hp::core::FileError, StripCache().crops(file, 8, {0}));
+    }
+
+    void stripCacheRejectsCorruptJpeg()
+    {
+        QTemporaryDir dir;
+        const auto strips = hp::test::makeStrips(dir.path().toStdString(), 1, 8, 32, 0);
+        const fs::path file = strips[0].objectStrip;
+        const std::string bytes = hp::core::readFile(file, 1 << 20);
+        hp::core::writeFileAtomic(file, std::string_view(bytes).substr(0, bytes.size() / 2));
+        try {
+            StripCache().crops(file, 8, {7});
+            QFAIL("a truncated JPEG strip went unnoticed");
+        } catch (const hp::core::FileError& e) {
+            QVERIFY2(QString::fromUtf8(e.what()).contains(QStringLiteral("corrupt JPEG")),
+                     e.what());
+        }
     }
 };
 
