@@ -53,6 +53,32 @@ inline int reflect(int x, int n) noexcept
     return x;
 }
 
+/// Four floats in one register (GCC/Clang vector extensions); each lane computes exactly the
+/// scalar expression, so vectorised code here gives the scalar result to the bit.
+using F4 = float __attribute__((vector_size(16)));
+
+/// out[x] = Σ_k w[k]·src[k][x] for x < n, summed from 0 in k order (the per-pixel loop's
+/// result to the bit), four pixels at a time in a register.
+void weightedSum(const float* const* src, const float* w, int taps, int n, float* out) noexcept
+{
+    int x = 0;
+    for (; x + 4 <= n; x += 4) {
+        F4 acc{};
+        for (int k = 0; k < taps; ++k) {
+            F4 v;
+            std::memcpy(&v, src[k] + x, sizeof v);
+            acc += w[k] * v;
+        }
+        std::memcpy(out + x, &acc, sizeof acc);
+    }
+    for (; x < n; ++x) {
+        float acc = 0;
+        for (int k = 0; k < taps; ++k)
+            acc += w[k] * src[k][x];
+        out[x] = acc;
+    }
+}
+
 /// torch's cubic convolution weights for fraction t (A = -0.75), taps at -1, 0, 1, 2.
 std::array<float, 4> cubicWeights(float t) noexcept
 {
@@ -176,14 +202,13 @@ void adjustSaturation(RgbImage& image, double factor)
 
 void adjustHue(RgbImage& image, double factor)
 {
-    // torchvision functional_tensor _rgb2hsv / _hsv2rgb, four pixels at a time (GCC/Clang
-    // vector extensions: each lane computes exactly the scalar float expressions, in
-    // torchvision's order, so the result is that of a per-pixel loop to the bit). The two
+    // torchvision functional_tensor _rgb2hsv / _hsv2rgb, four pixels at a time (F4: each lane
+    // computes torchvision's float expressions in its order, so the result is that of a
+    // per-pixel loop to the bit). The two
     // fmod(·, 1) are exact subtractions here: h/6 + 1 lies in [5/6, 11/6] and h + shift in
     // (-1/2, 3/2) (a negative remainder gets + 1, as torchvision's % does).
     if (!(std::abs(factor) <= 0.5))
         throw core::InvalidArgument("hue factor", "must be in [-0.5, 0.5] (torchvision)");
-    using F4 = float __attribute__((vector_size(16)));
     using I4 = std::int32_t __attribute__((vector_size(16)));
     const F4 zero{}, one = zero + 1.0f, shift = zero + float(factor);
     auto vmax = [](F4 a, F4 b) { return a < b ? b : a; }; // std::max
@@ -218,17 +243,20 @@ void adjustHue(RgbImage& image, double factor)
         bo = sector == 3 || sector == 4 ? v : (sector == 2 ? t : (sector == 5 ? q : p));
     };
     float* planes[3] = {image.plane(0), image.plane(1), image.plane(2)};
-    const std::size_t n = image.planeSize();
-    for (std::size_t i = 0; i < n; i += 4) {
-        // The last group may be partial: it goes through a zero-padded copy.
-        const std::size_t lanes = std::min<std::size_t>(4, n - i);
+    auto group = [&](std::size_t i, std::size_t lanes) {
         F4 in[3] = {}, out[3];
         for (int c = 0; c < 3; ++c)
             std::memcpy(&in[c], planes[c] + i, lanes * sizeof(float));
         hsv(in[0], in[1], in[2], out[0], out[1], out[2]);
         for (int c = 0; c < 3; ++c)
             std::memcpy(planes[c] + i, &out[c], lanes * sizeof(float));
-    }
+    };
+    const std::size_t n = image.planeSize();
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        group(i, 4); // a constant size: the copies become plain vector loads and stores
+    if (i < n)
+        group(i, n - i); // the last, partial group through a zero-padded copy
 }
 
 void applyColorJitter(RgbImage& image, const ColorJitterParams& params)
@@ -295,32 +323,22 @@ void gaussianBlur(RgbImage& image, int kernelSize, double sigma)
     // Padded row buffer for the horizontal pass, then a column pass over whole rows.
     std::vector<float> padded(std::size_t(W + 2 * radius));
     std::vector<float> tmp(std::size_t(W) * H);
+    std::vector<const float*> taps(static_cast<std::size_t>(kernelSize));
     for (int c = 0; c < 3; ++c) {
         float* p = image.plane(c);
         for (int y = 0; y < H; ++y) {
             const float* row = p + std::size_t(y) * W;
             for (int x = -radius; x < W + radius; ++x)
                 padded[std::size_t(x + radius)] = row[reflect(x, W)];
-            // Tap by tap over the whole row (vectorises); per pixel the sum runs over k in
-            // the same order as a per-pixel loop, so the result is the same to the bit.
-            float* out = tmp.data() + std::size_t(y) * W;
-            std::fill(out, out + W, 0.0f);
-            for (int k = 0; k < kernelSize; ++k) {
-                const float w = weights[std::size_t(k)];
-                const float* src = padded.data() + k;
-                for (int x = 0; x < W; ++x)
-                    out[x] += w * src[x];
-            }
+            for (int k = 0; k < kernelSize; ++k)
+                taps[std::size_t(k)] = padded.data() + k;
+            weightedSum(taps.data(), weights.data(), kernelSize, W,
+                        tmp.data() + std::size_t(y) * W);
         }
         for (int y = 0; y < H; ++y) {
-            float* out = p + std::size_t(y) * W;
-            std::fill(out, out + W, 0.0f);
-            for (int k = -radius; k <= radius; ++k) {
-                const float w = weights[std::size_t(k + radius)];
-                const float* src = tmp.data() + std::size_t(reflect(y + k, H)) * W;
-                for (int x = 0; x < W; ++x)
-                    out[x] += w * src[x];
-            }
+            for (int k = -radius; k <= radius; ++k)
+                taps[std::size_t(k + radius)] = tmp.data() + std::size_t(reflect(y + k, H)) * W;
+            weightedSum(taps.data(), weights.data(), kernelSize, W, p + std::size_t(y) * W);
         }
     }
 }
