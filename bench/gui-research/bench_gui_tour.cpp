@@ -2,7 +2,8 @@
 // The research GUI end to end, driven like a user (issue #10), repeatable:
 //
 //   xvfb-run -a bench_gui_tour --project P --out DIR [--handprobe EXE] [--states-batches N]
-//                              [--acp-iters N] [--states CKPT]
+//                              [--acp-iters N] [--states CKPT] [--frame IMAGE]
+//                              [--phases training,heatmap,embed,views] [--embed-runs N]
 //
 // Opens the real MainWindow (1280x720) on a copy of a demo project and: starts a TSC+OHC run
 // from the training view's launcher (form fields set, Start pressed), watches its curves,
@@ -14,10 +15,13 @@
 // DIR/NN-step.png; DIR/tour.json has the measurements: event-loop gaps (a 5 ms timer) while
 // each training job runs (max, p99, count over 100 ms), the loss plot's repaints and data
 // updates per second, coarse-preview latencies, the embed time, and the load average.
+// --phases runs a subset (the embed phase needs --states CKPT without the training phase);
+// --embed-runs N repeats the embed phase (phases embed-1 .. embed-N) to catch rare stalls.
 #include "app/mainwindow.h"
 #include "app/settings.h"
 #include "db/project.h"
 #include "widgets/common/projectsession.h"
+#include "widgets/jobs/jobrunner.h"
 #include "widgets/launcher/launcherdialog.h"
 #include "widgets/plots/lossplot.h"
 #include "widgets/views/embeddingview.h"
@@ -86,17 +90,25 @@ void settle(int ms)
     waitUntil([] { return false; }, ms);
 }
 
-/// Event-loop gaps of a 5 ms timer, recorded while a phase is named.
+/// Event-loop gaps of a 5 ms timer, recorded while a phase is named; gaps over kLongGapMs
+/// are also listed with when they ended (ms since the phase first started), next to marks (job
+/// started / finished) that say how long the event loop had been away when they ran.
 class StallProbe {
 public:
+    static constexpr qint64 kLongGapMs = 50;
+
     StallProbe()
     {
         m_clock.start();
         m_tick.setInterval(5);
         QObject::connect(&m_tick, &QTimer::timeout, [this] {
             const qint64 now = m_clock.elapsed();
-            if (!m_phase.isEmpty() && m_last >= 0)
+            if (!m_phase.isEmpty() && m_last >= 0) {
                 m_gaps[m_phase].push_back(double(now - m_last));
+                if (now - m_last > kLongGapMs)
+                    m_events[m_phase].append(QJsonObject{{"gap_ms", now - m_last},
+                                                         {"at_ms", now - m_phaseStart[m_phase]}});
+            }
             m_last = now;
         });
         m_tick.start();
@@ -106,6 +118,19 @@ public:
     {
         m_phase = phase;
         m_last = -1;
+        if (!phase.isEmpty() && !m_phaseStart.contains(phase)) // resumed after a screenshot
+            m_phaseStart.insert(phase, m_clock.elapsed());
+    }
+    /// Notes `label` now, with the time since the last tick (what ran before it in this
+    /// event-loop pass).
+    void mark(const QString& label)
+    {
+        if (m_phase.isEmpty())
+            return;
+        const qint64 now = m_clock.elapsed();
+        m_events[m_phase].append(QJsonObject{{"mark", label},
+                                             {"at_ms", now - m_phaseStart[m_phase]},
+                                             {"since_tick_ms", m_last >= 0 ? now - m_last : -1}});
     }
     QJsonObject report() const
     {
@@ -124,7 +149,8 @@ public:
                                              {"p99_ms", p99},
                                              {"over_100ms", qint64(over)},
                                              {"ticks", qint64(g.size())},
-                                             {"seconds", total / 1000.0}});
+                                             {"seconds", total / 1000.0},
+                                             {"events", m_events.value(it.key())}});
         }
         return out;
     }
@@ -134,7 +160,9 @@ private:
     QTimer m_tick;
     QString m_phase;
     qint64 m_last = -1;
+    QMap<QString, qint64> m_phaseStart; ///< first start of each phase
     QMap<QString, std::vector<double>> m_gaps;
+    QMap<QString, QJsonArray> m_events;
 };
 
 class Tour {
@@ -149,6 +177,14 @@ public:
         m_neighbours = window.findChild<ui::NeighboursView*>(QStringLiteral("neighboursView"));
         m_embedding = window.findChild<ui::EmbeddingView*>(QStringLiteral("embeddingView"));
         m_training->setExecutable(m_handprobe);
+        // Connected after the views: a mark runs once their slots for the same signal have.
+        ui::JobRunner* jobs = window.session().jobs();
+        QObject::connect(jobs, &ui::JobRunner::jobStarted, jobs, [this](int id) {
+            m_probe.mark(QStringLiteral("job %1 started").arg(id));
+        });
+        QObject::connect(jobs, &ui::JobRunner::jobFinished, jobs, [this](int id) {
+            m_probe.mark(QStringLiteral("job %1 finished").arg(id));
+        });
         // Repaints of the loss plot, and changes of its data, per second while a job runs.
         m_plotPaints.installOn(m_training->plot());
     }
@@ -255,6 +291,11 @@ private:
     }
     /// Runs until the newest job is no longer running; records the plot rate under `name`.
     QJsonObject watch(const QString& name, int timeoutMs, qint64 cancelAfterPoints = 0);
+    /// The tour's parts (see the file comment); training() is false when a job did not start.
+    bool training(const QJsonObject& settings, const QString& states, QJsonObject& report);
+    void heatmaps(const QJsonObject& settings, QJsonObject& report);
+    void embedAndQuery(const QString& checkpoint, int runs, QJsonObject& report);
+    void otherViews();
 
     app::MainWindow& m_window;
     QString m_out;
@@ -325,7 +366,35 @@ int Tour::run(const QJsonObject& settings)
 {
     QJsonObject report{{"load_before", loadAverage()}};
     const QString states = QDir(m_out).filePath(QStringLiteral("tsc-ohc.pt"));
+    const QStringList phases = settings.value("phases").toString().split(QLatin1Char(','));
+    if (phases.contains(QLatin1String("training")) && !training(settings, states, report))
+        return 1;
+    if (phases.contains(QLatin1String("heatmap")))
+        heatmaps(settings, report);
+    if (phases.contains(QLatin1String("embed")))
+        embedAndQuery(settings.value("states").toString().isEmpty()
+                          ? states
+                          : settings.value("states").toString(),
+                      settings.value("embed-runs").toInt(), report);
+    if (phases.contains(QLatin1String("views")))
+        otherViews();
 
+    report.insert("stalls", m_probe.report());
+    report.insert("load_after", loadAverage());
+    QJsonArray shots;
+    for (const QString& s : m_shots)
+        shots.append(s);
+    report.insert("screenshots", shots);
+    QFile json(QDir(m_out).filePath(QStringLiteral("tour.json")));
+    if (!json.open(QIODevice::WriteOnly))
+        return std::fprintf(stderr, "cannot write %s\n", qPrintable(json.fileName())), 1;
+    json.write(QJsonDocument(report).toJson());
+    std::printf("wrote %s\n", qPrintable(json.fileName()));
+    return 0;
+}
+
+bool Tour::training(const QJsonObject& settings, const QString& states, QJsonObject& report)
+{
     // 1. The training view, then a TSC+OHC run from its launcher.
     showView(QStringLiteral("training"));
     settle(1500);
@@ -337,7 +406,7 @@ int Tour::run(const QJsonObject& settings)
         {"checkpoint-every", 1}, {"workers", 1}};
     if (!launch(button(m_training, QStringLiteral("New job")), QStringLiteral("train-states"),
                 tscOhc, QStringLiteral("02-launcher-tsc-ohc")))
-        return std::fprintf(stderr, "the launcher did not start the TSC+OHC job\n"), 1;
+        return std::fprintf(stderr, "the launcher did not start the TSC+OHC job\n"), false;
     // Cancelled once it has written a few loss points (the CLI's SIGINT path), then resumed.
     // (`train states` writes a loss point per log interval: one per epoch of 4 batches here.)
     report.insert("tsc_ohc_first", watch(QStringLiteral("03-tsc-ohc"), 600000, 1));
@@ -345,7 +414,7 @@ int Tour::run(const QJsonObject& settings)
     m_training->table()->selectRow(0); // the cancelled run
     if (!launch(button(m_training, QStringLiteral("Resume")), {}, {},
                 QStringLiteral("05-launcher-resume")))
-        return std::fprintf(stderr, "Resume did not start a job\n"), 1;
+        return std::fprintf(stderr, "Resume did not start a job\n"), false;
     report.insert("tsc_ohc_resumed", watch(QStringLiteral("06-tsc-ohc-resumed"), 900000));
     shot(QStringLiteral("07-tsc-ohc-done"));
 
@@ -360,10 +429,14 @@ int Tour::run(const QJsonObject& settings)
                           {"max-frames", 60}};
     if (!launch(button(m_training, QStringLiteral("New job")), QStringLiteral("train-acp"), acp,
                 QStringLiteral("08-launcher-acp")))
-        return std::fprintf(stderr, "the launcher did not start the ACP job\n"), 1;
+        return std::fprintf(stderr, "the launcher did not start the ACP job\n"), false;
     report.insert("acp", watch(QStringLiteral("09-acp"), 900000));
     shot(QStringLiteral("10-acp-done"));
+    return true;
+}
 
+void Tour::heatmaps(const QJsonObject& settings, QJsonObject& report)
+{
     // 3. Heatmaps: the restored request (a cache hit without loading the network), then a
     // frame computed cold and warm; the coarse preview is timed, the rest cancelled.
     QElapsedTimer t;
@@ -371,11 +444,12 @@ int Tour::run(const QJsonObject& settings)
     phase(QStringLiteral("heatmap"));
     int shownPasses = 0;
     bool cached = false;
-    QObject::connect(m_heatmap, &ui::HeatmapView::mapShown, m_heatmap,
-                     [&](int layer, int, bool, bool fromCache) {
-                         shownPasses += layer == 0;
-                         cached = cached || fromCache;
-                     });
+    const QMetaObject::Connection counting =
+        QObject::connect(m_heatmap, &ui::HeatmapView::mapShown, m_heatmap,
+                         [&](int layer, int, bool, bool fromCache) {
+                             shownPasses += layer == 0;
+                             cached = cached || fromCache;
+                         });
     showView(QStringLiteral("heatmap"));
     QJsonObject heat;
     if (waitUntil([&] { return shownPasses > 0; }, 60000))
@@ -407,24 +481,34 @@ int Tour::run(const QJsonObject& settings)
         m_heatmap->cancel();
     }
     phase({});
+    QObject::disconnect(counting); // it refers to this function's counters
     report.insert("heatmap", heat);
     std::printf("heatmap: %s\n", QJsonDocument(heat).toJson(QJsonDocument::Compact).constData());
+}
 
+void Tour::embedAndQuery(const QString& checkpoint, int runs, QJsonObject& report)
+{
     // 4. Embed the crops from the neighbour panel with the new checkpoint, then a query.
     showView(QStringLiteral("neighbours"));
     ui::EmbedJobRequest embed;
-    embed.checkpoint = settings.value("states").toString().isEmpty()
-                           ? states
-                           : settings.value("states").toString();
+    embed.checkpoint = checkpoint;
     embed.options.layer = ml::EmbeddingLayer::Head;
     embed.options.batch = 32;
-    t.restart();
-    phase(QStringLiteral("embed"));
     QJsonObject neighbours;
-    if (m_neighbours->embedWithCheckpoint(embed) &&
-        waitUntil([&] { return m_neighbours->embedJob() == 0; }, 600000))
-        neighbours.insert("embed_s", t.elapsed() / 1000.0);
-    phase({});
+    QJsonArray seconds, submitMs;
+    for (int run = 1; run <= std::max(1, runs); ++run) {
+        QElapsedTimer t;
+        t.start();
+        phase(runs > 1 ? QStringLiteral("embed-%1").arg(run) : QStringLiteral("embed"));
+        const bool started = m_neighbours->embedWithCheckpoint(embed);
+        submitMs.append(t.nsecsElapsed() / 1e6); // on the GUI thread: the project's strips
+        if (started && waitUntil([&] { return m_neighbours->embedJob() == 0; }, 600000))
+            seconds.append(t.elapsed() / 1000.0);
+        settle(500); // what the end of the job leaves on the GUI thread is still in the phase
+        phase({});
+    }
+    neighbours.insert("embed_s", seconds.size() == 1 ? seconds.first() : QJsonValue(seconds));
+    neighbours.insert("submit_ms", submitMs);
     // A click on a listed crop: its own neighbours.
     if (m_neighbours->grid()->count() > 1) {
         QListWidgetItem* item = m_neighbours->grid()->item(1);
@@ -434,7 +518,10 @@ int Tour::run(const QJsonObject& settings)
     neighbours.insert("status", m_neighbours->status()->text());
     report.insert("neighbours", neighbours);
     shot(QStringLiteral("14-neighbours"));
+}
 
+void Tour::otherViews()
+{
     // 5. The embedding map of the new file, 6. the evaluation tables.
     showView(QStringLiteral("embedding"));
     const QDir embeddings(
@@ -448,19 +535,6 @@ int Tour::run(const QJsonObject& settings)
     showView(QStringLiteral("eval"));
     settle(1500);
     shot(QStringLiteral("16-eval"));
-
-    report.insert("stalls", m_probe.report());
-    report.insert("load_after", loadAverage());
-    QJsonArray shots;
-    for (const QString& s : m_shots)
-        shots.append(s);
-    report.insert("screenshots", shots);
-    QFile json(QDir(m_out).filePath(QStringLiteral("tour.json")));
-    if (!json.open(QIODevice::WriteOnly))
-        return std::fprintf(stderr, "cannot write %s\n", qPrintable(json.fileName())), 1;
-    json.write(QJsonDocument(report).toJson());
-    std::printf("wrote %s\n", qPrintable(json.fileName()));
-    return 0;
 }
 
 } // namespace
@@ -474,7 +548,8 @@ int main(int argc, char** argv)
     if (project.isEmpty() || out.isEmpty()) {
         std::fprintf(stderr, "usage: bench_gui_tour --project P --out DIR [--handprobe EXE] "
                              "[--states-batches N] [--acp-iters N] [--states CKPT] "
-                             "[--frame IMAGE]\n");
+                             "[--frame IMAGE] [--phases training,heatmap,embed,views] "
+                             "[--embed-runs N]\n");
         return 2;
     }
     QDir().mkpath(out);
@@ -499,5 +574,8 @@ int main(int argc, char** argv)
         {{"states-batches", option(args, QStringLiteral("--states-batches"), "6").toInt()},
          {"acp-iters", option(args, QStringLiteral("--acp-iters"), "4").toInt()},
          {"states", option(args, QStringLiteral("--states"))},
-         {"frame", frame}});
+         {"frame", frame},
+         {"phases",
+          option(args, QStringLiteral("--phases"), QStringLiteral("training,heatmap,embed,views"))},
+         {"embed-runs", option(args, QStringLiteral("--embed-runs"), "1").toInt()}});
 }

@@ -9,8 +9,15 @@
 #include <QAbstractItemModelTester>
 #include <QSignalSpy>
 
+#include <algorithm>
 #include <atomic>
 #include <thread>
+
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 using namespace hp;
 using ui::JobOutcome;
@@ -100,6 +107,37 @@ private Q_SLOTS:
         }
         QTRY_COMPARE(finished.count(), 3);
         QCOMPARE(maxActive.load(), 1);
+    }
+
+    void computeJobsRunNicerThanTheGuiThread()
+    {
+#ifndef __linux__
+        QSKIP("thread priorities are lowered on Linux only");
+#else
+        // A compute job's thread, and a thread it starts (as LibTorch's pool does), yield to
+        // the GUI thread; I/O jobs keep its priority.
+        const auto niceOfThisThread = [] {
+            return ::getpriority(PRIO_PROCESS, id_t(::syscall(SYS_gettid)));
+        };
+        const int gui = niceOfThisThread();
+        if (gui >= 19)
+            QSKIP("the test runs at the lowest priority already");
+        ui::JobRunner runner;
+        std::atomic<int> compute{-100}, child{-100}, io{-100};
+        QSignalSpy finished(&runner, &ui::JobRunner::jobFinished);
+        runner.submit(QStringLiteral("compute"), [&](core::Feedback&) {
+            compute = niceOfThisThread();
+            std::thread t([&] { child = niceOfThisThread(); });
+            t.join();
+        });
+        runner.submit(
+            QStringLiteral("io"), [&](core::Feedback&) { io = niceOfThisThread(); },
+            ui::JobRunner::Pool::Io);
+        QTRY_COMPARE(finished.count(), 2);
+        QCOMPARE(compute.load(), std::min(19, gui + 10));
+        QCOMPARE(child.load(), compute.load());
+        QCOMPARE(io.load(), gui);
+#endif
     }
 
     void destructorCancelsAndWaits()

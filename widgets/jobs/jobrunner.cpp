@@ -8,7 +8,44 @@
 #include <QFutureWatcher>
 #include <QtConcurrent/QtConcurrentRun>
 
+#ifdef __linux__
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#endif
+
 namespace hp::ui {
+namespace {
+
+/// Compute jobs run in the GUI's process and so in its scheduling group (Linux autogroup: one
+/// per session; the detached `handprobe` training jobs have their own). At equal nice their
+/// LibTorch threads took the GUI thread's turns: event-loop gaps of 90-160 ms and a p99 of
+/// 25 ms while a heatmap or embed job ran, 9 ms while a training process did. The compute
+/// thread, and the threads it creates from then on (LibTorch's and OpenMP's pools), run this
+/// much nicer; that only changes the shares inside this process, so a job is not slower
+/// unless the GUI thread has work.
+constexpr int kComputeNice = 10;
+
+/// Lowers the calling thread's priority by kComputeNice, once per thread. No-op elsewhere.
+void lowerComputeThreadPriority()
+{
+#ifdef __linux__
+    thread_local bool lowered = false;
+    if (lowered)
+        return;
+    lowered = true;
+    const auto tid = id_t(::syscall(SYS_gettid));
+    errno = 0;
+    const int nice = ::getpriority(PRIO_PROCESS, tid);
+    if (errno == 0)
+        ::setpriority(PRIO_PROCESS, tid, std::min(19, nice + kComputeNice));
+#endif
+}
+
+} // namespace
 
 struct JobRunner::Running {
     QFuture<JobOutcome> future;
@@ -36,7 +73,9 @@ int JobRunner::submit(const QString& title, JobFunction work, Pool pool)
     m_model->addJob(id, title);
     // The destructor waits for the pools, so `this` outlives every job body; queued calls
     // posted to it are dropped if it is gone.
-    auto body = [this, id, work = std::move(work)](QPromise<JobOutcome>& promise) {
+    auto body = [this, id, pool, work = std::move(work)](QPromise<JobOutcome>& promise) {
+        if (pool == Pool::Compute)
+            lowerComputeThreadPriority();
         QMetaObject::invokeMethod(this, [this, id] { Q_EMIT jobStarted(id); });
         PromiseFeedback feedback(promise,
                                  [this, id](double f, const QString& stage, const QString& rate) {

@@ -32,8 +32,10 @@ using JobFunction = std::function<void(core::Feedback&)>;
 
 /// Runs engine work off the GUI thread and reports on it on the GUI thread. Compute jobs
 /// (training, inference, mining) run one at a time on their own pool so they never compete
-/// for the device; I/O jobs (thumbnails, exports) run on a second small pool. No exception
-/// crosses into the event loop: failures become a JobOutcome.
+/// for the device, on a thread 10 nice steps below the caller's (Linux; the threads a job
+/// creates inherit it), so they never take the GUI thread's turns; I/O jobs (thumbnails,
+/// exports) run on a second small pool. No exception crosses into the event loop: failures
+/// become a JobOutcome.
 ///
 /// The destructor cancels every job and waits for them.
 class JobRunner : public QObject {
