@@ -2,7 +2,7 @@
 // bench_tracks [--videos N] [--frames F] [--seed S] [--python-videos K] [--python EXE]
 //              [--no-python] [--repeat R]
 // bench_tracks --truth WORLD
-// bench_tracks --crops WORLD
+// bench_tracks [--repeat R] --crops WORLD
 //
 // Object-track mining speed (`handprobe mine --kind objects --no-crops`: linking with the
 // Hungarian solver, box smoothing, hand association, sampling, segments) on a synthetic set
@@ -26,7 +26,9 @@
 // --crops WORLD mines every video of a synth world with crops (`handprobe mine --kind objects`,
 // strips to a temporary folder) and, first, decodes the same video sequentially with nothing
 // else (VideoReader::readNext). It prints crops/s, the decode fps of both passes and their
-// ratio: the crop pass should cost little more than decoding the frames it needs.
+// ratio, wall and CPU per frame (the CPU ratio moves less with the load), per round and for
+// each pass's best of R rounds (default 3): the crop pass should cost little more than
+// decoding the frames it needs.
 #include "core/base/feedback.h"
 #include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
@@ -154,17 +156,27 @@ int truthReport(const fs::path& world)
     return 0;
 }
 
-/// The --crops report over a synth world folder.
-int cropReport(const fs::path& world)
-{
-    std::vector<fs::path> pickles;
-    for (const fs::directory_entry& e : fs::recursive_directory_iterator(world / "hand-objects"))
-        if (e.is_regular_file() && e.path().extension() == ".pkl")
-            pickles.push_back(e.path());
-    std::sort(pickles.begin(), pickles.end());
-    const fs::path strips = fs::temp_directory_path() / "handprobe-bench-crops";
+/// One --crops round over a world: both passes over every video.
+struct CropRound {
     double decodeSeconds = 0, cropSeconds = 0, decodeCpu = 0, cropCpu = 0;
-    long long decodeFrames = 0, cropFrames = 0, crops = 0, stripCount = 0;
+    long long decodeFrames = 0, cropFrames = 0, crops = 0, strips = 0;
+
+    double decodeFps() const
+    {
+        return decodeSeconds > 0 ? double(decodeFrames) / decodeSeconds : 0;
+    }
+    double cropFps() const { return cropSeconds > 0 ? double(cropFrames) / cropSeconds : 0; }
+    double decodeCpuMs() const
+    {
+        return decodeFrames > 0 ? 1e3 * decodeCpu / double(decodeFrames) : 0;
+    }
+    double cropCpuMs() const { return cropFrames > 0 ? 1e3 * cropCpu / double(cropFrames) : 0; }
+};
+
+CropRound cropRound(const fs::path& world, const std::vector<fs::path>& pickles)
+{
+    const fs::path strips = fs::temp_directory_path() / "handprobe-bench-crops";
+    CropRound round;
     for (const fs::path& pickle : pickles) {
         const std::string code = pickle.stem().string();
         const fs::path video = world / "videos" / code.substr(0, 3) / (code + ".mp4");
@@ -175,10 +187,10 @@ int cropReport(const fs::path& world)
             const auto reader = core::VideoReader::open(video);
             cv::Mat frame;
             while (reader->readNext(frame))
-                ++decodeFrames;
+                ++round.decodeFrames;
         }
-        decodeCpu += cpuSeconds() - c0;
-        decodeSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        round.decodeCpu += cpuSeconds() - c0;
+        round.decodeSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
 
         core::VideoMiningInput in;
         in.code = code;
@@ -197,24 +209,56 @@ int cropReport(const fs::path& world)
         core::Feedback feedback;
         const double c1 = cpuSeconds();
         const core::VideoMiningResult r = core::mineVideo(std::move(in), selection, {}, feedback);
-        cropCpu += cpuSeconds() - c1;
-        cropSeconds += r.crops.seconds;
-        cropFrames += r.crops.framesDecoded;
-        crops += r.crops.crops;
-        stripCount += r.crops.strips;
+        round.cropCpu += cpuSeconds() - c1;
+        round.cropSeconds += r.crops.seconds;
+        round.cropFrames += r.crops.framesDecoded;
+        round.crops += r.crops.crops;
+        round.strips += r.crops.strips;
     }
     fs::remove_all(strips);
-    const double decodeFps = decodeSeconds > 0 ? double(decodeFrames) / decodeSeconds : 0;
-    const double cropFps = cropSeconds > 0 ? double(cropFrames) / cropSeconds : 0;
-    std::printf("synth world %s: %zu videos\n", world.c_str(), pickles.size());
+    return round;
+}
+
+/// The --crops report over a synth world folder: `repeat` rounds, each pass's best of them.
+int cropReport(const fs::path& world, int repeat)
+{
+    std::vector<fs::path> pickles;
+    for (const fs::directory_entry& e : fs::recursive_directory_iterator(world / "hand-objects"))
+        if (e.is_regular_file() && e.path().extension() == ".pkl")
+            pickles.push_back(e.path());
+    std::sort(pickles.begin(), pickles.end());
+    std::printf("synth world %s: %zu videos, %d rounds\n", world.c_str(), pickles.size(), repeat);
+    CropRound best;
+    for (int r = 0; r < repeat; ++r) {
+        const CropRound round = cropRound(world, pickles);
+        std::printf("round %d: decode %5.0f frames/s, crop pass %5.0f frames/s (%.2fx); CPU per "
+                    "frame %.3f / %.3f ms (%.2fx)\n",
+                    r + 1, round.decodeFps(), round.cropFps(), round.decodeFps() / round.cropFps(),
+                    round.decodeCpuMs(), round.cropCpuMs(),
+                    round.cropCpuMs() / round.decodeCpuMs());
+        if (r == 0) {
+            best = round;
+            continue;
+        }
+        if (round.decodeSeconds < best.decodeSeconds) {
+            best.decodeSeconds = round.decodeSeconds;
+            best.decodeCpu = round.decodeCpu;
+        }
+        if (round.cropSeconds < best.cropSeconds) {
+            best.cropSeconds = round.cropSeconds;
+            best.cropCpu = round.cropCpu;
+        }
+    }
+    std::printf("best of %d rounds:\n", repeat);
     std::printf("sequential decode  %8.0f frames/s  (%lld frames, %.2f s wall, %.2f CPU s)\n",
-                decodeFps, decodeFrames, decodeSeconds, decodeCpu);
+                best.decodeFps(), best.decodeFrames, best.decodeSeconds, best.decodeCpu);
     std::printf("crop pass          %8.0f frames/s  (%lld frames, %.2f s wall, %.2f CPU s)  %lld "
                 "crops in %lld strips, %.0f crops/s\n",
-                cropFps, cropFrames, cropSeconds, cropCpu, crops, stripCount,
-                cropSeconds > 0 ? double(crops) / cropSeconds : 0);
-    std::printf("crop pass / decode time per frame: %.2fx\n",
-                cropFps > 0 ? decodeFps / cropFps : 0);
+                best.cropFps(), best.cropFrames, best.cropSeconds, best.cropCpu, best.crops,
+                best.strips, best.cropSeconds > 0 ? double(best.crops) / best.cropSeconds : 0);
+    std::printf("crop pass / decode time per frame: %.2fx (CPU per frame %.3f / %.3f ms: %.2fx)\n",
+                best.cropFps() > 0 ? best.decodeFps() / best.cropFps() : 0, best.cropCpuMs(),
+                best.decodeCpuMs(), best.cropCpuMs() / best.decodeCpuMs());
     return 0;
 }
 
@@ -226,6 +270,7 @@ int main(int argc, char** argv)
     std::uint64_t seed = 1;
     std::string python = "/usr/bin/python3";
     bool runPython = true;
+    std::string cropsWorld;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> const char* {
@@ -252,14 +297,16 @@ int main(int argc, char** argv)
         else if (a == "--truth")
             return truthReport(next());
         else if (a == "--crops")
-            return cropReport(next());
+            cropsWorld = next();
         else {
             std::fprintf(stderr, "usage: bench_tracks [--videos N] [--frames F] [--seed S] "
                                  "[--python-videos K] [--python EXE] [--no-python] "
-                                 "[--repeat R] | --truth WORLD | --crops WORLD\n");
+                                 "[--repeat R] | --truth WORLD | [--repeat R] --crops WORLD\n");
             return 2;
         }
     }
+    if (!cropsWorld.empty())
+        return cropReport(cropsWorld, repeat);
     if (pythonVideos < 0 || pythonVideos > videos)
         pythonVideos = videos;
 
