@@ -15,9 +15,12 @@
 //     released -> full-quality frame painted);
 //   * playback at 1x and 4x: frames shown per second and request-to-paint latency;
 //   * opening a project with 100 videos and 50k object tracks: time until the browser shows
-//     its first frame and the track table holds every row;
+//     its first frame and the track table holds every row (row "open project", Project::open
+//     included), then showing, sorting and filtering the table and picking a track (row "use
+//     track table");
 // and, through all of it, a timer probe that measures event-loop stalls (the longest gap
-// between 5 ms timer ticks beyond the 5 ms, and how many exceeded 50 ms).
+// between 5 ms timer ticks beyond the 5 ms, and how many exceeded 50 ms) and the GUI thread's
+// own CPU time in the longest stall and in its busiest stretch between two ticks.
 // Videos (TestPattern frames, x264, GOP 250 like `handprobe synth`) and the project are made
 // once in DIR (default /tmp/handprobe-bench-gui). Prints one table; exit 1 when a displayed
 // frame is not the one requested at rest (frame identity check).
@@ -115,6 +118,7 @@ public:
             const double queued = threadRunQueueMs();
             m_clock.restart();
             const double stall = gap - 5;
+            m_maxTurnCpu = std::max(m_maxTurnCpu, cpu - m_lastCpu);
             if (stall > m_max) {
                 m_max = stall;
                 m_maxCpu = cpu - m_lastCpu;
@@ -130,6 +134,7 @@ public:
     {
         m_max = 0;
         m_maxCpu = 0;
+        m_maxTurnCpu = 0;
         m_over50 = 0;
         m_maxQueued = 0;
         m_lastCpu = threadCpuMs();
@@ -143,6 +148,9 @@ public:
     double maxStallCpu() const { return m_maxCpu; }
     /// GUI-thread ms waiting for a core during the longest stall.
     double maxStallQueued() const { return m_maxQueued; }
+    /// The most GUI-thread CPU ms between two ticks: the longest stretch of the GUI thread's
+    /// own work (an event-loop turn or a few), whatever the machine's load.
+    double maxTurnCpu() const { return m_maxTurnCpu; }
     int over50() const { return m_over50; }
 
 private:
@@ -150,6 +158,7 @@ private:
     QElapsedTimer m_clock;
     double m_max = 0;
     double m_maxCpu = 0;
+    double m_maxTurnCpu = 0;
     double m_lastCpu = 0;
     double m_maxQueued = 0;
     double m_lastQueued = 0;
@@ -164,6 +173,7 @@ struct Stats {
     double maxStall = 0;
     double maxStallCpu = 0;    ///< GUI-thread CPU ms during the longest stall
     double maxStallQueued = 0; ///< GUI-thread ms waiting for a core during it
+    double maxTurnCpu = 0;     ///< most GUI-thread CPU ms between two probe ticks
     int stallsOver50 = 0;
     double seconds = 0;
 };
@@ -188,6 +198,7 @@ Stats summarise(std::string name, const std::vector<double>& latencies, const St
     s.maxStall = probe.maxStall();
     s.maxStallCpu = probe.maxStallCpu();
     s.maxStallQueued = probe.maxStallQueued();
+    s.maxTurnCpu = probe.maxTurnCpu();
     s.stallsOver50 = probe.over50();
     return s;
 }
@@ -585,7 +596,8 @@ std::vector<Stats> timelinePaint()
 }
 
 struct LoadResult {
-    Stats stats;
+    Stats stats;           ///< Project::open, then setProject until both views are ready
+    Stats use;             ///< then showing the table, sorting, filtering, picking a track
     double browserMs = 0;  ///< project set -> first frame painted in the browser
     double tableMs = 0;    ///< project set -> every track row in the table
     double fileOpenMs = 0; ///< db::Project::open of the file, before setProject
@@ -633,7 +645,13 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
         },
         30000);
     result.rows = tracks->model()->rowCount();
+    spin(300); // the browser's first frame and the table's first paint settle
+    probe.stop();
+    result.stats = summarise("open project", {result.browserMs, result.tableMs}, probe);
+    result.stats.seconds = double(clock.elapsed()) / 1000;
     // Then use it: show the table, sort it by length, filter it, pick a track.
+    probe.start();
+    clock.start();
     tracks->show();
     browser->hide();
     spin(50);
@@ -645,17 +663,17 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     spin(1500);
     probe.stop();
     QObject::disconnect(connection);
-    result.stats = summarise("open project", {result.browserMs, result.tableMs}, probe);
-    result.stats.seconds = double(clock.elapsed()) / 1000;
+    result.use = summarise("use track table", {}, probe);
+    result.use.seconds = double(clock.elapsed()) / 1000;
     session.closeProject();
     return result;
 }
 
 void printRow(const Stats& s)
 {
-    std::printf("%-28s %7d %9.1f %9.1f %9.1f %9.1f %10.1f %8.1f %8.1f %6d\n", s.name.c_str(),
+    std::printf("%-28s %7d %9.1f %9.1f %9.1f %9.1f %10.1f %8.1f %8.1f %6d %8.1f\n", s.name.c_str(),
                 s.samples, s.p50, s.p95, s.max, s.rate, s.maxStall, s.maxStallCpu, s.maxStallQueued,
-                s.stallsOver50);
+                s.stallsOver50, s.maxTurnCpu);
 }
 
 QJsonObject toJson(const Stats& s)
@@ -670,6 +688,7 @@ QJsonObject toJson(const Stats& s)
             {"max_stall_gui_cpu_ms", s.maxStallCpu},
             {"max_stall_run_queue_ms", s.maxStallQueued},
             {"stalls_over_50ms", s.stallsOver50},
+            {"max_turn_gui_cpu_ms", s.maxTurnCpu},
             {"seconds", s.seconds}};
 }
 
@@ -755,17 +774,19 @@ int main(int argc, char** argv)
     if (runs("project")) {
         load = openProject(projectFile, tracks);
         rows.push_back(load.stats);
+        rows.push_back(load.use);
     }
     if (runs("timeline"))
         for (const Stats& s : timelinePaint())
             rows.push_back(s);
 
-    std::printf("%-28s %7s %9s %9s %9s %9s %10s %8s %8s %6s\n", "case", "frames", "p50 ms",
-                "p95 ms", "max ms", "fps", "stall ms", "its CPU", "queued", ">50ms");
+    std::printf("%-28s %7s %9s %9s %9s %9s %10s %8s %8s %6s %8s\n", "case", "frames", "p50 ms",
+                "p95 ms", "max ms", "fps", "stall ms", "its CPU", "queued", ">50ms", "turn CPU");
     std::printf(
         "(frames: frames painted (1st rows: drag events that got a picture); for the timeline "
         "rows, spans drawn per paint; its CPU: "
-        "GUI-thread CPU ms during the longest stall; queued: ms of it waiting for a core)\n");
+        "GUI-thread CPU ms during the longest stall; queued: ms of it waiting for a core; "
+        "turn CPU: the most GUI-thread CPU ms between two 5 ms probe ticks)\n");
     for (const Stats& s : rows)
         printRow(s);
     for (const auto& [name, p] : proxies)

@@ -54,7 +54,8 @@ private:
 /// db::Project::open(file) run on a worker thread while the calling thread's event loop keeps
 /// running (paints and timers go on; user input waits until it is done, so nothing re-enters
 /// the caller), for the GUI thread: the integrity check of a large project reads every page
-/// (about 1 s for 500 MB). The project's connection is then used by the calling thread only.
+/// (about 1 s for 500 MB); the worker runs at kLoaderNice. The project's connection is then
+/// used by the calling thread only.
 /// Throws what Project::open throws (core::FileError with one line naming the file).
 std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file);
 

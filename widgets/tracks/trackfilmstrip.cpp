@@ -98,8 +98,8 @@ void TrackFilmstrip::startLoads()
             const Pair images = watcher->result();
             setStripImages(int(i), images.first, images.second);
         });
-        watcher->setFuture(QtConcurrent::run(
-            loaderPool(), [objects = m_strips[i].objectPath, hands = m_strips[i].handPath] {
+        watcher->setFuture(
+            runLoader([objects = m_strips[i].objectPath, hands = m_strips[i].handPath] {
                 return Pair(readStrip(objects), readStrip(hands));
             }));
     }

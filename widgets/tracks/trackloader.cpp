@@ -8,7 +8,14 @@
 
 namespace hp::ui {
 
-TrackTable loadTrackTable(db::Connection& connection, core::Feedback& feedback)
+const char* trackTableQuery()
+{
+    return "SELECT id, video_id, track_index, start_frame, end_frame, entry_count, sample_count, "
+           "hand_sample_count, mean_score FROM tracks WHERE kind = 'object'";
+}
+
+TrackTable loadTrackTable(db::Connection& connection, core::Feedback& feedback, int sortColumn,
+                          Qt::SortOrder order)
 {
     TrackTable table;
     std::unordered_map<std::int64_t, int> videoRow;
@@ -23,9 +30,7 @@ TrackTable loadTrackTable(db::Connection& connection, core::Feedback& feedback)
     const std::int64_t total =
         connection.queryInt("SELECT count(*) FROM tracks WHERE kind = 'object'");
     table.rows.reserve(std::size_t(total));
-    db::Statement tracks = connection.prepare(
-        "SELECT id, video_id, track_index, start_frame, end_frame, entry_count, sample_count, "
-        "hand_sample_count, mean_score FROM tracks WHERE kind = 'object'");
+    db::Statement tracks = connection.prepare(trackTableQuery());
     while (tracks.step()) {
         if (table.rows.size() % 8192 == 0) {
             feedback.throwIfCanceled();
@@ -47,6 +52,8 @@ TrackTable loadTrackTable(db::Connection& connection, core::Feedback& feedback)
         row.meanScore = tracks.columnOptionalDouble(8).value_or(NAN);
         table.rows.push_back(row);
     }
+    feedback.throwIfCanceled();
+    sortTrackRows(table, sortColumn, order);
     return table;
 }
 

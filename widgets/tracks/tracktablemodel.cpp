@@ -59,6 +59,43 @@ bool lessBy(const std::vector<int>& videoRank, int column, const TrackRow& a, co
 
 } // namespace
 
+std::vector<int> sortTrackRows(TrackTable& table, int column, Qt::SortOrder order)
+{
+    if (column < 0 || column >= TrackTableModel::ColumnCount)
+        return {};
+    const std::size_t n = table.rows.size();
+    // Codes compared once, not per row comparison.
+    std::vector<int> byCode(std::size_t(table.videoCodes.size()));
+    std::iota(byCode.begin(), byCode.end(), 0);
+    std::sort(byCode.begin(), byCode.end(),
+              [&](int a, int b) { return table.videoCodes[a] < table.videoCodes[b]; });
+    std::vector<int> rank(byCode.size());
+    for (std::size_t i = 0; i < byCode.size(); ++i)
+        rank[std::size_t(byCode[i])] = int(i);
+    std::vector<int> permutation(n);
+    std::iota(permutation.begin(), permutation.end(), 0);
+    const auto& rows = table.rows;
+    if (order == Qt::AscendingOrder)
+        std::stable_sort(permutation.begin(), permutation.end(), [&](int a, int b) {
+            return lessBy(rank, column, rows[std::size_t(a)], rows[std::size_t(b)]);
+        });
+    else
+        std::stable_sort(permutation.begin(), permutation.end(), [&](int a, int b) {
+            return lessBy(rank, column, rows[std::size_t(b)], rows[std::size_t(a)]);
+        });
+    std::vector<TrackRow> sorted;
+    sorted.reserve(n);
+    std::vector<int> newRowOf(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        sorted.push_back(rows[std::size_t(permutation[i])]);
+        newRowOf[std::size_t(permutation[i])] = int(i);
+    }
+    table.rows = std::move(sorted);
+    table.sortColumn = column;
+    table.sortOrder = order;
+    return newRowOf;
+}
+
 TrackTableModel::TrackTableModel(QObject* parent)
     : QAbstractTableModel(parent)
 {
@@ -194,37 +231,11 @@ QVariant TrackTableModel::headerData(int section, Qt::Orientation orientation, i
 
 void TrackTableModel::sort(int column, Qt::SortOrder order)
 {
-    if (column < 0 || column >= ColumnCount)
+    if (column < 0 || column >= ColumnCount ||
+        (column == m_table.sortColumn && order == m_table.sortOrder))
         return;
     Q_EMIT layoutAboutToBeChanged({}, QAbstractItemModel::VerticalSortHint);
-    const std::size_t n = m_table.rows.size();
-    // Codes compared once, not per row comparison.
-    std::vector<int> byCode(std::size_t(m_table.videoCodes.size()));
-    std::iota(byCode.begin(), byCode.end(), 0);
-    std::sort(byCode.begin(), byCode.end(),
-              [&](int a, int b) { return m_table.videoCodes[a] < m_table.videoCodes[b]; });
-    std::vector<int> rank(byCode.size());
-    for (std::size_t i = 0; i < byCode.size(); ++i)
-        rank[std::size_t(byCode[i])] = int(i);
-    std::vector<int> permutation(n);
-    std::iota(permutation.begin(), permutation.end(), 0);
-    const auto& rows = m_table.rows;
-    if (order == Qt::AscendingOrder)
-        std::stable_sort(permutation.begin(), permutation.end(), [&](int a, int b) {
-            return lessBy(rank, column, rows[std::size_t(a)], rows[std::size_t(b)]);
-        });
-    else
-        std::stable_sort(permutation.begin(), permutation.end(), [&](int a, int b) {
-            return lessBy(rank, column, rows[std::size_t(b)], rows[std::size_t(a)]);
-        });
-    std::vector<TrackRow> sorted;
-    sorted.reserve(n);
-    std::vector<int> newRowOf(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        sorted.push_back(rows[std::size_t(permutation[i])]);
-        newRowOf[std::size_t(permutation[i])] = int(i);
-    }
-    m_table.rows = std::move(sorted);
+    const std::vector<int> newRowOf = sortTrackRows(m_table, column, order);
     const QModelIndexList before = persistentIndexList();
     QModelIndexList after;
     after.reserve(before.size());

@@ -31,7 +31,16 @@ struct TrackTable {
     QStringList videoCodes;             ///< by TrackRow::videoRow
     std::vector<std::int64_t> videoIds; ///< by TrackRow::videoRow
     std::vector<TrackRow> rows;
+    int sortColumn = -1; ///< the TrackTableModel::Column `rows` are sorted by; -1: load order
+    Qt::SortOrder sortOrder = Qt::AscendingOrder;
 };
+
+/// Stable sort of `table.rows` by TrackTableModel column `column` with typed comparisons (the
+/// video column by code; unknown scores first; ties in (video code, track number) order), and
+/// records the order in table.sortColumn/sortOrder. Returns each old row's new row. 50k rows
+/// take a few ms, so the loader sorts before the table reaches the GUI thread. Touches only
+/// `table` (any thread); a column outside the model's leaves it as it is and returns {}.
+std::vector<int> sortTrackRows(TrackTable& table, int column, Qt::SortOrder order);
 
 /// The project's object tracks: video, track id, start/end frame, length, sampled crops,
 /// crops with a hand, mean score. Flat and lazy: the rows are a plain vector filled at once
@@ -63,7 +72,8 @@ public:
 
     explicit TrackTableModel(QObject* parent = nullptr);
 
-    /// Replaces every row (one model reset).
+    /// Replaces every row (one model reset, nothing per row): hand over a table sorted
+    /// already (sortTrackRows), so the GUI thread does no sorting.
     void setTable(TrackTable table);
     void clear();
     const TrackTable& table() const noexcept { return m_table; }
@@ -77,7 +87,8 @@ public:
     QVariant data(const QModelIndex& index, int role = Qt::DisplayRole) const override;
     QVariant headerData(int section, Qt::Orientation orientation,
                         int role = Qt::DisplayRole) const override;
-    /// Stable sort of the rows by `column` (layoutChanged, persistent indexes kept).
+    /// Stable sort of the rows by `column` (sortTrackRows; layoutChanged, persistent indexes
+    /// kept). Nothing changes and nothing is announced when the rows are in that order already.
     void sort(int column, Qt::SortOrder order = Qt::AscendingOrder) override;
 
 private:

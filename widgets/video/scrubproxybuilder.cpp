@@ -4,11 +4,9 @@
 #include "core/base/error.h"
 #include "core/video/scrubproxy.h"
 #include "core/video/videoreader.h"
+#include "widgets/video/loaderpool.h"
 
 #include <algorithm>
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 namespace hp::ui {
 namespace {
@@ -75,8 +73,7 @@ void ScrubProxyBuilder::start(quint64 buildId, const QString& videoFile,
     QThread* thread = QThread::create(
         [self = this, feedback, niceness = m_niceness, buildId, video = videoFile.toStdString(),
          cache = indexCacheDir.toStdString(), proxy = proxyFile.toStdString()] {
-            // For this thread only (Linux: a thread's nice value is its own).
-            ::setpriority(PRIO_PROCESS, ::gettid(), niceness);
+            setThreadNice(niceness);
             bool ok = false;
             QString message;
             try {

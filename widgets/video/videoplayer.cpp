@@ -384,16 +384,15 @@ void VideoPlayer::startAnnotationLoad(AnnotationLoader loader)
         else if (!loaded.error.isEmpty())
             m_view->setMessage(tr("Annotations not loaded: %1").arg(loaded.error));
     });
-    watcher->setFuture(
-        QtConcurrent::run(loaderPool(), [loader = std::move(loader), feedback]() -> Loaded {
-            try {
-                return {loader(*feedback), {}};
-            } catch (const core::CanceledError&) {
-                return {};
-            } catch (const std::exception& e) {
-                return {nullptr, QString::fromUtf8(e.what())};
-            }
-        }));
+    watcher->setFuture(runLoader([loader = std::move(loader), feedback]() -> Loaded {
+        try {
+            return {loader(*feedback), {}};
+        } catch (const core::CanceledError&) {
+            return {};
+        } catch (const std::exception& e) {
+            return {nullptr, QString::fromUtf8(e.what())};
+        }
+    }));
 }
 
 void VideoPlayer::setAnnotations(std::shared_ptr<const VideoAnnotations> annotations)

@@ -196,16 +196,19 @@ void TracksView::reload()
         if (loadId != m_loadId)
             return;
         try {
-            setTable(watcher->result());
+            setTable(loaderResult(watcher->future()));
         } catch (const std::exception& e) {
             setTable({});
             m_count->setText(tr("Tracks not loaded: %1").arg(QString::fromUtf8(e.what())));
         }
     });
-    watcher->setFuture(QtConcurrent::run(loaderPool(), [file = project->file()] {
+    // Sorted on the loader by the header's order now; setTable re-sorts only if it changes.
+    const QHeaderView* header = m_table->horizontalHeader();
+    watcher->setFuture(runLoader([file = project->file(), column = header->sortIndicatorSection(),
+                                  order = header->sortIndicatorOrder()] {
         db::Connection connection = db::Connection::open(file, db::Connection::Mode::ReadOnly);
         core::Feedback feedback;
-        return loadTrackTable(connection, feedback);
+        return loadTrackTable(connection, feedback, column, order);
     }));
 }
 
@@ -227,7 +230,7 @@ void TracksView::setTable(TrackTable table)
     }
     m_model->setTable(std::move(table));
     const QHeaderView* header = m_table->horizontalHeader();
-    m_model->sort(header->sortIndicatorSection(), header->sortIndicatorOrder());
+    m_model->sort(header->sortIndicatorSection(), header->sortIndicatorOrder()); // no-op if sorted
     refreshCount();
     if (keep && !selectTrack(keep)) {
         m_track = 0;

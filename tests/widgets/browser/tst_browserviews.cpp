@@ -2,10 +2,12 @@
 // The two views on a real project: the browser opens a video with its detections, tracks and
 // narrations; the track inspector lists the tracks, and selecting one seeks its video to the
 // track's first frame, highlights it and shows its stored crops; screenshots of both views.
+#include "core/base/feedback.h"
 #include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/objecttracker.h"
 #include "core/tracks/sampling.h"
+#include "db/connection.h"
 #include "db/detectionrepository.h"
 #include "db/narrationrepository.h"
 #include "db/project.h"
@@ -16,6 +18,7 @@
 #include "widgets/log/logmodel.h"
 #include "widgets/timeline/timelineview.h"
 #include "widgets/tracks/trackfilmstrip.h"
+#include "widgets/tracks/trackloader.h"
 #include "widgets/tracks/tracktablemodel.h"
 #include "widgets/video/playbackcontroller.h"
 #include "widgets/video/videoplayer.h"
@@ -164,6 +167,27 @@ private Q_SLOTS:
         QVERIFY(!browser.openVideo(12345));
         session.closeProject();
         QCOMPARE(player->displayedFrame(), qint64(-1));
+    }
+
+    void trackTableIsReadFromItsCoveringIndexAndSorted()
+    {
+        // The table's query never reads the tracks' rows (their BLOBs make a 50k-track table
+        // 470 MB): SQLite answers it from the covering index tracks_summary.
+        db::Connection c = db::Connection::open(m_projectFile, db::Connection::Mode::ReadOnly);
+        db::Statement plan = c.prepare(std::string("EXPLAIN QUERY PLAN ") + ui::trackTableQuery());
+        QString steps;
+        while (plan.step())
+            steps += QString::fromStdString(plan.columnText(3)) + QLatin1Char('\n');
+        QVERIFY2(steps.contains(QStringLiteral("COVERING INDEX tracks_summary")),
+                 qPrintable(steps));
+        core::Feedback feedback;
+        const ui::TrackTable table =
+            ui::loadTrackTable(c, feedback, ui::TrackTableModel::ScoreColumn, Qt::DescendingOrder);
+        QCOMPARE(int(table.rows.size()), 1);
+        QCOMPARE(table.rows[0].trackId, m_trackId);
+        QCOMPARE(table.rows[0].sampleCount, m_samples);
+        QCOMPARE(table.sortColumn, int(ui::TrackTableModel::ScoreColumn));
+        QCOMPARE(table.sortOrder, Qt::DescendingOrder);
     }
 
     void trackSelectionSeeksAndShowsCrops()

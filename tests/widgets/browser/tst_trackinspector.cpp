@@ -6,6 +6,7 @@
 #include "widgets/tracks/trackanalysis.h"
 #include "widgets/tracks/trackfilmstrip.h"
 #include "widgets/tracks/tracktablemodel.h"
+#include "widgets/video/loaderpool.h"
 
 #include "browserfixtures.h"
 #include "testsupport.h"
@@ -15,6 +16,11 @@
 #include <QPainter>
 #include <QScrollBar>
 #include <QSignalSpy>
+
+#include <stdexcept>
+
+#include <sys/resource.h>
+#include <unistd.h>
 
 using namespace hp;
 
@@ -200,6 +206,59 @@ private Q_SLOTS:
         QVERIFY(proxy.rowCount() > 16000 && proxy.rowCount() < 17000);
         QVERIFY(model.rowOfTrack(50000) >= 0);
         QVERIFY(model.rowOfTrack(50001) < 0);
+    }
+
+    void aTableSortedOnTheLoaderIsInstalledWithoutASort()
+    {
+        // The loader sorts; the model then takes the rows as they are and a sort by the same
+        // column and order is a no-op (no layout change on the GUI thread).
+        ui::TrackTable table = makeTable(6, 30);
+        const std::vector<int> moved =
+            ui::sortTrackRows(table, ui::TrackTableModel::LengthColumn, Qt::DescendingOrder);
+        QCOMPARE(int(moved.size()), 180);
+        QCOMPARE(table.sortColumn, int(ui::TrackTableModel::LengthColumn));
+        QCOMPARE(table.sortOrder, Qt::DescendingOrder);
+        ui::TrackTableModel model;
+        ui::TrackFilterProxy proxy;
+        proxy.setSourceModel(&model);
+        QAbstractItemModelTester tester(&proxy);
+        model.setTable(table);
+        const std::vector<int> lengths = column(model, ui::TrackTableModel::LengthColumn);
+        QVERIFY(std::is_sorted(lengths.rbegin(), lengths.rend()));
+        // The same rows as the model's own sort gives.
+        ui::TrackTableModel reference;
+        reference.setTable(makeTable(6, 30));
+        reference.sort(ui::TrackTableModel::LengthColumn, Qt::DescendingOrder);
+        for (int r = 0; r < model.rowCount(); ++r)
+            QCOMPARE(model.trackAt(r).trackId, reference.trackAt(r).trackId);
+        QSignalSpy layout(&model, &QAbstractItemModel::layoutChanged);
+        proxy.sort(ui::TrackTableModel::LengthColumn, Qt::DescendingOrder);
+        QCOMPARE(layout.count(), 0);
+        proxy.sort(ui::TrackTableModel::LengthColumn, Qt::AscendingOrder);
+        QCOMPARE(layout.count(), 1);
+        QCOMPARE(model.index(0, ui::TrackTableModel::LengthColumn).data().toInt(), 10);
+        // A column outside the model changes nothing.
+        QVERIFY(
+            ui::sortTrackRows(table, ui::TrackTableModel::ColumnCount, Qt::AscendingOrder).empty());
+        QCOMPARE(table.sortColumn, int(ui::TrackTableModel::LengthColumn));
+    }
+
+    void loadsRunBelowTheGuiThreadsPriority()
+    {
+        const int gui = ::getpriority(PRIO_PROCESS, id_t(::gettid()));
+        const int loader =
+            ui::runLoader([] { return ::getpriority(PRIO_PROCESS, id_t(::gettid())); }).result();
+        QCOMPARE(loader, std::max(gui, ui::kLoaderNice));
+        QCOMPARE(::getpriority(PRIO_PROCESS, id_t(::gettid())), gui); // the caller's is its own
+        // What the task throws reaches the caller as itself, message included.
+        const QFuture<int> failed =
+            ui::runLoader([]() -> int { throw std::runtime_error("no such table: tracks"); });
+        try {
+            ui::loaderResult(failed);
+            QFAIL("no exception");
+        } catch (const std::runtime_error& e) {
+            QCOMPARE(QString::fromUtf8(e.what()), QStringLiteral("no such table: tracks"));
+        }
     }
 
     void filmstripIsVirtualisedAndShowsHandsUnderObjects()
