@@ -229,8 +229,11 @@ int cropReport(const fs::path& world, int repeat)
     std::sort(pickles.begin(), pickles.end());
     std::printf("synth world %s: %zu videos, %d rounds\n", world.c_str(), pickles.size(), repeat);
     CropRound best;
+    std::vector<double> wallRatios, cpuRatios;
     for (int r = 0; r < repeat; ++r) {
         const CropRound round = cropRound(world, pickles);
+        wallRatios.push_back(round.decodeFps() / round.cropFps());
+        cpuRatios.push_back(round.cropCpuMs() / round.decodeCpuMs());
         std::printf("round %d: decode %5.0f frames/s, crop pass %5.0f frames/s (%.2fx); CPU per "
                     "frame %.3f / %.3f ms (%.2fx)\n",
                     r + 1, round.decodeFps(), round.cropFps(), round.decodeFps() / round.cropFps(),
@@ -259,6 +262,14 @@ int cropReport(const fs::path& world, int repeat)
     std::printf("crop pass / decode time per frame: %.2fx (CPU per frame %.3f / %.3f ms: %.2fx)\n",
                 best.cropFps() > 0 ? best.decodeFps() / best.cropFps() : 0, best.cropCpuMs(),
                 best.decodeCpuMs(), best.cropCpuMs() / best.decodeCpuMs());
+    // The passes of one round ran next to each other, so their ratio shares the load of the
+    // moment; the best rounds of the two passes may not.
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+    };
+    std::printf("median of the rounds' ratios: %.2fx wall, %.2fx CPU\n", median(wallRatios),
+                median(cpuRatios));
     return 0;
 }
 
