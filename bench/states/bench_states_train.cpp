@@ -190,10 +190,23 @@ void printLoaderStages(const std::vector<ml::TrackStrip>& strips, int size, int 
     double total = 0;
     for (double v : spent)
         total += v;
+    // What the loader did before, side by side: every strip decoded whole, and a fresh batch
+    // (zeroed, so page-faulted in) for every batch.
+    double whole = threadCpuSeconds();
+    for (int i = 0; i < items; ++i)
+        cache.strip(strips[std::size_t(i)].objectStrip, strips[std::size_t(i)].length);
+    whole = threadCpuSeconds() - whole;
+    double fresh = threadCpuSeconds();
+    for (int i = 0; i < 4; ++i)
+        ml::Batch batch(ml::batchLayout(ml::StatesMethod::Tsc), items, size);
+    fresh = (threadCpuSeconds() - fresh) / 4;
     std::printf("TSC loader stages, CPU-ms per image (%d images, %d px):\n", images, size);
     for (int k = 0; k < Count; ++k)
         std::printf("  %-40s %7.3f\n", names[k], 1e3 * spent[k] / images);
     std::printf("  %-40s %7.3f\n", "total", 1e3 * total / images);
+    std::printf("before, side by side:\n  %-40s %7.3f\n  %-40s %7.3f\n",
+                "decode of the whole strip", 1e3 * whole / images, "a fresh batch for every batch",
+                1e3 * fresh / images);
 }
 
 double python(const ml::TrainConfig& c, int steps)
