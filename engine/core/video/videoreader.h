@@ -105,13 +105,16 @@ public:
     /// that frame is damaged. Does not move position().
     cv::Mat frame(std::int64_t index);
     /// The same into `out`, reusing its buffer when it is one this reader allocated with the
-    /// right size (so a loop that passes the same Mat allocates once).
+    /// right size (so a loop that passes the same Mat allocates once). A frame folder's images
+    /// are decoded into a new buffer each time (imdecode would leave a reused one untouched on
+    /// a damaged file).
     void frame(std::int64_t index, cv::Mat& out);
 
-    /// Reads the frame at position() into `out` (reusing its buffer) and advances; false at
-    /// the end. Consecutive calls decode sequentially, as fast as plain decoding: this path
-    /// does not fill the decoded-frame cache (use it for whole-video passes). On a FileError
-    /// (damaged frame) position() stays at that frame; seek(position() + 1) skips it.
+    /// Reads the frame at position() into `out` (reusing its buffer as frame() does) and
+    /// advances; false at the end. Consecutive calls decode sequentially, as fast as plain
+    /// decoding: this path does not fill the decoded-frame cache (use it for whole-video
+    /// passes). On a FileError (damaged frame) position() stays at that frame;
+    /// seek(position() + 1) skips it.
     bool readNext(cv::Mat& out);
     /// Advances past the frame at position() as readNext() does, without making its image: a
     /// file's frame is still decoded in sequence (later frames are predicted from it), only
