@@ -39,9 +39,10 @@ struct TrackStrip {
 /// with `hands`. Throws core::InvalidArgument naming the segment.
 void validateStrips(const std::vector<TrackStrip>& strips);
 
-/// Decoded strips (8-bit RGB), shared between loader threads, with an LRU bound on the bytes
-/// kept. A strip is decoded once per residency; its width must be `length` crops of its
-/// height. Thread-safe; decoding runs outside the lock.
+/// Decoded strips and crops (8-bit RGB), shared between loader threads, with one LRU bound on
+/// the bytes kept (whole strips and single crops are separate entries). Each is decoded once
+/// per residency; a strip's width must be `length` crops of its height. Thread-safe; decoding
+/// runs outside the lock.
 class StripCache {
 public:
     explicit StripCache(std::size_t maxBytes = std::size_t(512) << 20);
