@@ -319,6 +319,7 @@ int main(int argc, char** argv)
             return 2;
         }
     }
+    std::setvbuf(stdout, nullptr, _IOLBF, 0); // results show as they come when redirected
     try {
         PrintFeedback feedback;
         ml::configureRuntime(config.threads);
