@@ -16,7 +16,7 @@ std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& f
     std::unique_ptr<db::Project> project;
     std::exception_ptr error;
     std::unique_ptr<QThread> worker(QThread::create([&] {
-        setThreadNice(kLoaderNice); // the GUI thread keeps painting first
+        core::setThreadNice(kLoaderNice); // the GUI thread keeps painting first
         try {
             project = std::make_unique<db::Project>(db::Project::open(file));
         } catch (...) {

@@ -2,20 +2,12 @@
 #include "widgets/jobs/jobrunner.h"
 
 #include "core/base/error.h"
+#include "core/base/threadpriority.h"
 #include "widgets/jobs/joblistmodel.h"
 #include "widgets/jobs/promisefeedback.h"
 
 #include <QFutureWatcher>
 #include <QtConcurrent/QtConcurrentRun>
-
-#ifdef __linux__
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <cerrno>
-#endif
 
 namespace hp::ui {
 namespace {
@@ -29,20 +21,14 @@ namespace {
 /// unless the GUI thread has work.
 constexpr int kComputeNice = 10;
 
-/// Lowers the calling thread's priority by kComputeNice, once per thread. No-op elsewhere.
+/// Lowers the calling thread's priority by kComputeNice, once per thread.
 void lowerComputeThreadPriority()
 {
-#ifdef __linux__
     thread_local bool lowered = false;
     if (lowered)
         return;
     lowered = true;
-    const auto tid = id_t(::syscall(SYS_gettid));
-    errno = 0;
-    const int nice = ::getpriority(PRIO_PROCESS, tid);
-    if (errno == 0)
-        ::setpriority(PRIO_PROCESS, tid, std::min(19, nice + kComputeNice));
-#endif
+    core::setThreadNice(core::threadNice() + kComputeNice);
 }
 
 } // namespace

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "core/base/threadpriority.h"
+
 #include <QtConcurrent>
 
 #include <exception>
@@ -27,13 +29,6 @@ inline constexpr int kLoaderNice = 5;
 /// program ends; thread-safe.
 QThreadPool* loaderPool();
 
-/// Lowers the calling thread's priority to nice value `niceness` (Linux: that thread only;
-/// QThread's priorities do nothing for normal threads there); a thread at that value or
-/// lower in priority already is left alone, so it never raises one. Only call it on threads
-/// that keep the lower priority. Cheap and idempotent; a refusal (a sandbox) leaves the thread
-/// as it was.
-void setThreadNice(int niceness) noexcept;
-
 /// Runs `task` (callable without arguments) on loaderPool() at kLoaderNice; the future holds
 /// its result, or what it threw (read it with loaderResult()). Thread-safe. Includers link
 /// Qt6::Concurrent.
@@ -41,7 +36,7 @@ template <typename Task>
 auto runLoader(Task task) -> QFuture<std::invoke_result_t<Task&>>
 {
     return QtConcurrent::run(loaderPool(), [task = std::move(task)]() mutable {
-        setThreadNice(kLoaderNice); // the pool's threads only ever run loads
+        core::setThreadNice(kLoaderNice); // the pool's threads only ever run loads
         return task();
     });
 }

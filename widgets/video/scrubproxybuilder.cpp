@@ -2,9 +2,9 @@
 #include "widgets/video/scrubproxybuilder.h"
 
 #include "core/base/error.h"
+#include "core/base/threadpriority.h"
 #include "core/video/scrubproxy.h"
 #include "core/video/videoreader.h"
-#include "widgets/video/loaderpool.h"
 
 #include <algorithm>
 
@@ -73,7 +73,7 @@ void ScrubProxyBuilder::start(quint64 buildId, const QString& videoFile,
     QThread* thread = QThread::create(
         [self = this, feedback, niceness = m_niceness, buildId, video = videoFile.toStdString(),
          cache = indexCacheDir.toStdString(), proxy = proxyFile.toStdString()] {
-            setThreadNice(niceness);
+            core::setThreadNice(niceness);
             bool ok = false;
             QString message;
             try {

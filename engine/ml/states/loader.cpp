@@ -1,10 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ml/states/loader.h"
 
+#include "core/base/threadpriority.h"
 #include "ml/states/samplerng.h"
-
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 
@@ -39,8 +37,7 @@ BatchLoader::~BatchLoader()
 
 void BatchLoader::work()
 {
-    // Nice 5 for this thread only (Linux setpriority on a thread id): the step keeps the cores.
-    setpriority(PRIO_PROCESS, pid_t(gettid()), 5);
+    core::setThreadNice(5); // this thread only: the step keeps the cores
     for (;;) {
         std::int64_t index;
         {

@@ -44,24 +44,37 @@ void jpegMessage(j_common_ptr info, int level)
     }
 }
 
+/// Creates `info` reporting to `errors` (failures longjmp to errors.jump, which the caller
+/// sets right after).
+void createDecompress(jpeg_decompress_struct& info, JpegErrors& errors)
+{
+    info.err = jpeg_std_error(&errors.manager);
+    errors.manager.error_exit = jpegFail;
+    errors.manager.emit_message = jpegMessage;
+    errors.warned = false;
+    jpeg_create_decompress(&info);
+}
+
+/// Points `info` at `data` and reads the header (after the caller's setjmp).
+void readHeader(jpeg_decompress_struct& info, const std::string& data)
+{
+    jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(data.data()),
+                 static_cast<unsigned long>(data.size()));
+    jpeg_read_header(&info, TRUE);
+}
+
 /// The size and colour space of a JPEG; false with errors.message when it is not readable.
 /// No C++ object lives across the setjmp.
 bool readJpegHeader(const std::string& data, int& width, int& height, J_COLOR_SPACE& space,
                     JpegErrors& errors)
 {
     jpeg_decompress_struct info;
-    info.err = jpeg_std_error(&errors.manager);
-    errors.manager.error_exit = jpegFail;
-    errors.manager.emit_message = jpegMessage;
-    errors.warned = false;
-    jpeg_create_decompress(&info);
+    createDecompress(info, errors);
     if (setjmp(errors.jump)) {
         jpeg_destroy_decompress(&info);
         return false;
     }
-    jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(data.data()),
-                 static_cast<unsigned long>(data.size()));
-    jpeg_read_header(&info, TRUE);
+    readHeader(info, data);
     width = int(info.image_width);
     height = int(info.image_height);
     space = info.jpeg_color_space;
@@ -76,18 +89,12 @@ bool decodeJpegColumns(const std::string& data, int x0, int width, std::uint8_t*
                        std::uint8_t* scanline, JpegErrors& errors)
 {
     jpeg_decompress_struct info;
-    info.err = jpeg_std_error(&errors.manager);
-    errors.manager.error_exit = jpegFail;
-    errors.manager.emit_message = jpegMessage;
-    errors.warned = false;
-    jpeg_create_decompress(&info);
+    createDecompress(info, errors);
     if (setjmp(errors.jump)) {
         jpeg_destroy_decompress(&info);
         return false;
     }
-    jpeg_mem_src(&info, reinterpret_cast<const unsigned char*>(data.data()),
-                 static_cast<unsigned long>(data.size()));
-    jpeg_read_header(&info, TRUE);
+    readHeader(info, data);
     info.out_color_space = JCS_EXT_RGB;
     jpeg_start_decompress(&info);
     JDIMENSION left = JDIMENSION(x0), columns = JDIMENSION(width);
