@@ -28,14 +28,48 @@ void applyPragmas(Connection& connection)
     connection.exec("PRAGMA synchronous = NORMAL");
 }
 
+std::uint32_t bigEndian(const unsigned char* bytes, int count)
+{
+    std::uint32_t value = 0;
+    for (int i = 0; i < count; ++i)
+        value = value << 8 | bytes[i];
+    return value;
+}
+
+/// The checks of the file's first 100 bytes (SQLite's database header, sqlite.org/fileformat2):
+/// the magic string, a valid page size, and a file not shorter than the header's page count
+/// says (a truncated copy). The count is SQLite's "in-header database size", trusted only as
+/// SQLite does (when the version-valid-for number equals the change counter), and only while
+/// no WAL holds commits: a checkpoint cut short may have written page 1 before extending the
+/// file, and reopening replays the WAL. With a WAL, SQLite's own short-read error or
+/// Project::verify() catches it.
 void checkSqliteHeader(const fs::path& file)
 {
     std::ifstream in(file, std::ios::binary);
-    char header[16] = {};
-    in.read(header, sizeof header);
-    if (in.gcount() < std::streamsize(sizeof header) ||
-        std::memcmp(header, "SQLite format 3\0", 16) != 0)
+    unsigned char header[100] = {};
+    in.read(reinterpret_cast<char*>(header), sizeof header);
+    const std::streamsize got = in.gcount();
+    if (got < 16 || std::memcmp(header, "SQLite format 3\0", 16) != 0)
         throw core::FileError(file, "not a HandProbe project (not an SQLite database)");
+    if (got < std::streamsize(sizeof header))
+        throw core::FileError(file, core::str("project file is damaged (truncated: ", got,
+                                              " bytes, shorter than SQLite's 100-byte header)"));
+    const std::uint32_t rawPageSize = bigEndian(header + 16, 2);
+    const std::uint64_t pageSize = rawPageSize == 1 ? 65536 : rawPageSize;
+    if (pageSize < 512 || pageSize > 65536 || (pageSize & (pageSize - 1)) != 0)
+        throw core::FileError(file, core::str("project file is damaged (invalid page size ",
+                                              rawPageSize, " in its header)"));
+    const std::uint64_t pages = bigEndian(header + 28, 4);
+    const bool countValid = pages > 0 && bigEndian(header + 24, 4) == bigEndian(header + 92, 4);
+    std::error_code ec;
+    const auto walSize = fs::file_size(file.string() + "-wal", ec);
+    if (!countValid || (!ec && walSize > 0))
+        return;
+    const std::uint64_t size = fs::file_size(file);
+    if (size < pages * pageSize)
+        throw core::FileError(file, core::str("project file is damaged (truncated: ", size,
+                                              " bytes, its header says ", pages, " pages of ",
+                                              pageSize, " bytes)"));
 }
 
 std::string integrityProblem(Connection& connection)
@@ -64,6 +98,13 @@ std::string openFailure(const Error& e)
                            "says): ") +
                e.what();
     return std::string("project file cannot be opened: ") + e.what();
+}
+
+void throwIfDamaged(const fs::path& file, Connection& connection)
+{
+    if (const std::string problem = integrityProblem(connection); !problem.empty())
+        throw core::FileError(file, "project file is damaged (integrity check: " +
+                                        core::printable(problem, 160) + ")");
 }
 
 std::int64_t count(Connection& c, const char* sql)
@@ -102,7 +143,7 @@ Project Project::create(const fs::path& file, std::string_view name)
     }
 }
 
-Project Project::open(const fs::path& file, bool readOnly)
+Project Project::open(const fs::path& file, bool readOnly, OpenCheck check)
 {
     std::error_code ec;
     if (!fs::exists(file, ec))
@@ -120,9 +161,8 @@ Project Project::open(const fs::path& file, bool readOnly)
     try {
         Connection connection = Connection::open(absolute, readOnly ? Connection::Mode::ReadOnly
                                                                     : Connection::Mode::ReadWrite);
-        if (const std::string problem = integrityProblem(connection); !problem.empty())
-            throw core::FileError(file, "project file is damaged (integrity check: " +
-                                            core::printable(problem, 160) + ")");
+        if (check == OpenCheck::Full)
+            throwIfDamaged(file, connection);
         const bool hasMeta =
             connection.queryInt("SELECT count(*) FROM sqlite_schema WHERE name = 'meta'") > 0;
         if (!hasMeta || connection.queryText("SELECT value FROM meta WHERE key = 'app'") != kAppId)
@@ -138,6 +178,29 @@ Project Project::open(const fs::path& file, bool readOnly)
             migrate(connection);
         }
         return Project(std::move(connection), absolute);
+    } catch (const Error& e) {
+        throw core::FileError(file, openFailure(e));
+    }
+}
+
+void Project::verify(const fs::path& file, core::Feedback& feedback)
+{
+    feedback.setStage("checking " + file.filename().string());
+    try {
+        Connection connection = Connection::open(file, Connection::Mode::ReadOnly);
+        // integrity_check gives no progress of its own; the handler makes it interruptible.
+        sqlite3_progress_handler(
+            connection.handle(), 10000,
+            [](void* context) {
+                return static_cast<core::Feedback*>(context)->isCanceled() ? 1 : 0;
+            },
+            &feedback);
+        try {
+            throwIfDamaged(file, connection);
+        } catch (const Error&) {
+            feedback.throwIfCanceled(); // SQLITE_INTERRUPT: canceled, not damaged
+            throw;
+        }
     } catch (const Error& e) {
         throw core::FileError(file, openFailure(e));
     }

@@ -34,6 +34,18 @@ struct ProjectInfo {
     std::int64_t evalRuns = 0;
 };
 
+/// How much of the file Project::open reads to check it.
+enum class OpenCheck {
+    /// `PRAGMA integrity_check`: every page (about 1.3 s for 500 MB in the page cache, 8-10 s
+    /// when it is not). For one-shot commands, which then trust the file throughout.
+    Full,
+    /// O(schema), a few pages: the header, the file size against the header's page count (a
+    /// truncated file), the schema and the metadata readable. Damage in a page these do not
+    /// read is found only by Project::verify(): a caller that opens this way (the GUI) runs it
+    /// afterwards, off the calling thread, and stops writing when it reports damage.
+    Quick,
+};
+
 /// A HandProbe project: one SQLite file (`name.handprobe`) plus a data folder beside it
 /// (`name.data/`) for strips, checkpoints and caches. Media stay where they are; their paths
 /// are stored relative to the project file when they lie below its folder.
@@ -45,15 +57,25 @@ public:
     /// Creates a new, empty project at the latest schema. Refuses an existing file.
     static Project create(const std::filesystem::path& file, std::string_view name = {});
 
-    /// Opens an existing project: checks that it is an SQLite file written by HandProbe,
-    /// runs `PRAGMA integrity_check`, and migrates an older schema forward (not when
-    /// `readOnly`). Throws core::FileError with one clear line when any check fails.
+    /// Opens an existing project: checks that it is an SQLite file written by HandProbe and
+    /// not shorter than its header says, runs `PRAGMA integrity_check` (OpenCheck::Full only),
+    /// and migrates an older schema forward (not when `readOnly`). Throws core::FileError with
+    /// one clear line when any check fails.
     /// A read-only file or folder is refused with "is read-only" unless `readOnly`. The line
     /// says "damaged" only when the content is bad (integrity check, SQLITE_CORRUPT/NOTADB, a
     /// truncated file); an I/O error (a full disk creating the -shm file, SQLITE_IOERR_*,
     /// SQLITE_CANTOPEN) says the file "cannot be opened" with SQLite's reason. Slow on a large
-    /// file (the check reads every page: about 1 s for 500 MB): call it off the GUI thread.
-    static Project open(const std::filesystem::path& file, bool readOnly = false);
+    /// file with OpenCheck::Full (the check reads every page: about 1 s for 500 MB, 8-10 s cold);
+    /// OpenCheck::Quick reads a few pages whatever the size (milliseconds).
+    static Project open(const std::filesystem::path& file, bool readOnly = false,
+                        OpenCheck check = OpenCheck::Full);
+    /// The full check of an existing project file on a read-only connection of its own:
+    /// `PRAGMA integrity_check` (reads every page; see OpenCheck). Throws core::FileError
+    /// "project file is damaged (...)" with the first problem when it finds one, or "cannot be
+    /// opened" for an I/O error; CanceledError when `feedback` is canceled (polled every few
+    /// thousand SQLite VM steps, so within milliseconds). Thread-safe: it touches no Project;
+    /// other connections may read and write meanwhile (it checks a consistent snapshot).
+    static void verify(const std::filesystem::path& file, core::Feedback& feedback);
     /// Whether this process may write `file` and create its -wal/-shm files beside it.
     static bool isWritable(const std::filesystem::path& file);
 

@@ -35,10 +35,20 @@ std::vector<std::string> schemaOf(db::Connection& c)
     return out;
 }
 
-std::string openError(const fs::path& file)
+/// A closed project of 200 videos with its WAL checkpointed into the file (about 20 pages).
+void createCheckpointedProject(const fs::path& file)
+{
+    db::Project p = db::Project::create(file);
+    db::VideoRepository videos(p.connection());
+    for (int i = 0; i < 200; ++i)
+        videos.add({0, "P01_" + std::to_string(i), "P01", "v.mp4", "file", 50, 100, 456, 256});
+    p.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)");
+}
+
+std::string openError(const fs::path& file, db::OpenCheck check = db::OpenCheck::Full)
 {
     try {
-        db::Project::open(file);
+        db::Project::open(file, false, check);
     } catch (const core::FileError& e) {
         return e.what();
     }
@@ -143,14 +153,7 @@ private Q_SLOTS:
             core::writeFileAtomic(file, "");
         } else if (kind == "truncated") {
             const fs::path good = test::path(dir, "good.handprobe");
-            {
-                db::Project p = db::Project::create(good);
-                db::VideoRepository videos(p.connection());
-                for (int i = 0; i < 200; ++i)
-                    videos.add(
-                        {0, "P01_" + std::to_string(i), "P01", "v.mp4", "file", 50, 100, 456, 256});
-                p.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)");
-            }
+            createCheckpointedProject(good);
             const std::string bytes = core::readFile(good);
             core::writeFileAtomic(file, bytes.substr(0, bytes.size() / 2));
         } else {
@@ -164,6 +167,63 @@ private Q_SLOTS:
         QVERIFY2(message.find(expected.toStdString()) != std::string::npos, message.c_str());
         QVERIFY(message.starts_with(file.string() + ": "));
         QVERIFY(message.find('\n') == std::string::npos);
+    }
+
+    /// The quick open reads a few pages, yet a truncated file is refused at once: its size is
+    /// checked against the page count in the header.
+    void quickOpenRefusesTruncatedFiles_data()
+    {
+        QTest::addColumn<int>("keepPages");
+        QTest::addColumn<QString>("expected");
+        QTest::newRow("half the pages") << -2 << "its header says";
+        QTest::newRow("one page short") << -1 << "its header says";
+        QTest::newRow("header cut") << 0 << "100-byte header";
+    }
+    void quickOpenRefusesTruncatedFiles()
+    {
+        QFETCH(int, keepPages);
+        QFETCH(QString, expected);
+        QTemporaryDir dir;
+        const fs::path good = test::path(dir, "good.handprobe");
+        const fs::path file = test::path(dir, "cut.handprobe");
+        createCheckpointedProject(good);
+        const std::string bytes = core::readFile(good);
+        const std::size_t pageSize = 4096;
+        QVERIFY(bytes.size() % pageSize == 0 && bytes.size() > 4 * pageSize);
+        const std::size_t keep = keepPages == -2   ? bytes.size() / pageSize / 2 * pageSize
+                                 : keepPages == -1 ? bytes.size() - pageSize
+                                                   : 60;
+        core::writeFileAtomic(file, bytes.substr(0, keep));
+        const std::string message = openError(file, db::OpenCheck::Quick);
+        QVERIFY2(message.find("damaged (truncated") != std::string::npos, message.c_str());
+        QVERIFY2(message.find(expected.toStdString()) != std::string::npos, message.c_str());
+        QVERIFY(message.starts_with(file.string() + ": "));
+        QVERIFY(message.find('\n') == std::string::npos);
+    }
+
+    /// Damage in a page the quick open does not read (the last leaf of the videos table): the
+    /// quick open succeeds, verify() and the full open report it with one line naming the file.
+    void verifyFindsDamageTheQuickOpenDoesNotRead()
+    {
+        QTemporaryDir dir;
+        const fs::path file = test::path(dir, "hurt.handprobe");
+        createCheckpointedProject(file);
+        core::Feedback feedback;
+        db::Project::verify(file, feedback); // sound before
+        std::string bytes = core::readFile(file);
+        std::fill(bytes.end() - 4096, bytes.end(), char(0x5a));
+        core::writeFileAtomic(file, bytes);
+        QCOMPARE(openError(file, db::OpenCheck::Quick), std::string());
+        std::string message;
+        try {
+            db::Project::verify(file, feedback);
+        } catch (const core::FileError& e) {
+            message = e.what();
+        }
+        QVERIFY2(message.find("project file is damaged") != std::string::npos, message.c_str());
+        QVERIFY(message.starts_with(file.string() + ": "));
+        QVERIFY(message.find('\n') == std::string::npos);
+        QVERIFY2(openError(file).find("damaged") != std::string::npos, openError(file).c_str());
     }
 
     /// A full disk while SQLite creates the -shm file is an I/O error, not damage: the line
