@@ -18,7 +18,7 @@ packages=(
     libopencv-dev libtorch-dev libeigen3-dev libsqlite3-dev liblzma-dev nlohmann-json3-dev libdeflate-dev
     libjpeg62-turbo-dev
     libavformat-dev libavcodec-dev libavutil-dev libswscale-dev
-    libopenblas0-pthread libgoogle-perftools-dev libbenchmark-dev
+    libopenblas0-pthread libgoogle-perftools-dev libbenchmark-dev libfaiss-dev
     xvfb xauth dpkg-dev desktop-file-utils appstream
     python3 python3-numpy python3-protobuf python3-pil python3-scipy python3-sklearn python3-torch python3-torchvision
 )

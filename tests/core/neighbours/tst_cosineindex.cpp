@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Exact cosine top-k (reference.md §8) against a brute-force double-precision search, and the
-// visualisation's diversity rules.
+// visualisation's diversity rules; the optional FAISS index against the exact one.
 #include "core/base/error.h"
+#include "core/base/feedback.h"
 #include "core/neighbours/cosineindex.h"
+#include "core/neighbours/faissindex.h"
 
 #include "testsupport.h"
 
@@ -44,6 +46,25 @@ std::vector<NeighbourHit> bruteForce(const std::vector<float>& data, std::int64_
     for (int i = 0; i < k; ++i)
         out.push_back({all[std::size_t(i)].second, float(-all[std::size_t(i)].first)});
     return out;
+}
+
+/// Equal up to float ties: the same scores (1e-5) rank by rank, and the same row wherever the
+/// score is not within 1e-5 of a neighbouring rank's (two near-equal rows may swap).
+void compareUpToTies(const std::vector<NeighbourHit>& actual,
+                     const std::vector<NeighbourHit>& expected)
+{
+    QCOMPARE(actual.size(), expected.size());
+    for (std::size_t i = 0; i < actual.size(); ++i) {
+        QVERIFY2(
+            std::abs(actual[i].score - expected[i].score) < 1e-5,
+            qPrintable(
+                QString("rank %1: %2 vs %3").arg(i).arg(actual[i].score).arg(expected[i].score)));
+        const bool tied =
+            (i > 0 && expected[i - 1].score - expected[i].score < 1e-5) ||
+            (i + 1 < expected.size() && expected[i].score - expected[i + 1].score < 1e-5);
+        if (!tied)
+            QCOMPARE(actual[i].row, expected[i].row);
+    }
 }
 
 } // namespace
@@ -154,6 +175,141 @@ private Q_SLOTS:
         options.groups = groups;
         const std::vector<float> ok(2, 1.0f);
         QVERIFY_THROWS_EXCEPTION(InvalidArgument, index.search(ok, options));
+    }
+
+    void faissFlatEqualsCosineIndex_data()
+    {
+        QTest::addColumn<qlonglong>("rows");
+        QTest::addColumn<int>("k");
+        QTest::addColumn<bool>("onePerGroup");
+        QTest::addColumn<bool>("excludeGroup");
+        QTest::addColumn<bool>("excludeRow");
+        QTest::newRow("plain top-10") << 4000LL << 10 << false << false << false;
+        QTest::newRow("query row excluded") << 4000LL << 10 << false << false << true;
+        QTest::newRow("one per group, own group excluded") << 4000LL << 10 << true << true << true;
+        // 4000 rows in groups of 100: 40 groups, so k = 60 must widen past every candidate.
+        QTest::newRow("one per group, k > groups") << 4000LL << 60 << true << false << false;
+        QTest::newRow("k > rows") << 7LL << 10 << false << false << true;
+    }
+    void faissFlatEqualsCosineIndex()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        QFETCH(qlonglong, rows);
+        QFETCH(int, k);
+        QFETCH(bool, onePerGroup);
+        QFETCH(bool, excludeGroup);
+        QFETCH(bool, excludeRow);
+        const int dim = 48;
+        auto data = randomRows(rows, dim, 5);
+        std::fill(data.begin() + dim, data.begin() + 2 * dim, 0.0f); // a zero row scores 0
+        std::vector<std::int32_t> groups;
+        for (std::int64_t r = 0; r < rows; ++r)
+            groups.push_back(std::int32_t(r / 100));
+        const CosineIndex exact(data, rows, dim);
+        Feedback feedback;
+        const FaissIndex faiss(data, rows, dim, "flat", feedback);
+        QCOMPARE(faiss.description(), std::string("Flat"));
+        QCOMPARE(faiss.size(), std::int64_t(rows));
+        for (const std::int64_t q : {0LL, rows / 2, rows - 1}) {
+            NeighbourQuery options;
+            options.k = k;
+            options.groups = groups;
+            options.onePerGroup = onePerGroup;
+            options.excludeGroup = excludeGroup ? groups[std::size_t(q)] : -1;
+            options.excludeRow = excludeRow ? q : -1;
+            const auto expected = exact.search(exact.row(q), options);
+            compareUpToTies(faiss.search(exact.row(q), options), expected);
+            if (onePerGroup && k > 40)
+                QCOMPARE(int(expected.size()), 40 - (excludeGroup ? 1 : 0));
+        }
+    }
+
+    void faissHnswRecall()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        const std::int64_t rows = 5000;
+        const int dim = 32;
+        const auto data = randomRows(rows, dim, 6);
+        const CosineIndex exact(data, rows, dim);
+        Feedback feedback;
+        const FaissIndex hnsw(data, rows, dim, "HNSW32", feedback);
+        const auto queries = randomRows(20, dim, 7);
+        int found = 0;
+        for (int q = 0; q < 20; ++q) {
+            const std::span<const float> query(queries.data() + q * dim, std::size_t(dim));
+            const auto truth = exact.search(query, {});
+            for (const auto& hit : hnsw.search(query, {}))
+                found += int(std::count_if(truth.begin(), truth.end(), [&](const NeighbourHit& t) {
+                    return t.row == hit.row;
+                }));
+        }
+        const double recall = found / 200.0;
+        QVERIFY2(recall >= 0.9, qPrintable(QString("recall@10 %1").arg(recall)));
+    }
+
+    void faissRefusesBadInput_data()
+    {
+        QTest::addColumn<QString>("kind");
+        QTest::addColumn<qlonglong>("rows");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("unknown factory string")
+            << "NoSuchIndex" << 100LL << "FAISS index 'NoSuchIndex': ";
+        QTest::newRow("PQ sub-quantizers not dividing the dim")
+            << "PQ7" << 100LL << "FAISS index 'PQ7': ";
+        QTest::newRow("fewer training rows than IVF lists")
+            << "IVF256,Flat" << 100LL << "FAISS index 'IVF256,Flat': ";
+        QTest::newRow("empty kind") << "" << 100LL << "FAISS index: is empty";
+        // Descriptions FAISS itself would abort or crash on are refused before it sees them.
+        QTest::newRow("HNSW with M 0") << "HNSW0" << 100LL << "FAISS index 'HNSW0': HNSW M 0";
+        QTest::newRow("IVF with 0 lists") << "IVF0,Flat" << 100LL << "FAISS index 'IVF0,Flat': IVF";
+        QTest::newRow("PQ bits beyond 64") << "PQ4x99" << 100LL << "FAISS index 'PQ4x99': is not";
+    }
+    void faissRefusesBadInput()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        QFETCH(QString, kind);
+        QFETCH(qlonglong, rows);
+        QFETCH(QString, message);
+        const auto data = randomRows(rows, 16, 8);
+        Feedback feedback;
+        try {
+            FaissIndex index(data, rows, 16, kind.toStdString(), feedback);
+            QFAIL("no error");
+        } catch (const InvalidArgument& e) {
+            const QString what = QString::fromUtf8(e.what());
+            QVERIFY2(what.startsWith(message), qPrintable(what));
+            QVERIFY2(!what.contains('\n'), qPrintable(what));
+        }
+    }
+
+    void faissRefusesBadShapes()
+    {
+        if (!faissBuiltIn()) {
+            Feedback feedback;
+            QVERIFY_THROWS_EXCEPTION(Error, FaissIndex({}, 0, 4, "flat", feedback));
+            QVERIFY_THROWS_EXCEPTION(Error, requireFaiss());
+            return;
+        }
+        const std::vector<float> data(10);
+        Feedback feedback;
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, FaissIndex(data, 3, 3, "flat", feedback));
+        FaissIndex index(data, 5, 2, "flat", feedback);
+        const std::vector<float> query(3);
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, index.search(query, {}));
+        QVERIFY_THROWS_EXCEPTION(InvalidArgument, index.setParameters("noSuchParameter=3"));
+    }
+
+    void faissBuildCancels()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        const auto data = randomRows(100, 8, 9);
+        Feedback feedback;
+        feedback.cancel();
+        QVERIFY_THROWS_EXCEPTION(CanceledError, FaissIndex(data, 100, 8, "flat", feedback));
     }
 };
 
