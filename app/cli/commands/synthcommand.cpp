@@ -34,6 +34,7 @@ core::SynthConfig configFrom(const Args& args)
         if (seed < 0)
             throw core::InvalidArgument("--seed", core::str("must be 0 or more, not ", seed));
         config.seed = std::uint64_t(seed);
+        config.contactDetector = args.has("contact-detector");
         config.validate();
     } catch (const core::InvalidArgument& e) {
         throw UsageError(e.what());
@@ -101,6 +102,9 @@ const CommandRegistration synth{{
             .option("fps", "FPS", "Frame rate: 50 or 59.94 (60000/1001).", "50")
             .option("size", "WxH", "Video size: 456x256 or 1920x1080.", "456x256")
             .option("seed", "K", "Seed; the same seed gives the same world.", "0")
+            .flag("contact-detector",
+                  "Detector realism on contacted objects: an object a hand touches scores "
+                  "0.85-0.98, as a hand-object contact detector scores it (default off).")
             .epilog("Writes videos/<PID>/<VID>.mp4, hand-objects/<PID>/<VID>.pkl, "
                     "EPIC_100_video_info.csv, ground_truth/ (per-video JSON, ROI masks, "
                     "states.csv) and manifest.json. See docs/synth.md.\n\n"

@@ -44,12 +44,25 @@ double distance(Vec2 a, Vec2 b) noexcept
     return std::hypot(a.x - b.x, a.y - b.y);
 }
 
+/// True when the ground truth has a hand in contact with `object` in this frame.
+bool inContact(const ObjectTruth& object, const FrameTruth& truth) noexcept
+{
+    if (object.inHand)
+        return true;
+    for (const HandTruth& h : truth.hands)
+        if (h.object == object.id && h.state != HandState::NoContact)
+            return true;
+    return false;
+}
+
 } // namespace
 
-DetectionSimulator::DetectionSimulator(const Scene& scene, std::string videoId, const Rng& rng)
+DetectionSimulator::DetectionSimulator(const Scene& scene, std::string videoId, const Rng& rng,
+                                       bool contactDetector)
     : m_scene(scene)
     , m_videoId(std::move(videoId))
     , m_rng(rng)
+    , m_contactDetector(contactDetector)
 {
     for (std::size_t i = 0; i < scene.objects().size(); ++i) {
         Track t;
@@ -113,7 +126,12 @@ FrameDetections DetectionSimulator::next(const SceneFrame& frame, const FrameTru
             b = 0.85 * b + m_rng.normal(0, 0.006);
         if (o.visible < 0.4 || o.box.area() < 4e-4)
             continue;
-        const bool salient = o.episode >= 0 || o.inHand;
+        // A contact detector scores what a hand touches high; off, no draw is added or moved.
+        const bool touched = m_contactDetector && inContact(o, truth);
+        if (touched && !t.contact)
+            t.contactLevel = m_rng.uniform(0.85, 0.98);
+        t.contact = touched;
+        const bool salient = o.episode >= 0 || o.inHand || touched;
         double s;
         if (salient) {
             if (t.episode != o.episode) {
@@ -122,7 +140,8 @@ FrameDetections DetectionSimulator::next(const SceneFrame& frame, const FrameTru
             }
             if (missed(t.burst, 0.004, 7, 0.015))
                 continue;
-            s = m_rng.chance(0.012) ? m_rng.uniform(0.05, 0.2) : m_rng.normal(t.level, 0.05);
+            const double level = touched ? t.contactLevel : t.level;
+            s = m_rng.chance(0.012) ? m_rng.uniform(0.05, 0.2) : m_rng.normal(level, 0.05);
         } else {
             if (m_rng.chance(0.15))
                 continue;

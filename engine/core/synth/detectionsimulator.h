@@ -18,12 +18,19 @@ namespace hp::core {
 /// contact state with occasional errors (more of them right at a contact change), and object
 /// offsets from the detected hand centre to the held object's centre plus noise. Hands below
 /// score 0.1 and objects below 0.01 are not reported (the detector's thresholds). Coordinates
-/// are rounded to float32, as the pickles store them.
+/// are rounded to float32, as the pickles store them. With `contactDetector`, an object a hand
+/// is in contact with (ground truth: the hand holds it and is not in NoContact, or the object
+/// is in hand) gets a score level U(0.85, 0.98) per contact, as the hand-object detector the
+/// reference uses scores the object in contact; without it the draws are exactly the default
+/// world's.
 ///
 /// Stateful (bursts, biases): call next() once per frame, in order. Not thread-safe.
 class DetectionSimulator {
 public:
-    DetectionSimulator(const Scene& scene, std::string videoId, const Rng& rng);
+    /// Keeps a reference to `scene` (must outlive the simulator); `rng` is copied.
+    /// `contactDetector` is SynthConfig::contactDetector (see above).
+    DetectionSimulator(const Scene& scene, std::string videoId, const Rng& rng,
+                       bool contactDetector = false);
 
     /// The detections of `frame` (whose ground truth is `truth`), as list entry
     /// `frame.index` of the video's HOA pickle (frame number index + 1). Hands and objects are
@@ -32,11 +39,13 @@ public:
 
 private:
     struct Track {
-        double base = 0;  ///< score level while nobody interacts with it
-        double level = 0; ///< score level in the current episode
-        int episode = -1; ///< the episode `level` was drawn for
-        int burst = 0;    ///< frames left of a run of misses
-        double bias[4]{}; ///< slow drift of each edge (fraction of the box size)
+        double base = 0;         ///< score level while nobody interacts with it
+        double level = 0;        ///< score level in the current episode
+        int episode = -1;        ///< the episode `level` was drawn for
+        bool contact = false;    ///< a hand touched it in the last frame (contactDetector only)
+        double contactLevel = 0; ///< score level of the current contact (contactDetector only)
+        int burst = 0;           ///< frames left of a run of misses
+        double bias[4]{};        ///< slow drift of each edge (fraction of the box size)
     };
 
     bool missed(int& burst, double burstChance, int longest, double missChance);
@@ -50,6 +59,7 @@ private:
     std::vector<Track> m_objects;
     std::vector<double> m_decorBase;
     int m_handBurst[2]{};
+    bool m_contactDetector = false;
 };
 
 } // namespace hp::core

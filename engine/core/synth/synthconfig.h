@@ -32,6 +32,10 @@ struct SynthConfig {
     int width = 456; ///< 456x256 (the EPIC rgb_frames size) or 1920x1080 (full resolution)
     int height = 256;
     std::uint64_t seed = 0;
+    /// Detector realism on contacted objects (`--contact-detector`): while a hand touches an
+    /// object its score level is U(0.85, 0.98), as a hand-object contact detector scores the
+    /// object in contact. Off by default: the worlds of every other use stay byte-identical.
+    bool contactDetector = false;
 
     /// Frames per video: seconds x fps, rounded.
     int framesPerVideo() const noexcept;

@@ -165,7 +165,8 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
     const Scene scene = Scene::make(config, participant, video);
     const Renderer renderer(scene, config.width, config.height);
     DetectionSimulator detector(scene, vid,
-                                videoStream(config, participant, video).fork("detections"));
+                                videoStream(config, participant, video).fork("detections"),
+                                config.contactDetector);
     GroundTruthRecorder recorder(scene, vid, pid, config.width, config.height);
     VideoWriterOptions options;
     options.fpsNumerator = config.fps.numerator;
@@ -234,6 +235,8 @@ std::string manifestJson(const SynthConfig& config, const std::vector<SynthVideo
     m["size"] = str(config.width, "x", config.height);
     m["width"] = config.width;
     m["height"] = config.height;
+    if (config.contactDetector) // only when on: default manifests stay byte-identical
+        m["contact_detector"] = true;
     std::int64_t frames = 0, hands = 0, objects = 0, withDetections = 0, trueHands = 0,
                  trueObjects = 0, sceneObjects = 0, episodes = 0, tracks = 0, handTracks = 0,
                  roiFrames = 0, roiMasks = 0, labels = 0;

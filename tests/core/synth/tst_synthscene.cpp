@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The synthetic world without files: random streams, options, scene animation, states,
 // ground truth, simulated detections and rendering.
+#include "core/base/bytes.h"
 #include "core/base/error.h"
 #include "core/geom/box.h"
 #include "core/synth/detectionsimulator.h"
@@ -23,6 +24,10 @@ using namespace hp::core;
 
 namespace {
 
+/// fnv1a of the object detections' boxes and scores of smallConfig(20, 5)'s scene with Rng(99), as
+/// the code before the contact-detector option computed them.
+constexpr std::uint64_t kDefaultDetectionsHash = 11148944612629265929ull;
+
 SynthConfig smallConfig(double seconds, std::uint64_t seed = 7)
 {
     SynthConfig c;
@@ -39,10 +44,10 @@ struct Simulated {
     std::vector<FrameDetections> detections;
 };
 
-Simulated simulate(const Scene& scene, std::uint64_t seed)
+Simulated simulate(const Scene& scene, std::uint64_t seed, bool contactDetector = false)
 {
     Simulated s;
-    DetectionSimulator sim(scene, "P01_01", Rng(seed));
+    DetectionSimulator sim(scene, "P01_01", Rng(seed), contactDetector);
     for (int i = 0; i < scene.frameCount(); ++i) {
         const SceneFrame f = scene.frame(i);
         s.truth.push_back(scene.truth(f));
@@ -323,6 +328,60 @@ private Q_SLOTS:
         QVERIFY(states.count(int(HandState::PortableObject)) ||
                 states.count(int(HandState::StationaryObject)));
         QVERIFY(emptyHandFrames > 0);
+    }
+
+    void contactDetectorScoresTouchedObjectsHigh()
+    {
+        const Scene scene = Scene::make(smallConfig(20, 5), 0, 0);
+        const Simulated plain = simulate(scene, 99);
+        const Simulated contact = simulate(scene, 99, true);
+        // The score of the detection that matches each truly touched object, in view.
+        const auto touchedScores = [](const Simulated& s) {
+            std::vector<float> scores;
+            for (std::size_t i = 0; i < s.truth.size(); ++i)
+                for (const ObjectTruth& o : s.truth[i].objects) {
+                    const bool touched =
+                        o.inHand ||
+                        std::any_of(s.truth[i].hands.begin(), s.truth[i].hands.end(),
+                                    [&](const HandTruth& h) {
+                                        return h.object == o.id && h.state != HandState::NoContact;
+                                    });
+                    if (!touched || o.visible < 0.8)
+                        continue;
+                    float best = 0;
+                    for (const ObjectDetection& d : s.detections[i].objects)
+                        if (iou(d.box, o.box) > 0.5)
+                            best = std::max(best, d.score);
+                    if (best > 0)
+                        scores.push_back(best);
+                }
+            return scores;
+        };
+        const auto shareAbove = [](const std::vector<float>& scores, float threshold) {
+            return double(std::count_if(scores.begin(), scores.end(),
+                                        [&](float v) { return v > threshold; })) /
+                   double(std::max<std::size_t>(scores.size(), 1));
+        };
+        const std::vector<float> withOption = touchedScores(contact);
+        const std::vector<float> without = touchedScores(plain);
+        QVERIFY(withOption.size() > 200);
+        const double high = shareAbove(withOption, 0.8f);
+        const double low = shareAbove(without, 0.8f);
+        qInfo("touched objects' detections > 0.8: %.3f with the option, %.3f without (%zu / %zu)",
+              high, low, withOption.size(), without.size());
+        QVERIFY2(high > 0.8, qPrintable(QString("with the option %1 > 0.8").arg(high)));
+        QVERIFY2(low < 0.5, qPrintable(QString("without the option %1 > 0.8").arg(low)));
+
+        // Off, the detections are the default world's: their boxes and scores, pinned.
+        std::string bytes;
+        for (const FrameDetections& d : plain.detections)
+            for (const ObjectDetection& o : d.objects)
+                for (const float v : {float(o.box.left), float(o.box.top), float(o.box.right),
+                                      float(o.box.bottom), o.score})
+                    appendBytes(bytes, v);
+        const std::uint64_t hash = fnv1a(bytes);
+        qInfo("default detections hash %llu", static_cast<unsigned long long>(hash));
+        QCOMPARE(hash, kDefaultDetectionsHash);
     }
 
     void trueTracksAreMinedByTheReferenceTracker()
