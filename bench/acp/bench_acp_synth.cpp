@@ -16,7 +16,11 @@
 //   [--seconds 20] [--backbone resnet18] [--epochs 6] [--iters 32] [--batch 32] [--lr 3e-4]
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
-//   [--overlays 4]
+//   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
+// --contact-detector generates the world with SynthConfig::contactDetector (touched objects
+// score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
+// N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
+// held-out AP), to see whether the head is still learning.
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -29,6 +33,7 @@
 #include "core/io/hoa.h"
 #include "core/synth/worldgenerator.h"
 #include "core/video/videoreader.h"
+#include "ml/acp/acpcheckpoint.h"
 #include "ml/acp/acpdataset.h"
 #include "ml/acp/acppredictor.h"
 #include "ml/acp/acptraining.h"
@@ -247,6 +252,140 @@ cv::Mat overlay(const cv::Mat& rgb, const cv::Mat& gt, const cv::Mat& supervisio
     return out;
 }
 
+/// What is fixed across the models one run evaluates: the held-out frames and their data.
+struct Evaluation {
+    fs::path dir;
+    std::vector<std::pair<const core::SynthVideoSummary*, fs::path>> masks;
+    std::map<std::string, const ml::AcpVideoSource*> sources;
+    const ml::AcpDataset* heldOutPatches = nullptr; ///< null: no patch diagnostics
+    cv::Mat prior;
+    ml::AcpSamplingOptions sampling;
+    ml::AcpSamplingOptions diagnosticSampling;
+    ml::InferenceGrid grid;
+    int diagnosticPatches = 0;
+    bool fastPath = false;
+};
+
+/// The patch diagnostics of `model` on the held-out patches, printed and returned.
+nlohmann::json evaluatePatches(ml::AcpPredictor& predictor, const Evaluation& e,
+                               core::Feedback& feedback)
+{
+    const auto t = Clock::now();
+    const double cpu = cpuSeconds();
+    nlohmann::json f = patchDiagnostics(predictor, *e.heldOutPatches, e.prior, e.diagnosticSampling,
+                                        e.diagnosticPatches, feedback);
+    std::printf("patch diagnostics (%s held-out patches of %zu frames, %.0f s wall, %.0f s CPU): "
+                "pixel AUC %.3f (target prior %.3f), hand patch AUC %.3f; mean output %.3f hand / "
+                "%.3f negative (targets %.3f / %.3f)\n",
+                f["patches"].dump().c_str(), e.heldOutPatches->size(), since(t), cpuSeconds() - cpu,
+                f["pixel_auc"].get<double>(), f["prior_pixel_auc"].get<double>(),
+                f["hand_patch_auc"].get<double>(), f["mean_output_hand_positive"].get<double>(),
+                f["mean_output_hand_negative"].get<double>(),
+                f["mean_target_hand_positive"].get<double>(),
+                f["mean_target_hand_negative"].get<double>());
+    return f;
+}
+
+/// The held-out AP of `predictor`'s maps against the baselines and the supervision mask
+/// (writes final_*.png and overlay_*.png into `out` when `images`), printed and returned.
+nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, const fs::path& out,
+                              bool images, int overlays, core::Feedback& feedback)
+{
+    core::ScoreHistogram supervised;
+    double gtPositive = 0, gtSupervised = 0, supervisedPixels = 0, framePixels = 0;
+    core::ScoreHistogram acp, acpSharp, uniform, centre;
+    int frames = 0;
+    std::int64_t patches = 0;
+    const auto t2 = Clock::now();
+    const double cpu2 = cpuSeconds();
+    std::map<std::string, std::unique_ptr<core::VideoReader>> readers;
+    for (const auto& [v, maskFile] : e.masks) {
+        auto& reader = readers[v->videoId];
+        if (!reader)
+            reader = core::VideoReader::open(e.dir / v->video);
+        const std::string stem = maskFile.stem().string();
+        const std::int64_t index = core::parseInt(stem.substr(v->videoId.size() + 7), "frame") - 1;
+        cv::Mat rgb;
+        cv::cvtColor(reader->frame(index), rgb, cv::COLOR_BGR2RGB);
+        const cv::Mat gt = core::readPng(maskFile);
+        const ml::RoiResult roi =
+            e.fastPath ? predictor.predictRoiFast(rgb, e.grid, nullptr, true, feedback)
+                       : predictor.predictRoi(rgb, e.grid, nullptr, true, feedback);
+        patches += roi.patches;
+        const cv::Mat pred = ml::heatmapToGray8(roi.heatmap);
+        const cv::Mat supervision =
+            supervisionMask(e.sources.at(v->videoId)->detections.at(std::size_t(index)), gt.cols,
+                            gt.rows, e.sampling);
+        gtPositive += cv::countNonZero(gt == 255);
+        gtSupervised += cv::countNonZero((gt == 255) & supervision);
+        supervisedPixels += cv::countNonZero(supervision);
+        framePixels += double(gt.total());
+        ml::poolRoiFrame(supervised, gt, supervision, ml::kAcpBlurRadius);
+        if (images) {
+            cv::imwrite((out / ("final_" + stem + ".png")).string(), pred);
+            if (frames < overlays)
+                cv::imwrite((out / ("overlay_" + stem + ".png")).string(),
+                            overlay(rgb, gt, supervision, pred));
+        }
+        ml::poolRoiFrame(acp, gt, pred, ml::kAcpBlurRadius);
+        ml::poolRoiFrame(acpSharp, gt, pred, 0);
+        ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
+        ml::poolRoiFrame(centre, gt, ml::centreBiasHeatmap(gt.size()), 0);
+        ++frames;
+    }
+    const double evalWall = since(t2), evalCpu = cpuSeconds() - cpu2;
+    const nlohmann::json result{
+        {"frames", frames},
+        {"path", e.fastPath ? "fast" : "slow"},
+        {"patches", patches},
+        {"inference_seconds", evalWall},
+        {"inference_cpu_seconds", evalCpu},
+        {"ap",
+         {{"acp_blur25", apFigures(acp)},
+          {"acp", apFigures(acpSharp)},
+          {"centre_bias", apFigures(centre)},
+          {"supervision_mask", apFigures(supervised)},
+          {"uniform", apFigures(uniform)}}},
+        {"positive_rate", double(uniform.positiveCount()) /
+                              double(uniform.positiveCount() + uniform.negativeCount())},
+        {"supervision",
+         {{"gt_recall", gtSupervised / std::max(1.0, gtPositive)},
+          {"frame_fraction", supervisedPixels / std::max(1.0, framePixels)}}}};
+    std::printf("inference (%s path): %lld patches on %d frames in %.0f s wall, %.0f s CPU (load "
+                "%s)\n",
+                e.fastPath ? "fast" : "slow", static_cast<long long>(patches), frames, evalWall,
+                evalCpu, loadAverage().c_str());
+    std::printf("EPIC-ROI-style AP (%%) on %d held-out frames, positive rate %.2f %%:\n  %-12s "
+                "%6s   diagnostics: %s %s\n",
+                frames, 100 * result["positive_rate"].get<double>(), "method", "AP",
+                "trapezoid w/o end point", "step AP");
+    std::printf("supervision mask (kept object boxes + hands from the detections): %.1f %% of "
+                "the frame, holds %.1f %% of the ground-truth region pixels\n",
+                100 * result["supervision"]["frame_fraction"].get<double>(),
+                100 * result["supervision"]["gt_recall"].get<double>());
+    for (const auto& [name, ap] : result["ap"].items())
+        std::printf("  %-12s %6.1f   %23.1f %7.1f\n", name.c_str(), 100 * ap["ap"].get<double>(),
+                    100 * ap["trapezoid_no_end_point"].get<double>(),
+                    100 * ap["step_ap"].get<double>());
+    return result;
+}
+
+/// Prints each epoch's mean loss and learning rate as training goes.
+class EpochPrinter final : public ml::TrainingObserver {
+public:
+    void onMetric(std::string_view series, std::int64_t step, double epoch, double value) override
+    {
+        if (series == "epoch/loss")
+            m_loss = value;
+        else if (series == "lr")
+            std::printf("epoch %.0f (step %lld): loss %.4f, lr %.2g (load %s)\n", epoch,
+                        static_cast<long long>(step), m_loss, value, loadAverage().c_str());
+    }
+
+private:
+    double m_loss = 0;
+};
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -267,7 +406,7 @@ int main(int argc, char** argv)
     ml::InferenceGrid grid{{30, 50, 80}, 16, 9};
     std::int64_t maxFrames = 4000;
     int heldOutCount = 1, evalFrames = 24, diagnosticPatches = 512, overlays = 4;
-    bool fastPath = false;
+    bool fastPath = false, snapshotAp = false;
     fs::path worldDir, checkpoint;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -286,6 +425,12 @@ int main(int argc, char** argv)
             overlays = std::stoi(next());
         else if (a == "--fast")
             fastPath = true;
+        else if (a == "--contact-detector")
+            world.contactDetector = true;
+        else if (a == "--snapshot-every")
+            config.checkpointEvery = std::stoi(next());
+        else if (a == "--snapshot-ap")
+            snapshotAp = true;
         else if (a == "--world")
             worldDir = next();
         else if (a == "--checkpoint")
@@ -341,11 +486,13 @@ int main(int argc, char** argv)
                 summary.videos.push_back(std::move(video));
             }
             world.participants = manifest.at("participants").get<int>();
+            world.contactDetector = manifest.value("contact_detector", false);
             world.width = manifest.at("width").get<int>();
             world.height = manifest.at("height").get<int>();
         }
-        std::printf("world %s: %zu videos in %.0f s\n", dir.string().c_str(), summary.videos.size(),
-                    since(t0));
+        std::printf("world %s: %zu videos in %.0f s%s\n", dir.string().c_str(),
+                    summary.videos.size(), since(t0),
+                    world.contactDetector ? " (contact detector)" : "");
 
         // The last participants are held out.
         if (heldOutCount < 1 || heldOutCount >= world.participants)
@@ -379,7 +526,7 @@ int main(int argc, char** argv)
                         core::formatBytes(double(trainSet.memoryBytes())).c_str());
         }
         if (checkpoint.empty()) {
-            ml::TrainingObserver observer;
+            EpochPrinter observer;
             const auto t1 = Clock::now();
             const double cpu1 = cpuSeconds();
             r = ml::trainAcp(config, trainSet, {}, ckpt, {}, observer, feedback);
@@ -410,127 +557,66 @@ int main(int argc, char** argv)
                 kept.push_back(masks[std::size_t(k) * masks.size() / std::size_t(evalFrames)]);
             masks = std::move(kept);
         }
-        ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
-        nlohmann::json patchFigures;
+        Evaluation eval;
+        eval.dir = dir;
+        eval.masks = std::move(masks);
+        for (const ml::AcpVideoSource& v : testSources)
+            eval.sources[v.videoId] = &v;
+        eval.sampling = config.sampling;
+        eval.diagnosticSampling = plainSampling(config.sampling);
+        eval.grid = grid;
+        eval.diagnosticPatches = diagnosticPatches;
+        eval.fastPath = fastPath;
+        ml::AcpDataset testSet;
         if (diagnosticPatches > 0) {
-            const auto t = Clock::now();
-            const double cpu = cpuSeconds();
             ml::AcpDatasetOptions testData = data;
             testData.maxItems = 1000;
-            const ml::AcpDataset testSet = ml::AcpDataset::build(testSources, testData, feedback);
-            const ml::AcpSamplingOptions sampling = plainSampling(config.sampling);
-            const cv::Mat prior = targetPrior(trainSet, sampling, 4 * diagnosticPatches);
-            patchFigures =
-                patchDiagnostics(predictor, testSet, prior, sampling, diagnosticPatches, feedback);
-            std::printf("patch diagnostics (%s held-out patches of %zu frames, %.0f s wall, %.0f "
-                        "s CPU): pixel AUC %.3f (target prior %.3f), hand patch AUC %.3f; mean "
-                        "output %.3f hand / %.3f negative (targets %.3f / %.3f)\n",
-                        patchFigures["patches"].dump().c_str(), testSet.size(), since(t),
-                        cpuSeconds() - cpu, patchFigures["pixel_auc"].get<double>(),
-                        patchFigures["prior_pixel_auc"].get<double>(),
-                        patchFigures["hand_patch_auc"].get<double>(),
-                        patchFigures["mean_output_hand_positive"].get<double>(),
-                        patchFigures["mean_output_hand_negative"].get<double>(),
-                        patchFigures["mean_target_hand_positive"].get<double>(),
-                        patchFigures["mean_target_hand_negative"].get<double>());
+            testSet = ml::AcpDataset::build(testSources, testData, feedback);
+            eval.heldOutPatches = &testSet;
+            eval.prior = targetPrior(trainSet, eval.diagnosticSampling, 4 * diagnosticPatches);
         }
-        std::map<std::string, const ml::AcpVideoSource*> sources;
-        for (const ml::AcpVideoSource& v : testSources)
-            sources[v.videoId] = &v;
-        core::ScoreHistogram supervised;
-        double gtPositive = 0, gtSupervised = 0, supervisedPixels = 0, framePixels = 0;
-        core::ScoreHistogram acp, acpSharp, uniform, centre;
-        int frames = 0;
-        std::int64_t patches = 0;
-        const auto t2 = Clock::now();
-        const double cpu2 = cpuSeconds();
-        std::map<std::string, std::unique_ptr<core::VideoReader>> readers;
-        for (const auto& [v, maskFile] : masks) {
-            auto& reader = readers[v->videoId];
-            if (!reader)
-                reader = core::VideoReader::open(dir / v->video);
-            const std::string stem = maskFile.stem().string();
-            const std::int64_t index =
-                core::parseInt(stem.substr(v->videoId.size() + 7), "frame") - 1;
-            cv::Mat rgb;
-            cv::cvtColor(reader->frame(index), rgb, cv::COLOR_BGR2RGB);
-            const cv::Mat gt = core::readPng(maskFile);
-            const ml::RoiResult roi =
-                fastPath ? predictor.predictRoiFast(rgb, grid, nullptr, true, feedback)
-                         : predictor.predictRoi(rgb, grid, nullptr, true, feedback);
-            patches += roi.patches;
-            const cv::Mat pred = ml::heatmapToGray8(roi.heatmap);
-            cv::imwrite((out / ("final_" + stem + ".png")).string(), pred);
-            const cv::Mat supervision =
-                supervisionMask(sources.at(v->videoId)->detections.at(std::size_t(index)), gt.cols,
-                                gt.rows, config.sampling);
-            gtPositive += cv::countNonZero(gt == 255);
-            gtSupervised += cv::countNonZero((gt == 255) & supervision);
-            supervisedPixels += cv::countNonZero(supervision);
-            framePixels += double(gt.total());
-            ml::poolRoiFrame(supervised, gt, supervision, ml::kAcpBlurRadius);
-            if (frames < overlays)
-                cv::imwrite((out / ("overlay_" + stem + ".png")).string(),
-                            overlay(rgb, gt, supervision, pred));
-            ml::poolRoiFrame(acp, gt, pred, ml::kAcpBlurRadius);
-            ml::poolRoiFrame(acpSharp, gt, pred, 0);
-            ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
-            ml::poolRoiFrame(centre, gt, ml::centreBiasHeatmap(gt.size()), 0);
-            ++frames;
-        }
-        const double evalWall = since(t2), evalCpu = cpuSeconds() - cpu2;
+        // The snapshots first (oldest to newest), then the final model.
+        nlohmann::json snapshots = nlohmann::json::array();
+        if (checkpoint.empty() && config.checkpointEvery > 0)
+            for (int epoch = config.checkpointEvery; epoch < config.epochs;
+                 epoch += config.checkpointEvery) {
+                const fs::path file = ml::snapshotPath(ckpt, epoch);
+                std::printf("snapshot after epoch %d (%s):\n", epoch, file.string().c_str());
+                ml::AcpPredictor model(file, {"cpu", 256, config.threads});
+                nlohmann::json figures{{"epoch", epoch}, {"checkpoint", file.string()}};
+                if (eval.heldOutPatches)
+                    figures["patch_diagnostics"] = evaluatePatches(model, eval, feedback);
+                if (snapshotAp)
+                    figures["held_out"] = evaluateFrames(model, eval, out, false, 0, feedback);
+                snapshots.push_back(std::move(figures));
+            }
+        std::printf("final model (%s):\n", ckpt.string().c_str());
+        ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
+        const nlohmann::json patchFigures =
+            eval.heldOutPatches ? evaluatePatches(predictor, eval, feedback) : nlohmann::json();
+        const nlohmann::json frameFigures =
+            evaluateFrames(predictor, eval, out, true, overlays, feedback);
         std::string heldOutText;
         for (const std::string& p : heldOut)
             heldOutText += (heldOutText.empty() ? "" : ",") + p;
-        const nlohmann::json result{
-            {"held_out_participants", heldOutText},
-            {"frames", frames},
-            {"path", fastPath ? "fast" : "slow"},
-            {"patches", patches},
-            {"inference_seconds", evalWall},
-            {"inference_cpu_seconds", evalCpu},
-            {"ap",
-             {{"acp_blur25", apFigures(acp)},
-              {"acp", apFigures(acpSharp)},
-              {"centre_bias", apFigures(centre)},
-              {"supervision_mask", apFigures(supervised)},
-              {"uniform", apFigures(uniform)}}},
-            {"positive_rate", double(uniform.positiveCount()) /
-                                  double(uniform.positiveCount() + uniform.negativeCount())},
-            {"supervision",
-             {{"gt_recall", gtSupervised / std::max(1.0, gtPositive)},
-              {"frame_fraction", supervisedPixels / std::max(1.0, framePixels)}}},
-            {"patch_diagnostics", patchFigures},
-            {"checkpoint", ckpt.string()},
-            {"train",
-             {{"config",
-               checkpoint.empty() ? nlohmann::json::parse(config.toJson()) : nlohmann::json()},
-              {"epoch_loss", r.epochLoss},
-              {"images_per_second", r.imagesPerSecond},
-              {"seconds", trainWall},
-              {"cpu_seconds", trainCpu}}},
-            {"load_average_end", loadAverage()},
-            {"total_seconds", since(t0)},
-            {"total_cpu_seconds", cpuSeconds()}};
+        nlohmann::json result = frameFigures;
+        result["held_out_participants"] = heldOutText;
+        result["contact_detector"] = world.contactDetector;
+        result["patch_diagnostics"] = patchFigures;
+        result["snapshots"] = snapshots;
+        result["checkpoint"] = ckpt.string();
+        result["train"] = {{"config", checkpoint.empty() ? nlohmann::json::parse(config.toJson())
+                                                         : nlohmann::json()},
+                           {"epoch_loss", r.epochLoss},
+                           {"images_per_second", r.imagesPerSecond},
+                           {"seconds", trainWall},
+                           {"cpu_seconds", trainCpu}};
+        result["load_average_end"] = loadAverage();
+        result["total_seconds"] = since(t0);
+        result["total_cpu_seconds"] = cpuSeconds();
         core::writeFileAtomic(out / "results.json", result.dump(2));
-        std::printf("inference (%s path): %lld patches on %d frames in %.0f s wall, %.0f s CPU "
-                    "(load %s)\n",
-                    fastPath ? "fast" : "slow", static_cast<long long>(patches), frames, evalWall,
-                    evalCpu, loadAverage().c_str());
-        std::printf("EPIC-ROI-style AP (%%) on %d held-out frames of %s, positive rate %.2f %% "
-                    "(%s):\n  %-12s %6s   diagnostics: %s %s\n",
-                    frames, heldOutText.c_str(), 100 * result["positive_rate"].get<double>(),
-                    (out / "results.json").string().c_str(), "method", "AP",
-                    "trapezoid w/o end point", "step AP");
-        std::printf("supervision mask (kept object boxes + hands from the detections): %.1f %% of "
-                    "the frame, holds %.1f %% of the ground-truth region pixels\n",
-                    100 * result["supervision"]["frame_fraction"].get<double>(),
-                    100 * result["supervision"]["gt_recall"].get<double>());
-        for (const auto& [name, ap] : result["ap"].items())
-            std::printf("  %-12s %6.1f   %23.1f %7.1f\n", name.c_str(),
-                        100 * ap["ap"].get<double>(),
-                        100 * ap["trapezoid_no_end_point"].get<double>(),
-                        100 * ap["step_ap"].get<double>());
+        std::printf("held-out participants %s; results in %s\n", heldOutText.c_str(),
+                    (out / "results.json").string().c_str());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_acp_synth: %s\n", e.what());
         return 1;
