@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# handprobe::db: the project store on the SQLite C API. Depends on core only; no Qt.
+# handprobe::db: the project store on the SQLite C API. Depends on the core modules whose types
+# it stores (not all of core, so the sanitizer build compiles only those); no Qt.
 
 # Migrations are the SQL files in migrations/, numbered NNNN_name.sql; they are compiled in.
 file(GLOB hp_migration_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/migrations/*.sql)
@@ -19,5 +20,6 @@ hp_add_library(hp_db ALIAS db
             labelrepository.cpp roirepository.cpp evalrunrepository.cpp
             ${hp_migrations_cpp}
     INCLUDE_DIR ${PROJECT_SOURCE_DIR}
-    PUBLIC_LIBS handprobe::core
+    PUBLIC_LIBS hp_core_base hp_core_geom hp_core_imaging hp_core_io hp_core_labels hp_core_roi
+                hp_core_tracks
     PRIVATE_LIBS SQLite::SQLite3 nlohmann_json::nlohmann_json)

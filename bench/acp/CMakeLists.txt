@@ -5,10 +5,13 @@
 #     bench_acp_inference_glibc is the same without tcmalloc, to check the allocator set-up.
 #   bench_acp_synth: a short ACP training run on a synthetic world, EPIC-ROI-style AP on
 #     held-out synthetic frames against uniform and centre-bias heatmaps.
+# Both variants link the one compiled object (the source costs ~30 s to compile).
+add_library(bench_acp_inference_objects OBJECT bench_acp_inference.cpp)
+target_link_libraries(bench_acp_inference_objects PUBLIC hp_ml_acp hp_ml_base torch)
+target_precompile_headers(bench_acp_inference_objects REUSE_FROM hp_ml_models)
 foreach(variant IN ITEMS bench_acp_inference bench_acp_inference_glibc)
-    add_executable(${variant} bench_acp_inference.cpp)
-    target_link_libraries(${variant} PRIVATE hp_ml_acp hp_ml_base torch)
-    target_precompile_headers(${variant} REUSE_FROM hp_ml_models)
+    add_executable(${variant})
+    target_link_libraries(${variant} PRIVATE bench_acp_inference_objects)
 endforeach()
 if(HP_TCMALLOC_LIBRARY AND NOT HP_SANITIZE)
     target_link_options(bench_acp_inference PRIVATE "LINKER:--no-as-needed")
