@@ -64,28 +64,35 @@ CommandLine::CommandLine(std::string command, std::string summary)
 
 CommandLine& CommandLine::flag(const std::string& name, const std::string& help)
 {
-    m_options.push_back({name, {}, help, {}, false, false});
+    m_options.push_back({name, {}, help, {}, false, false, {}});
     return *this;
 }
 
 CommandLine& CommandLine::option(const std::string& name, const std::string& valueName,
                                  const std::string& help, const std::string& defaultValue)
 {
-    m_options.push_back({name, valueName, help, defaultValue, false, false});
+    m_options.push_back({name, valueName, help, defaultValue, false, false, {}});
     return *this;
 }
 
 CommandLine& CommandLine::required(const std::string& name, const std::string& valueName,
                                    const std::string& help)
 {
-    m_options.push_back({name, valueName, help, {}, true, false});
+    m_options.push_back({name, valueName, help, {}, true, false, {}});
+    return *this;
+}
+
+CommandLine& CommandLine::optionalValue(const std::string& name, const std::string& valueName,
+                                        const std::string& help, const std::string& implicitValue)
+{
+    m_options.push_back({name, valueName, help, {}, false, false, implicitValue});
     return *this;
 }
 
 CommandLine& CommandLine::repeated(const std::string& name, const std::string& valueName,
                                    const std::string& help)
 {
-    m_options.push_back({name, valueName, help, {}, false, true});
+    m_options.push_back({name, valueName, help, {}, false, true, {}});
     return *this;
 }
 
@@ -168,6 +175,9 @@ Args CommandLine::parse(const std::vector<std::string>& argv) const
         }
         if (inlineValue) {
             slot.push_back(*inlineValue);
+        } else if (!o->implicitValue.empty() &&
+                   (i + 1 >= argv.size() || argv[i + 1].starts_with('-'))) {
+            slot.push_back(o->implicitValue);
         } else {
             if (i + 1 >= argv.size())
                 throw UsageError("option '--" + name + "' needs a value (" + o->valueName + ")");
@@ -246,12 +256,16 @@ std::string CommandLine::help() const
         out << "\nArguments:\n  " << m_positionalName << "\n" << wrap(m_positionalHelp, 6) << "\n";
     out << "\nOptions:\n";
     std::vector<Option> shown = m_options;
-    shown.push_back({"help", {}, "Show this help and exit.", {}, false, false});
+    shown.push_back({"help", {}, "Show this help and exit.", {}, false, false, {}});
     for (const Option& o : shown) {
         out << "  --" << o.name;
-        if (!o.valueName.empty())
+        if (!o.implicitValue.empty())
+            out << " [" << o.valueName << "]";
+        else if (!o.valueName.empty())
             out << " " << o.valueName;
         std::string text = o.help;
+        if (!o.implicitValue.empty())
+            text += " (" + o.valueName + " defaults to " + o.implicitValue + ")";
         if (!o.defaultValue.empty())
             text += " (default: " + o.defaultValue + ")";
         if (o.required)

@@ -47,6 +47,10 @@ public:
                         const std::string& help, const std::string& defaultValue = {});
     CommandLine& required(const std::string& name, const std::string& valueName,
                           const std::string& help);
+    /// An option whose value may be left out: `--name` alone means `implicitValue`, a value is
+    /// `--name=V` or the next argument when that does not start with '-'.
+    CommandLine& optionalValue(const std::string& name, const std::string& valueName,
+                               const std::string& help, const std::string& implicitValue);
     /// An option that may be given several times (`--video A --video B`).
     CommandLine& repeated(const std::string& name, const std::string& valueName,
                           const std::string& help);
@@ -73,6 +77,7 @@ private:
         std::string defaultValue;
         bool required = false;
         bool repeatable = false;
+        std::string implicitValue; // non-empty: the value may be left out
     };
     const Option* find(const std::string& name) const;
 

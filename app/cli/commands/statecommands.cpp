@@ -14,6 +14,7 @@
 #include "core/io/epic.h"
 #include "core/io/npy.h"
 #include "core/neighbours/cosineindex.h"
+#include "core/neighbours/faissindex.h"
 #include "db/jobrepository.h"
 #include "db/project.h"
 #include "db/videorepository.h"
@@ -36,6 +37,8 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <memory>
+#include <optional>
 #include <ostream>
 #include <unistd.h>
 
@@ -437,6 +440,11 @@ std::int64_t resolveRow(const Embeddings& e, const std::string& query, const fs:
 
 int runNeighbours(const Args& args, CommandContext& ctx)
 {
+    const bool useFaiss = args.has("faiss");
+    if (useFaiss)
+        core::requireFaiss(); // before reading a large file
+    else if (args.has("faiss-parameters"))
+        throw UsageError("--faiss-parameters needs --faiss");
     const fs::path file = args.value("embeddings");
     const Embeddings db = readEmbeddings(file);
     const fs::path queryFile =
@@ -452,7 +460,20 @@ int runNeighbours(const Args& args, CommandContext& ctx)
     if (k < 1)
         throw core::InvalidArgument("-k", "must be >= 1");
 
-    core::CosineIndex index(db.values(), db.rows, db.dim);
+    // Exactly one of the two indexes; FAISS's is built (and trained) on every call.
+    std::optional<core::CosineIndex> exact;
+    std::unique_ptr<core::FaissIndex> faiss;
+    const auto b0 = std::chrono::steady_clock::now();
+    if (useFaiss) {
+        faiss = std::make_unique<core::FaissIndex>(db.values(), db.rows, db.dim,
+                                                   args.value("faiss"), ctx.feedback);
+        if (args.has("faiss-parameters"))
+            faiss->setParameters(args.value("faiss-parameters"));
+    } else {
+        exact.emplace(db.values(), db.rows, db.dim);
+    }
+    const double buildSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - b0).count();
     core::NeighbourQuery options;
     options.k = k;
     const bool sameFile = !args.has("query-embeddings");
@@ -479,7 +500,8 @@ int runNeighbours(const Args& args, CommandContext& ctx)
     const std::span<const float> query =
         q.values().subspan(std::size_t(queryRow) * q.dim, std::size_t(q.dim));
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<core::NeighbourHit> hits = index.search(query, options);
+    const std::vector<core::NeighbourHit> hits =
+        faiss ? faiss->search(query, options) : exact->search(query, options);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     auto describe = [&](const core::NeighbourHit& h) {
@@ -508,7 +530,10 @@ int runNeighbours(const Args& args, CommandContext& ctx)
     if (!q.index.empty())
         ctx.out << " (" << q.index[std::size_t(queryRow)].id << ")";
     ctx.out << ": " << hits.size() << " neighbours of " << db.rows << " in " << std::setprecision(3)
-            << ms << " ms\n";
+            << ms << " ms";
+    if (faiss)
+        ctx.out << " (FAISS " << faiss->description() << ", built in " << buildSeconds << " s)";
+    ctx.out << "\n";
     for (const auto& h : hits) {
         const json j = describe(h);
         ctx.out << "  " << std::setw(8) << h.row << "  " << std::fixed << std::setprecision(4)
@@ -524,7 +549,8 @@ const CommandRegistration neighboursCommand{{
     [] {
         return CommandLine("neighbours",
                            "Rank the rows of an embeddings file by cosine similarity to a query "
-                           "(reference.md §8), exactly. With --one-per-video at most one result "
+                           "(reference.md §8), exactly (or through FAISS with --faiss). With "
+                           "--one-per-video at most one result "
                            "per video; with --exclude-video the query's own video is left out "
                            "(the paper's figures use both). For hand->object, give the hand "
                            "embeddings as --query-embeddings.")
@@ -534,6 +560,15 @@ const CommandRegistration neighboursCommand{{
             .option("k", "N", "Neighbours to return (-k or --k).", "10")
             .flag("one-per-video", "At most one result per video.")
             .flag("exclude-video", "Leave out the query's video.")
+            .optionalValue("faiss", "KIND",
+                           "Search with FAISS (when built in): flat is exact like the default "
+                           "search; HNSW32, IVF1024,Flat, IVF1024,PQ64, PCA128,HNSW32, ... are "
+                           "approximate, for millions of rows. The index is built on every "
+                           "call (HNSW and IVF take seconds to minutes).",
+                           "flat")
+            .option("faiss-parameters", "P",
+                    "FAISS search parameters, e.g. efSearch=256 (HNSW, default 128) or "
+                    "nprobe=64 (IVF, default lists/16).")
             .epilog("Example:\n  handprobe neighbours --embeddings crops.npy --query "
                     "P01_01_01_3_0/4 -k 10 --one-per-video --exclude-video --json\n");
     },
