@@ -125,6 +125,29 @@ MainWindow::MainWindow(Settings& settings, QWidget* parent)
 
     statusBar()->addPermanentWidget(m_statusProject);
     connect(m_session, &ui::ProjectSession::projectOpened, this, &MainWindow::onProjectOpened);
+    connect(m_session, &ui::ProjectSession::integrityChecked, this, [this](const QString& problem) {
+        if (problem.isEmpty()) {
+            statusBar()->showMessage(tr("Project file checked: no damage found"), 5000);
+            return;
+        }
+        statusBar()->clearMessage();
+        m_log->append(core::LogLevel::Error, QStringLiteral("project"), problem);
+        // Nothing more may be written into a damaged file: the session goes on read-only.
+        const std::filesystem::path file = m_session->project()->file();
+        try {
+            m_session->setProject(ui::openProjectOffThread(file, /*readOnly=*/true));
+        } catch (const std::exception&) {
+            m_session->closeProject();
+        }
+        QMessageBox box(QMessageBox::Critical, tr("Project file is damaged"),
+                        tr("The background check of %1 found damage. The project stays open "
+                           "read-only so nothing more is written into the file; restore a "
+                           "backup, or copy out what you need.")
+                            .arg(QString::fromStdString(file.filename().string())),
+                        QMessageBox::Ok, this);
+        box.setDetailedText(problem);
+        box.exec();
+    });
     connect(m_session, &ui::ProjectSession::dataChanged, this, [this](const QString& what) {
         if (what == QLatin1String("videos") && m_session->project())
             m_browserModel->reload(m_session->project()->connection());
@@ -275,11 +298,14 @@ QString MainWindow::currentViewName() const
 bool MainWindow::openProject(const QString& file, QString* error, bool quiet)
 {
     try {
-        // The integrity check reads the whole file (a second for a large project): off the
-        // GUI thread, which keeps painting meanwhile.
+        // The quick open (a few pages) off the GUI thread, which keeps painting meanwhile; the
+        // full integrity check, which reads every page (seconds for a large file), runs in
+        // the background while the project is in use.
         m_statusProject->setText(tr("Opening %1…").arg(QFileInfo(file).fileName()));
         std::unique_ptr<db::Project> project = ui::openProjectOffThread(file.toStdString());
         m_session->setProject(std::move(project));
+        m_session->startIntegrityCheck();
+        statusBar()->showMessage(tr("Checking project file…"));
         m_settings.addRecentProject(file);
         rebuildRecentMenu();
         return true;
@@ -305,8 +331,9 @@ void MainWindow::onProjectOpened()
 {
     db::Project* project = m_session->project();
     m_browserModel->reload(project->connection());
-    setWindowTitle(QStringLiteral("%1 — HandProbe")
-                       .arg(QString::fromStdString(project->file().filename().string())));
+    setWindowTitle(QStringLiteral("%1%2 — HandProbe")
+                       .arg(QString::fromStdString(project->file().filename().string()),
+                            project->connection().readOnly() ? tr(" (read-only)") : QString()));
     refreshStatus();
 }
 

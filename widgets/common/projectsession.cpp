@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/common/projectsession.h"
 
+#include "core/base/error.h"
+#include "core/base/feedback.h"
 #include "db/project.h"
 #include "widgets/video/loaderpool.h"
 
@@ -11,14 +13,15 @@
 
 namespace hp::ui {
 
-std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file)
+std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file, bool readOnly)
 {
     std::unique_ptr<db::Project> project;
     std::exception_ptr error;
     std::unique_ptr<QThread> worker(QThread::create([&] {
         core::setThreadNice(kLoaderNice); // the GUI thread keeps painting first
         try {
-            project = std::make_unique<db::Project>(db::Project::open(file));
+            project = std::make_unique<db::Project>(
+                db::Project::open(file, readOnly, db::OpenCheck::Quick));
         } catch (...) {
             error = std::current_exception();
         }
@@ -41,12 +44,16 @@ ProjectSession::ProjectSession(JobRunner* jobs, LogModel* log, QObject* parent)
 {
 }
 
-ProjectSession::~ProjectSession() = default;
+ProjectSession::~ProjectSession()
+{
+    stopIntegrityCheck();
+}
 
 void ProjectSession::setProject(std::unique_ptr<db::Project> project)
 {
     if (m_project)
         closeProject();
+    stopIntegrityCheck();
     m_project = std::move(project);
     if (m_project)
         Q_EMIT projectOpened();
@@ -57,8 +64,51 @@ void ProjectSession::closeProject()
     if (!m_project)
         return;
     Q_EMIT projectAboutToClose();
+    stopIntegrityCheck();
     m_project.reset();
     Q_EMIT projectClosed();
+}
+
+void ProjectSession::startIntegrityCheck()
+{
+    stopIntegrityCheck();
+    if (!m_project)
+        return;
+    auto feedback = std::make_shared<core::Feedback>();
+    auto problem = std::make_shared<QString>();
+    m_checkFeedback = feedback;
+    m_checker.reset(QThread::create([file = m_project->file(), feedback, problem] {
+        core::setThreadNice(kLoaderNice);
+        try {
+            db::Project::verify(file, *feedback);
+        } catch (const core::CanceledError&) {
+        } catch (const std::exception& e) {
+            *problem = QString::fromUtf8(e.what());
+        }
+    }));
+    // Queued to this thread; a check stopped by stopIntegrityCheck() no longer owns
+    // m_checkFeedback (the shared pointer, unlike a thread's address, is never reused).
+    QThread* checker = m_checker.get();
+    connect(checker, &QThread::finished, this, [this, feedback, problem] {
+        if (m_checkFeedback != feedback)
+            return;
+        m_checker->wait();
+        m_checker.reset();
+        m_checkFeedback.reset();
+        if (!feedback->isCanceled())
+            Q_EMIT integrityChecked(*problem);
+    });
+    checker->start();
+}
+
+void ProjectSession::stopIntegrityCheck()
+{
+    if (!m_checker)
+        return;
+    m_checkFeedback->cancel();
+    m_checker->wait();
+    m_checker.reset();
+    m_checkFeedback.reset();
 }
 
 void ProjectSession::notifyChanged(const QString& what)

@@ -4,6 +4,7 @@
 #include "widgets/video/loaderpool.h"
 #include "widgets/video/overlaypainter.h"
 
+#include <QFontMetrics>
 #include <QFutureWatcher>
 #include <QHelpEvent>
 #include <QImageReader>
@@ -245,11 +246,36 @@ void TrackFilmstrip::paintEvent(QPaintEvent*)
                 QRect(objectTile.topLeft(), handTile.bottomRight()).adjusted(1, 1, -1, -1));
         }
     }
-    if (!m_message.isEmpty()) {
+    if (const QRect box = messageRect(); !box.isEmpty()) {
+        painter.setFont(messageFont());
+        painter.fillRect(box, QColor(0x26, 0x28, 0x2c, 230));
         painter.setPen(QColor(0xd1, 0xd5, 0xdb));
-        painter.drawText(viewport()->rect().adjusted(0, 0, -6, 0), Qt::AlignRight | Qt::AlignTop,
-                         m_message);
+        painter.drawText(box, Qt::AlignCenter | Qt::TextWordWrap, m_message);
     }
+}
+
+QFont TrackFilmstrip::messageFont() const
+{
+    QFont f = font();
+    f.setPixelSize(12);
+    return f;
+}
+
+QRect TrackFilmstrip::labelRow() const
+{
+    return QRect(0, 0, viewport()->width(), kHeader);
+}
+
+QRect TrackFilmstrip::messageRect() const
+{
+    if (m_samples.empty() || m_message.isEmpty())
+        return {};
+    // On the (blank) object tiles: at the top right it ran over the frame labels.
+    const QRect band(0, kHeader, viewport()->width(), tileSize());
+    const QRect text = QFontMetrics(messageFont())
+                           .boundingRect(band.adjusted(8, 0, -8, 0),
+                                         Qt::AlignCenter | Qt::TextWordWrap, m_message);
+    return text.adjusted(-8, -4, 8, 4) & band & viewport()->rect();
 }
 
 QString TrackFilmstrip::toolTipFor(int sample) const

@@ -5,6 +5,7 @@
 #include "widgets/video/videoannotations.h"
 
 #include <QAbstractScrollArea>
+#include <QFont>
 #include <QImage>
 #include <QString>
 
@@ -54,6 +55,11 @@ public:
     void ensureVisible(int sample);
     /// Strips whose images are loaded.
     int loadedStrips() const;
+    /// Viewport rectangle of the frame-number labels above the tiles.
+    QRect labelRow() const;
+    /// Viewport rectangle the message of setTrack() is drawn in beside samples: centred on
+    /// the object tiles' row, never over labelRow(). Empty without samples or message.
+    QRect messageRect() const;
 
 Q_SIGNALS:
     void sampleActivated(int sample, int frame);
@@ -73,6 +79,7 @@ protected:
     bool viewportEvent(QEvent* event) override;
 
 private:
+    QFont messageFont() const;
     struct Loaded {
         QImage objects;
         QImage hands;

@@ -3,6 +3,7 @@
 // narrations; the track inspector lists the tracks, and selecting one seeks its video to the
 // track's first frame, highlights it and shows its stored crops; screenshots of both views.
 #include "core/base/feedback.h"
+#include "core/base/files.h"
 #include "core/io/hoa.h"
 #include "core/tracks/minedtrack.h"
 #include "core/tracks/objecttracker.h"
@@ -239,6 +240,56 @@ private Q_SLOTS:
         QVERIFY(browse.count() >= 1);
         QCOMPARE(browse.last().at(0).toLongLong(), m_videoId);
         QCOMPARE(browse.last().at(2).toLongLong(), m_trackId);
+    }
+
+    /// The GUI's open reads a few pages; the background check reads all: a sound copy passes,
+    /// a copy damaged in the tracks table's root page (which the open does not read) opens,
+    /// then is reported
+    /// with one line naming it; closing the project while a check runs cancels it silently.
+    void backgroundCheckReportsDamageTheQuickOpenMissed_data()
+    {
+        QTest::addColumn<bool>("damage");
+        QTest::newRow("sound file") << false;
+        QTest::newRow("tracks root page overwritten") << true;
+    }
+    void backgroundCheckReportsDamageTheQuickOpenMissed()
+    {
+        QFETCH(bool, damage);
+        const fs::path copy = test::path(m_dir, damage ? "hurt.handprobe" : "sound.handprobe");
+        std::size_t tracksRoot = 0; // the tracks table's root page: the quick open skips it
+        {
+            db::Connection c = db::Connection::open(m_projectFile, db::Connection::Mode::ReadOnly);
+            tracksRoot =
+                std::size_t(c.queryInt("SELECT rootpage FROM sqlite_schema WHERE name = 'tracks'"));
+        }
+        std::string bytes = core::readFile(m_projectFile);
+        QVERIFY(tracksRoot > 1 && tracksRoot * 4096 <= bytes.size());
+        if (damage)
+            std::fill_n(bytes.begin() + std::ptrdiff_t((tracksRoot - 1) * 4096), 4096, char(0x5a));
+        core::writeFileAtomic(copy, bytes);
+        ui::JobRunner jobs;
+        ui::LogModel log;
+        ui::ProjectSession session(&jobs, &log);
+        QSignalSpy checked(&session, &ui::ProjectSession::integrityChecked);
+        session.setProject(ui::openProjectOffThread(copy));
+        session.startIntegrityCheck();
+        QVERIFY(session.isCheckingIntegrity());
+        QTRY_COMPARE_WITH_TIMEOUT(checked.count(), 1, 10000);
+        QVERIFY(!session.isCheckingIntegrity());
+        const QString problem = checked.at(0).at(0).toString();
+        if (!damage) {
+            QCOMPARE(problem, QString());
+        } else {
+            QVERIFY2(problem.contains(QStringLiteral("project file is damaged")),
+                     qPrintable(problem));
+            QVERIFY(problem.startsWith(QString::fromStdString(copy.string()) + ": "));
+            QVERIFY(!problem.contains(QLatin1Char('\n')));
+        }
+        session.startIntegrityCheck();
+        session.closeProject();
+        QVERIFY(!session.isCheckingIntegrity());
+        QTest::qWait(50);
+        QCOMPARE(checked.count(), 1);
     }
 
     void viewsFitA1280By720Window()

@@ -325,6 +325,42 @@ private Q_SLOTS:
         QCOMPARE(strip.currentSample(), -1);
     }
 
+    /// A track without stored crops: the message sits on the blank tiles' row, clear of the
+    /// frame labels (it used to be drawn at the top right, over them), and the labels show.
+    void filmstripMessageLeavesTheFrameLabelsFree_data()
+    {
+        QTest::addColumn<QSize>("size");
+        QTest::newRow("tracks view at 1280x720") << QSize(780, 150);
+        QTest::newRow("narrow") << QSize(320, 120);
+    }
+    void filmstripMessageLeavesTheFrameLabelsFree()
+    {
+        QFETCH(QSize, size);
+        std::vector<ui::FilmstripSample> samples(20);
+        for (int k = 0; k < 20; ++k)
+            samples[std::size_t(k)].frame = 1000 + 6 * k;
+        ui::TrackFilmstrip strip;
+        strip.resize(size);
+        strip.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&strip));
+        const QString message = QStringLiteral("No crops stored for this track (mined with "
+                                               "--no-crops?)");
+        strip.setTrack(samples, {}, message);
+        const QRect box = strip.messageRect();
+        QVERIFY(!box.isEmpty());
+        QVERIFY(!box.intersects(strip.labelRow()));
+        QVERIFY(strip.viewport()->rect().contains(box));
+        // The label row still carries the first frame number's light text at the left.
+        const QImage image = strip.viewport()->grab().toImage();
+        int light = 0;
+        for (int y = 0; y < strip.labelRow().height(); ++y)
+            for (int x = 0; x < 30; ++x)
+                light += qGray(image.pixel(x, y)) > 110;
+        QVERIFY2(light > 5, qPrintable(QString::number(light)));
+        strip.setTrack(samples, {});
+        QVERIFY(strip.messageRect().isEmpty());
+    }
+
     void analysisFollowsTheMiningSteps()
     {
         const auto a = test::simpleAnnotations(100);
