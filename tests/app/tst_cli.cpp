@@ -118,6 +118,34 @@ private Q_SLOTS:
         QVERIFY2(r.err.contains(QStringLiteral("damaged")), qPrintable(r.err));
     }
 
+    /// `handprobe check` reads every page: damage in the participants table's root page,
+    /// which opening does not read, fails it with one line; the sound file passes.
+    void checkCommandFindsDamage()
+    {
+        QTemporaryDir dir;
+        const QString file = dir.filePath(QStringLiteral("p.handprobe"));
+        std::size_t root = 0;
+        {
+            hp::db::Project p = hp::db::Project::create(file.toStdString());
+            for (int i = 0; i < 300; ++i)
+                p.connection().exec("INSERT INTO participants(code) VALUES ('P" +
+                                    std::to_string(i) + "')");
+            p.connection().exec("PRAGMA wal_checkpoint(TRUNCATE)");
+            root = std::size_t(p.connection().queryInt(
+                "SELECT rootpage FROM sqlite_schema WHERE name = 'participants'"));
+        }
+        QCOMPARE(runHandprobe({"check", "--project", file}).exitCode, 0);
+        std::string bytes = hp::core::readFile(file.toStdString());
+        QVERIFY(root > 1 && root * 4096 <= bytes.size());
+        std::fill_n(bytes.begin() + std::ptrdiff_t((root - 1) * 4096), 4096, char(0x5a));
+        hp::core::writeFileAtomic(file.toStdString(), bytes);
+        const auto r = runHandprobe({"check", "--project", file});
+        QCOMPARE(r.exitCode, 1);
+        QCOMPARE(r.err.trimmed().count(QLatin1Char('\n')), 0);
+        QVERIFY2(r.err.contains(QStringLiteral("damaged")), qPrintable(r.err));
+        QVERIFY2(r.err.contains(file), qPrintable(r.err));
+    }
+
     /// The whole demo pipeline in its smallest form: every registered stage runs, and the
     /// project it leaves holds what stage 100 generated and stage 200 imported.
     void demoBuildsAProject()

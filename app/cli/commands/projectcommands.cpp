@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// `handprobe project create|info`.
+// `handprobe project create|info|backup`, `handprobe check`.
 #include "app/cli/command.h"
 #include "app/cli/consolefeedback.h"
 #include "db/project.h"
@@ -88,6 +88,21 @@ int backupProject(const Args& args, CommandContext& ctx)
     return 0;
 }
 
+int checkProject(const Args& args, CommandContext& ctx)
+{
+    // The quick open says whether it is a HandProbe project at all (and migrates an older
+    // schema, as `project info` does); verify() then reads every page.
+    const std::filesystem::path file = args.value("project");
+    db::Project project =
+        db::Project::open(file, /*readOnly=*/!db::Project::isWritable(file), db::OpenCheck::Quick);
+    db::Project::verify(project.file(), ctx.feedback);
+    if (ctx.json)
+        ctx.printJson({{"project", project.file().string()}, {"ok", true}});
+    else
+        ctx.out << "ok: " << project.file().string() << " passed SQLite's integrity check\n";
+    return 0;
+}
+
 const CommandRegistration create{{
     "project create",
     "Create an empty project file.",
@@ -126,6 +141,20 @@ const CommandRegistration backup{{
             .required("out", "BACKUP.handprobe", "The backup file to create (must not exist).");
     },
     backupProject,
+    true,
+}};
+
+const CommandRegistration check{{
+    "check",
+    "Check a project file for damage (reads every page).",
+    [] {
+        return CommandLine("check",
+                           "Run SQLite's full integrity check on a project file, the check the "
+                           "GUI runs in the background after opening a project. Exits 1 with "
+                           "one line naming the file and the first problem when it is damaged.")
+            .required("project", "FILE.handprobe", "The project file.");
+    },
+    checkProject,
     true,
 }};
 
