@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// bench_gui [--out DIR] [--json FILE] [--quick] [--only video|project|timeline]
+// bench_gui [--out DIR] [--json FILE] [--quick] [--only video|project|timeline] [--cold]
 //           [--screenshot PNG] (the window in mid-drag on a proxy frame, 456x256 video)
 //
 // The video browser under load, in a real event loop (offscreen unless a display is set):
@@ -15,9 +15,11 @@
 //     released -> full-quality frame painted);
 //   * playback at 1x and 4x: frames shown per second and request-to-paint latency;
 //   * opening a project with 100 videos and 50k object tracks: time until the browser shows
-//     its first frame and the track table holds every row (row "open project", Project::open
-//     included), then showing, sorting and filtering the table and picking a track (row "use
-//     track table");
+//     its first frame and the track table holds every row (row "open project", the GUI's
+//     quick Project::open included), the background integrity check running as the main
+//     window starts it, then showing, sorting and filtering the table and picking a track
+//     (row "use track table"); --cold first drops the project file from the page cache
+//     (posix_fadvise DONTNEED), as after a reboot or once other files pushed it out;
 // and, through all of it, a timer probe that measures event-loop stalls (the longest gap
 // between 5 ms timer ticks beyond the 5 ms, and how many exceeded 50 ms) and the GUI thread's
 // own CPU time in the longest stall and in its busiest stretch between two ticks.
@@ -68,6 +70,9 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace hp;
@@ -601,10 +606,22 @@ struct LoadResult {
     double browserMs = 0;  ///< project set -> first frame painted in the browser
     double tableMs = 0;    ///< project set -> every track row in the table
     double fileOpenMs = 0; ///< db::Project::open of the file, before setProject
+    double checkMs = 0;    ///< project set -> background integrity check done (0: not done)
+    bool checkOk = false;  ///< the check found no damage
     int rows = 0;
 };
 
-LoadResult openProject(const fs::path& file, int expectedTracks)
+/// Drops `file` from the page cache (its pages are clean: nothing writes the bench project).
+void evictFromPageCache(const fs::path& file)
+{
+    const int fd = ::open(file.c_str(), O_RDONLY);
+    if (fd < 0 || ::posix_fadvise(fd, 0, 0, POSIX_FADV_DONTNEED) != 0)
+        std::fprintf(stderr, "cannot drop %s from the page cache\n", file.c_str());
+    if (fd >= 0)
+        ::close(fd);
+}
+
+LoadResult openProject(const fs::path& file, int expectedTracks, bool cold)
 {
     ui::JobRunner jobs;
     ui::LogModel log;
@@ -620,9 +637,11 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     spin(200);
 
     LoadResult result;
-    // Project::open (schema check, integrity check) runs off the GUI thread as the main
-    // window's does, under the stall probe; it is timed on its own: the views' part is what
-    // follows setProject().
+    if (cold)
+        evictFromPageCache(file);
+    // The quick Project::open runs off the GUI thread as the main window's does, under the
+    // stall probe; it is timed on its own: the views' part is what follows setProject(). The
+    // full integrity check then runs in the background as MainWindow::openProject starts it.
     StallProbe probe;
     probe.start();
     QElapsedTimer fileClock;
@@ -632,6 +651,12 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     QElapsedTimer clock;
     clock.start();
     session.setProject(std::move(project));
+    const auto checked =
+        QObject::connect(&session, &ui::ProjectSession::integrityChecked, [&](const QString& p) {
+            result.checkMs = double(clock.nsecsElapsed()) / 1e6;
+            result.checkOk = p.isEmpty();
+        });
+    session.startIntegrityCheck();
     const auto connection = QObject::connect(
         browser->player(), &ui::VideoPlayer::frameDisplayed, [&](qint64, double, bool) {
             if (result.browserMs == 0)
@@ -665,6 +690,8 @@ LoadResult openProject(const fs::path& file, int expectedTracks)
     QObject::disconnect(connection);
     result.use = summarise("use track table", {}, probe);
     result.use.seconds = double(clock.elapsed()) / 1000;
+    waitFor([&] { return result.checkMs > 0; }, 60000); // its time, not under the probe
+    QObject::disconnect(checked);
     session.closeProject();
     return result;
 }
@@ -699,6 +726,7 @@ int main(int argc, char** argv)
     fs::path dir = "/tmp/handprobe-bench-gui";
     std::string json;
     bool quick = false;
+    bool cold = false;
     std::string screenshot;
     std::string only; // empty: every case
     for (int i = 1; i < argc; ++i) {
@@ -709,6 +737,8 @@ int main(int argc, char** argv)
             json = argv[++i];
         else if (a == "--quick")
             quick = true;
+        else if (a == "--cold")
+            cold = true;
         else if (a == "--screenshot" && i + 1 < argc)
             screenshot = argv[++i];
         else if (a == "--only" && i + 1 < argc &&
@@ -717,7 +747,7 @@ int main(int argc, char** argv)
             only = argv[++i];
         else {
             std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick] "
-                                 "[--only video|project|timeline] [--screenshot PNG]\n");
+                                 "[--only video|project|timeline] [--cold] [--screenshot PNG]\n");
             return 2;
         }
     }
@@ -772,7 +802,7 @@ int main(int argc, char** argv)
     }
     LoadResult load;
     if (runs("project")) {
-        load = openProject(projectFile, tracks);
+        load = openProject(projectFile, tracks, cold);
         rows.push_back(load.stats);
         rows.push_back(load.use);
     }
@@ -795,9 +825,12 @@ int main(int argc, char** argv)
                     name.c_str(), (long long)p.frames, p.seconds,
                     p.videoMinutes > 0 ? p.seconds / p.videoMinutes : 0, double(p.bytes) / 1e6,
                     p.frames > 0 ? double(p.bytes) / 1e3 / double(p.frames) : 0);
-    std::printf("project with %d videos, %d tracks: Project::open %.0f ms, then browser first "
-                "frame %.0f ms, table (%d rows) %.0f ms\n",
-                videos, tracks, load.fileOpenMs, load.browserMs, load.rows, load.tableMs);
+    std::printf("project with %d videos, %d tracks (%s): Project::open %.0f ms, then browser "
+                "first frame %.0f ms, table (%d rows) %.0f ms: usable %.0f ms after the file "
+                "was picked; background integrity check done %.0f ms after setProject (%s)\n",
+                videos, tracks, cold ? "cold" : "warm", load.fileOpenMs, load.browserMs, load.rows,
+                load.tableMs, load.fileOpenMs + std::max(load.browserMs, load.tableMs),
+                load.checkMs, load.checkOk ? "no damage" : "FAILED or not done");
     if (!json.empty()) {
         QJsonArray array;
         for (const Stats& s : rows)
@@ -812,7 +845,10 @@ int main(int argc, char** argv)
         QJsonObject root{{"cases", array},
                          {"proxies", proxyArray},
                          {"project", QJsonObject{{"videos", videos},
+                                                 {"cold", cold},
                                                  {"project_open_ms", load.fileOpenMs},
+                                                 {"integrity_check_ms", load.checkMs},
+                                                 {"integrity_ok", load.checkOk},
                                                  {"tracks", tracks},
                                                  {"browser_first_frame_ms", load.browserMs},
                                                  {"table_ms", load.tableMs},
