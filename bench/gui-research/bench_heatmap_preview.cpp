@@ -167,7 +167,7 @@ int main(int argc, char** argv)
                     std::fprintf(stderr, "%s: %s\n", label, qPrintable(outcome.message));
                 loop.quit();
             });
-        computer.start(0, {args[1], frame, frameId, settings, cache});
+        computer.start(0, {args[1], frame, frameId, settings, cache, {}});
         loop.exec();
         double drain = -1;
         if (firstOnly) { // the event loop keeps running (and timed) until the job stops

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/heatmaps/heatmapcanvas.h"
 
+#include <QLinearGradient>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QToolTip>
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace hp::ui {
 namespace {
@@ -40,16 +42,36 @@ void HeatmapCanvas::setHeatmap(int layer, const HeatmapImage& heat, const QStrin
     l.heat = heat;
     l.display = shrinkHeatmap(heat, kMaxRenderSide);
     l.caption = caption;
-    renderLayer(std::clamp(layer, 0, 1));
+    // A stretched scale follows map A (or B alone); a fixed one re-renders only this layer.
+    if (m_stretch != Stretch::Fixed && (layer <= 0 || m_layers[0].display.isNull()))
+        restretch();
+    else
+        renderLayer(std::clamp(layer, 0, 1));
     update();
 }
 
 void HeatmapCanvas::setOverlayStyle(const OverlayStyle& style)
 {
     m_style = style;
+    restretch();
+    update();
+}
+
+void HeatmapCanvas::setStretch(Stretch stretch)
+{
+    m_stretch = stretch;
+    restretch();
+    update();
+}
+
+void HeatmapCanvas::restretch()
+{
+    // The displayed (shrunk) map: what is shown, and at most 1024 px a side to sort.
+    const HeatmapImage& shown =
+        m_layers[0].display.isNull() ? m_layers[1].display : m_layers[0].display;
+    std::tie(m_style.minimum, m_style.maximum) = stretchRange(shown, m_stretch);
     renderLayer(0);
     renderLayer(1);
-    update();
 }
 
 void HeatmapCanvas::setCompare(Compare mode)
@@ -198,6 +220,36 @@ void HeatmapCanvas::paintEvent(QPaintEvent*)
         break;
     }
     }
+    if (!m_layers[0].rendered.isNull() || !m_layers[1].rendered.isNull())
+        paintColourBar(painter);
+}
+
+void HeatmapCanvas::paintColourBar(QPainter& painter)
+{
+    constexpr int kBarWidth = 100, kBarHeight = 8, kMargin = 6, kGap = 4;
+    const auto label = [](double v) { return QString::number(v, 'g', 3); };
+    const QString lo = label(m_style.minimum), hi = label(m_style.maximum);
+    const QFontMetrics metrics = painter.fontMetrics();
+    const int loWidth = metrics.horizontalAdvance(lo), hiWidth = metrics.horizontalAdvance(hi);
+    const int h = std::max(metrics.height(), kBarHeight) + 4;
+    const int w = loWidth + hiWidth + kBarWidth + 2 * kGap + 8;
+    const QRect box(width() - kMargin - w, height() - kMargin - h, w, h);
+    painter.save();
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(QColor(0, 0, 0, 160));
+    painter.drawRoundedRect(box, 3, 3);
+    QLinearGradient gradient(0, 0, 1, 0);
+    gradient.setCoordinateMode(QGradient::ObjectMode);
+    const auto& table = colormapTable(m_style.colormap);
+    for (int i = 0; i <= 8; ++i)
+        gradient.setColorAt(i / 8.0, QColor(table[std::size_t(i * 255 / 8)]));
+    const QRect bar(box.left() + 4 + loWidth + kGap, box.center().y() - kBarHeight / 2, kBarWidth,
+                    kBarHeight);
+    painter.fillRect(bar, gradient);
+    painter.setPen(Qt::white);
+    painter.drawText(QRect(box.left() + 4, box.top(), loWidth, h), Qt::AlignVCenter, lo);
+    painter.drawText(QRect(bar.right() + 1 + kGap, box.top(), hiWidth, h), Qt::AlignVCenter, hi);
+    painter.restore();
 }
 
 void HeatmapCanvas::mousePressEvent(QMouseEvent* event)

@@ -8,6 +8,9 @@
 #include <QWidget>
 
 #include <array>
+#include <utility>
+
+class QPainter;
 
 namespace hp::ui {
 
@@ -17,8 +20,10 @@ namespace hp::ui {
 /// any resolution are stretched over the frame, so a coarse preview can be shown first and
 /// replaced in place by the refined map. Hovering reports the values under the cursor.
 /// Maps larger than 1024 px are colour-mapped shrunk (area average), so a style change or a
-/// refined pass costs a few milliseconds on the GUI thread even for a 1080p map.
-/// GUI thread only.
+/// refined pass costs a few milliseconds on the GUI thread even for a 1080p map. The colour
+/// scale is [0, 1] or stretched to the shown map A (min..max or 2nd..98th percentile; B, if
+/// any, on the same scale so the two compare), with a colour bar of the mapped range in the
+/// bottom-right corner. GUI thread only.
 class HeatmapCanvas : public QWidget {
     Q_OBJECT
 public:
@@ -31,8 +36,18 @@ public:
     /// Sets layer `layer` (0 or 1); `caption` is drawn in its corner ("ACP epoch 400",
     /// "coarse preview", "EPIC-ROI truth"). An empty heatmap removes the layer.
     void setHeatmap(int layer, const HeatmapImage& heat, const QString& caption = {});
+    /// Colour map, opacity and threshold; its minimum and maximum are replaced by the range
+    /// of stretch().
     void setOverlayStyle(const OverlayStyle& style);
     const OverlayStyle& overlayStyle() const noexcept { return m_style; }
+    /// How values map to colours (recomputed for each new map A).
+    void setStretch(Stretch stretch);
+    Stretch stretch() const noexcept { return m_stretch; }
+    /// The values drawn as the first and last colour (the colour bar's ends).
+    std::pair<double, double> mappedRange() const noexcept
+    {
+        return {m_style.minimum, m_style.maximum};
+    }
     void setCompare(Compare mode);
     Compare compare() const noexcept { return m_compare; }
     /// Split of the swipe, as a fraction of the frame width in [0, 1].
@@ -68,10 +83,14 @@ private:
         QString caption;
     };
     void renderLayer(int layer);
+    /// Updates the style's range from the map of stretch() and renders both layers.
+    void restretch();
+    void paintColourBar(QPainter& painter);
 
     QImage m_frame;
     std::array<Layer, 2> m_layers;
     OverlayStyle m_style;
+    Stretch m_stretch = Stretch::Fixed;
     Compare m_compare = Compare::Single;
     double m_swipe = 0.5;
     bool m_dragging = false;

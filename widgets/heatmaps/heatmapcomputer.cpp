@@ -6,6 +6,7 @@
 #include "ml/acp/graspclasses.h"
 
 #include <QFile>
+#include <QFileInfo>
 
 #include <opencv2/core.hpp>
 
@@ -24,13 +25,68 @@ namespace {
 constexpr int kDrainIntervalMs = 30;
 constexpr std::size_t kLoadedCheckpoints = 2; ///< A and B of a comparison
 
+fs::path encoded(const QString& path)
+{
+    return QFile::encodeName(path).toStdString();
+}
+
+const cv::Mat* maskOf(const HeatmapRequest& request)
+{
+    return request.handMask.empty() ? nullptr : &request.handMask;
+}
+
+/// The cached map of `request`, or nullopt; never throws.
+std::optional<ml::HeatmapResult> lookup(const HeatmapRequest& request)
+{
+    try {
+        return ml::lookupCachedHeatmap(
+            encoded(request.checkpoint), encoded(request.cacheDir), request.frameId.toStdString(),
+            request.settings, request.frame.width(), request.frame.height(), maskOf(request));
+    } catch (const std::exception&) {
+        return std::nullopt; // the job computes it and says what is wrong
+    }
+}
+
+/// The last delivery of a request: the ROI map, then for grasps and affordances the 33 maps;
+/// the passes of the computation when it ran (`latest`).
+HeatmapDelivery finalDelivery(const ml::HeatmapResult& result,
+                              const std::optional<ml::HeatmapUpdate>& latest,
+                              const HeatmapRequest& request)
+{
+    HeatmapDelivery d;
+    d.final = true;
+    d.fromCache = result.fromCache;
+    d.coverage = 1;
+    d.seconds = result.seconds;
+    d.passes = 1;
+    if (latest) {
+        d.pass = latest->pass;
+        d.passes = latest->passes;
+        d.coverage = latest->coverage;
+    }
+    d.channels.push_back(heatmapImage(result.roi));
+    if (request.settings.kind != ml::HeatmapKind::Roi) {
+        std::vector<HeatmapImage> planes = heatmapPlanes(result.maps, request.frame.width(),
+                                                         request.frame.height(), ml::kGraspCount);
+        std::move(planes.begin(), planes.end(), std::back_inserter(d.channels));
+    }
+    return d;
+}
+
 } // namespace
 
 struct HeatmapComputer::Shared {
     struct Pending {
+        enum class Kind {
+            Pass, ///< a pass of a compute job
+            Hit,  ///< the lookup's final delivery: the request is done
+            Miss  ///< the lookup found nothing: `request` becomes a job
+        };
+        Kind kind;
         int layer;
         std::uint64_t token;
         HeatmapDelivery delivery;
+        std::optional<HeatmapRequest> request;
     };
     std::mutex mutex;
     std::deque<Pending> pending;
@@ -43,10 +99,10 @@ struct HeatmapComputer::Shared {
     };
     std::vector<Loaded> loaded; ///< least recently used first
 
-    void push(int layer, std::uint64_t token, HeatmapDelivery delivery)
+    void push(Pending p)
     {
         std::lock_guard lock(mutex);
-        pending.push_back({layer, token, std::move(delivery)});
+        pending.push_back(std::move(p));
     }
 
     /// The predictor of `checkpoint` (loaded once per file version, options and cache folder).
@@ -129,80 +185,80 @@ void HeatmapComputer::setPredictorOptions(const ml::PredictorOptions& options)
     m_shared->options = options;
 }
 
-int HeatmapComputer::start(int layer, HeatmapRequest request)
+void HeatmapComputer::start(int layer, HeatmapRequest request)
 {
     layer &= 1;
     cancel(layer);
     const std::uint64_t token = ++m_tokens[std::size_t(layer)];
+    m_lookups[std::size_t(layer)] = true;
+    m_poll.start();
+    m_loader.start([shared = m_shared, layer, token, request = std::move(request)]() mutable {
+        using Kind = Shared::Pending::Kind;
+        if (const std::optional<ml::HeatmapResult> hit = lookup(request))
+            shared->push({Kind::Hit, layer, token, finalDelivery(*hit, std::nullopt, request), {}});
+        else
+            shared->push({Kind::Miss, layer, token, {}, std::move(request)});
+    });
+}
+
+void HeatmapComputer::submitJob(int layer, std::uint64_t token, HeatmapRequest request)
+{
     const QString title =
         tr("%1 heatmap %2 (%3)")
             .arg(QString::fromLatin1(ml::heatmapKindName(request.settings.kind).data()))
             .arg(layer ? QStringLiteral("B") : QStringLiteral("A"))
-            .arg(QFile::decodeName(fs::path(request.checkpoint.toStdString()).filename().c_str()));
+            .arg(QFileInfo(request.checkpoint).fileName());
     const auto body = [shared = m_shared, layer, token,
                        request = std::move(request)](core::Feedback& feedback) {
+        using Kind = Shared::Pending::Kind;
         ml::PredictorOptions options;
         {
             std::lock_guard lock(shared->mutex);
             options = shared->options;
         }
-        const fs::path checkpoint = QFile::encodeName(request.checkpoint).toStdString();
-        const fs::path cacheDir = QFile::encodeName(request.cacheDir).toStdString();
-        const cv::Mat image = rgbMat(request.frame);
-        const std::string frameId = request.frameId.toStdString();
-        // A cache hit needs no network: looked up by key before the model load (seconds).
-        std::optional<ml::HeatmapResult> hit = ml::lookupCachedHeatmap(
-            checkpoint, cacheDir, frameId, request.settings, image.cols, image.rows);
+        // Looked up again: a job queued before this one may have cached the same map.
+        std::optional<ml::HeatmapResult> hit = lookup(request);
         std::optional<ml::HeatmapUpdate> latest;
         if (!hit) {
+            const cv::Mat image = rgbMat(request.frame);
             feedback.setStage("loading the checkpoint");
-            ml::HeatmapPredictor& predictor = shared->predictor(checkpoint, cacheDir, options);
+            ml::HeatmapPredictor& predictor =
+                shared->predictor(encoded(request.checkpoint), encoded(request.cacheDir), options);
             feedback.throwIfCanceled();
-            hit = predictor.compute(image, frameId, request.settings, nullptr, feedback,
-                                    [&](const ml::HeatmapUpdate& update) {
-                                        if (update.final) // delivered below, with the grasp maps
-                                            return;
-                                        HeatmapDelivery d{
-                                            update.pass,     update.passes,  false, false,
-                                            update.coverage, update.seconds, {}};
-                                        d.channels.push_back(heatmapImage(update.roi));
-                                        shared->push(layer, token, std::move(d));
-                                    });
+            hit = predictor.compute(
+                image, request.frameId.toStdString(), request.settings, maskOf(request), feedback,
+                [&](const ml::HeatmapUpdate& update) {
+                    if (update.final) // delivered below, with the grasp maps
+                        return;
+                    HeatmapDelivery d{update.pass,     update.passes,  false, false,
+                                      update.coverage, update.seconds, {}};
+                    d.channels.push_back(heatmapImage(update.roi));
+                    shared->push({Kind::Pass, layer, token, std::move(d), {}});
+                });
             latest = predictor.latest();
         }
-        const ml::HeatmapResult& result = *hit;
-        HeatmapDelivery d;
-        d.final = true;
-        d.fromCache = result.fromCache;
-        d.coverage = 1;
-        d.seconds = result.seconds;
-        d.passes = 1;
-        if (latest) {
-            d.pass = latest->pass;
-            d.passes = latest->passes;
-            d.coverage = latest->coverage;
-        }
-        d.channels.push_back(heatmapImage(result.roi));
-        if (request.settings.kind != ml::HeatmapKind::Roi) {
-            std::vector<HeatmapImage> planes =
-                heatmapPlanes(result.maps, image.cols, image.rows, ml::kGraspCount);
-            std::move(planes.begin(), planes.end(), std::back_inserter(d.channels));
-        }
-        shared->push(layer, token, std::move(d));
+        shared->push({Kind::Pass, layer, token, finalDelivery(*hit, latest, request), {}});
     };
     m_jobs[std::size_t(layer)] = m_runner.submit(title, body, JobRunner::Pool::Compute);
-    m_poll.start();
-    return m_jobs[std::size_t(layer)];
 }
 
 void HeatmapComputer::cancel(int layer)
 {
     layer &= 1;
+    if (m_lookups[std::size_t(layer)]) {
+        m_lookups[std::size_t(layer)] = false;
+        ++m_tokens[std::size_t(layer)]; // its answer is dropped
+    }
     if (const int id = m_jobs[std::size_t(layer)]) {
         m_runner.cancel(id);
         m_jobs[std::size_t(layer)] = 0;
         ++m_tokens[std::size_t(layer)]; // its queued passes are dropped
     }
+    stopPollWhenIdle();
+}
+
+void HeatmapComputer::stopPollWhenIdle()
+{
     if (!busy())
         m_poll.stop();
 }
@@ -214,9 +270,27 @@ void HeatmapComputer::drain()
         std::lock_guard lock(m_shared->mutex);
         batch.swap(m_shared->pending);
     }
-    for (Shared::Pending& p : batch)
-        if (p.token == m_tokens[std::size_t(p.layer)])
+    using Kind = Shared::Pending::Kind;
+    for (Shared::Pending& p : batch) {
+        const auto layer = std::size_t(p.layer);
+        if (p.token != m_tokens[layer]) // superseded or cancelled
+            continue;
+        switch (p.kind) {
+        case Kind::Pass:
             Q_EMIT updated(p.layer, p.delivery);
+            break;
+        case Kind::Hit:
+            m_lookups[layer] = false;
+            Q_EMIT updated(p.layer, p.delivery);
+            stopPollWhenIdle();
+            Q_EMIT finished(p.layer, JobOutcome{});
+            break;
+        case Kind::Miss:
+            m_lookups[layer] = false;
+            submitJob(p.layer, p.token, std::move(*p.request));
+            break;
+        }
+    }
 }
 
 void HeatmapComputer::onJobFinished(int jobId, const JobOutcome& outcome)
@@ -226,8 +300,7 @@ void HeatmapComputer::onJobFinished(int jobId, const JobOutcome& outcome)
             continue;
         drain();
         m_jobs[std::size_t(layer)] = 0;
-        if (!busy())
-            m_poll.stop();
+        stopPollWhenIdle();
         Q_EMIT finished(layer, outcome);
     }
 }

@@ -8,6 +8,7 @@
 #include <QImage>
 #include <QObject>
 #include <QString>
+#include <QThreadPool>
 #include <QTimer>
 
 #include <array>
@@ -24,6 +25,9 @@ struct HeatmapRequest {
     QString frameId;    ///< the stable cache id of the picture ("P01_11:3279", "file:...")
     ml::HeatmapSettings settings;
     QString cacheDir; ///< `<project>.data/heatmaps/`; empty: no cache
+    /// §5.7's hand filter: CV_8UC1 of the frame's size, 128 on hands (squares whose context
+    /// touches one are skipped); empty: none. Part of the cache key.
+    cv::Mat handMask;
 };
 
 /// One pass of a running computation, ready for the canvas.
@@ -41,9 +45,12 @@ struct HeatmapDelivery {
 
 /// Runs ml::HeatmapPredictor for the two layers of the heatmap view as compute jobs of the
 /// JobRunner (so they are serialized with every other compute job, show progress in the Jobs
-/// dock and cancel from there). A job first looks the request up in the cache by key
-/// (ml::lookupCachedHeatmap: the checkpoint's metadata only), so a hit arrives within
-/// milliseconds without loading the network; otherwise it loads the checkpoint, and loaded
+/// dock and cancel from there). A request is first looked up in the cache by key
+/// (ml::lookupCachedHeatmap: the checkpoint's metadata only) on a loader thread of its own, so
+/// a hit arrives within milliseconds without loading the network even while a long compute
+/// job (training, t-SNE, embedding) holds the device, and needs no job; a miss becomes a
+/// compute job, which looks again when it starts (a job queued before it may have cached the
+/// same map) and otherwise loads the checkpoint, and loaded
 /// checkpoints are kept between jobs (at most two), so a second request on the same
 /// checkpoint starts at once. Each pass is converted to HeatmapImages on the worker and handed to
 /// the GUI thread through a queue drained by a 30 ms timer, so no job ever calls into a widget and
@@ -60,14 +67,16 @@ public:
     explicit HeatmapComputer(JobRunner& runner, QObject* parent = nullptr);
     ~HeatmapComputer() override;
 
-    /// Starts computing `request` for `layer` (0 or 1), cancelling the layer's previous job.
-    /// Returns the JobRunner job id.
-    int start(int layer, HeatmapRequest request);
-    /// Cancels the layer's job (nothing is cached for it).
+    /// Starts `request` for `layer` (0 or 1), cancelling the layer's previous lookup or job:
+    /// the cache lookup, then (on a miss) the compute job. A hit gives one final updated() and
+    /// finished() (Succeeded) without a job.
+    void start(int layer, HeatmapRequest request);
+    /// Cancels the layer's lookup or job (nothing is cached for it).
     void cancel(int layer);
-    /// The running job of `layer`, 0 when none.
+    /// The compute job of `layer`, 0 when none (also while its cache lookup runs).
     int job(int layer) const noexcept { return m_jobs[std::size_t(layer & 1)]; }
-    bool busy() const noexcept { return m_jobs[0] || m_jobs[1]; }
+    /// A lookup or job of either layer is under way.
+    bool busy() const noexcept { return m_jobs[0] || m_jobs[1] || m_lookups[0] || m_lookups[1]; }
 
     /// Device, batch, threads and cancellation chunk of the checkpoints loaded from now on
     /// (tests: small batches); replaces the default (CPU, automatic batch, kCancelChunk).
@@ -82,13 +91,17 @@ Q_SIGNALS:
 private:
     struct Shared;
     void drain();
+    void submitJob(int layer, std::uint64_t token, HeatmapRequest request);
     void onJobFinished(int jobId, const JobOutcome& outcome);
+    void stopPollWhenIdle();
 
     JobRunner& m_runner;
     std::shared_ptr<Shared> m_shared;
     std::array<int, 2> m_jobs{};
+    std::array<bool, 2> m_lookups{};         ///< a cache lookup of the layer is under way
     std::array<std::uint64_t, 2> m_tokens{}; ///< passes of older jobs are dropped
     QTimer m_poll;
+    QThreadPool m_loader; ///< the cache lookups, one at a time (milliseconds each)
 };
 
 /// The RGB pixels of `image` as CV_8UC3 (a copy). Thread-safe.

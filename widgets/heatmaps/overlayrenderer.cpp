@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace hp::ui {
@@ -70,6 +71,31 @@ std::pair<double, double> heatmapRange(const HeatmapImage& heat)
     if (lo > hi)
         return {0.0, 1.0};
     return {lo, hi};
+}
+
+std::pair<double, double> stretchRange(const HeatmapImage& heat, Stretch stretch)
+{
+    switch (stretch) {
+    case Stretch::Fixed:
+        return {0.0, 1.0};
+    case Stretch::MinMax:
+        return heatmapRange(heat);
+    case Stretch::Percentiles:
+        break;
+    }
+    std::vector<float> finite;
+    finite.reserve(heat.values.size());
+    std::copy_if(heat.values.begin(), heat.values.end(), std::back_inserter(finite),
+                 [](float v) { return std::isfinite(v); });
+    if (finite.empty())
+        return {0.0, 1.0};
+    const auto rank = [&finite](double p) {
+        const auto k = std::ptrdiff_t(std::lround(p * double(finite.size() - 1)));
+        std::nth_element(finite.begin(), finite.begin() + k, finite.end());
+        return double(finite[std::size_t(k)]);
+    };
+    const double lo = rank(0.02);
+    return {lo, rank(0.98)};
 }
 
 } // namespace hp::ui

@@ -34,4 +34,17 @@ HeatmapImage shrinkHeatmap(const HeatmapImage& heat, int maxSide);
 /// Smallest and largest finite value (0, 1 when there is none).
 std::pair<double, double> heatmapRange(const HeatmapImage& heat);
 
+/// Which values the first and last colours stand for.
+enum class Stretch {
+    Fixed,      ///< [0, 1], the probabilities as they are
+    MinMax,     ///< the smallest and largest finite value of the map
+    Percentiles ///< its 2nd and 98th percentile (a few outliers do not flatten the rest)
+};
+
+/// The value range `stretch` maps to the colour map for `heat`: Fixed [0, 1]; MinMax
+/// heatmapRange(); Percentiles the finite values at sorted ranks round(0.02 (n - 1)) and
+/// round(0.98 (n - 1)) (O(n), a copy of the finite values). [0, 1] for an empty or all-NaN
+/// map. Thread-safe.
+std::pair<double, double> stretchRange(const HeatmapImage& heat, Stretch stretch);
+
 } // namespace hp::ui

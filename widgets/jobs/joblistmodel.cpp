@@ -90,12 +90,11 @@ int JobListModel::rowOf(int jobId) const
 
 void JobListModel::addJob(int jobId, const QString& title)
 {
-    const int row = int(m_rows.size());
-    beginInsertRows({}, row, row);
+    beginInsertRows({}, 0, 0);
     Row added;
     added.id = jobId;
     added.title = title;
-    m_rows.push_back(std::move(added));
+    m_rows.insert(m_rows.begin(), std::move(added));
     endInsertRows();
 }
 

@@ -8,8 +8,10 @@
 
 namespace hp::ui {
 
-/// The jobs of this session, newest last. Failed and cancelled jobs stay listed (with their
-/// error) until dismissed, so a failure is never silent.
+/// The jobs of this session, newest first (row 0), so a short dock shows the job just
+/// started rather than the oldest ones; rows are inserted, never reordered, so a view's
+/// selection (persistent indexes) stays on its job. Failed and cancelled jobs stay listed
+/// (with their error) until dismissed, so a failure is never silent.
 class JobListModel : public QAbstractTableModel {
     Q_OBJECT
 public:
@@ -29,6 +31,7 @@ public:
     QVariant headerData(int section, Qt::Orientation orientation,
                         int role = Qt::DisplayRole) const override;
 
+    /// Inserts job `jobId` as row 0, queued.
     void addJob(int jobId, const QString& title);
     void setRunning(int jobId);
     void setProgress(int jobId, double fraction, const QString& stage, const QString& rateText);

@@ -72,6 +72,11 @@ JobPanel::JobPanel(JobRunner& runner, QWidget* parent)
     connect(m_view->selectionModel(), &QItemSelectionModel::currentChanged, this,
             &JobPanel::updateButtons);
     connect(runner.model(), &QAbstractItemModel::dataChanged, this, &JobPanel::updateButtons);
+    // Queued jobs are listed above the one that starts; the dock is a few rows high.
+    connect(&runner, &JobRunner::jobStarted, this, [this](int jobId) {
+        if (const int row = m_runner.model()->rowOf(jobId); row >= 0)
+            m_view->scrollTo(m_runner.model()->index(row, 0));
+    });
     updateButtons();
 }
 

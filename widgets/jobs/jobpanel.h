@@ -12,6 +12,7 @@ class JobRunner;
 
 /// The job dock: every job of the session with a progress bar, stage, rate and ETA; Cancel
 /// for the selected job and Clear for finished ones. Failed jobs keep their error visible.
+/// Newest first; a job that starts is scrolled into view (the selection is left alone).
 class JobPanel : public QWidget {
     Q_OBJECT
 public:

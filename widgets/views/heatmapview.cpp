@@ -4,9 +4,12 @@
 #include "core/base/files.h"
 #include "core/io/npy.h"
 #include "core/roi/roiraster.h"
+#include "core/tracks/trackhands.h"
 #include "db/connection.h"
+#include "db/detectionrepository.h"
 #include "db/project.h"
 #include "db/roirepository.h"
+#include "db/videorepository.h"
 #include "ml/acp/graspclasses.h"
 #include "ml/acp/heatmappredictor.h"
 #include "widgets/common/projectsession.h"
@@ -16,7 +19,6 @@
 #include "widgets/heatmaps/heatmapcomputer.h"
 #include "widgets/jobs/jobrunner.h"
 
-#include <QBuffer>
 #include <QComboBox>
 #include <QDateTime>
 #include <QFile>
@@ -31,6 +33,7 @@
 #include <QVBoxLayout>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -94,6 +97,7 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     , m_gridEdit(new QLineEdit(this))
     , m_computeButton(new QPushButton(tr("Compute"), this))
     , m_colormap(new QComboBox(this))
+    , m_range(new QComboBox(this))
     , m_compare(new QComboBox(this))
     , m_opacity(new QSlider(Qt::Horizontal, this))
     , m_threshold(new QSlider(Qt::Horizontal, this))
@@ -126,6 +130,9 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     openA->setToolTip(tr("A heatmap .npy from `handprobe infer` (H×W or H×W×33) or an 8-bit PNG"));
     openB->setToolTip(tr("A second checkpoint's map, or the EPIC-ROI ground truth PNG"));
     m_colormap->addItems(colormapNames());
+    m_range->addItems({tr("Scale 0–1"), tr("Stretch min–max"), tr("Stretch 2–98 %")});
+    m_range->setToolTip(tr("Which values the colour map spans: the probabilities 0 to 1, or "
+                           "the shown map's range (the colour bar shows it)"));
     m_compare->addItems({tr("A only"), tr("Swipe A | B"), tr("Side by side")});
     m_opacity->setRange(0, 100);
     m_opacity->setValue(60);
@@ -156,6 +163,7 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     m_grasp->setMaximumWidth(240);
     bar->addWidget(m_grasp);
     bar->addWidget(m_colormap);
+    bar->addWidget(m_range);
     bar->addWidget(m_compare);
     bar->addWidget(new QLabel(tr("Opacity"), this));
     bar->addWidget(m_opacity);
@@ -216,6 +224,9 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     connect(m_computer, &HeatmapComputer::finished, this, &HeatmapView::onFinished);
     connect(m_grasp, &GraspSelector::graspChanged, this, &HeatmapView::showChannel);
     connect(m_colormap, &QComboBox::currentIndexChanged, this, &HeatmapView::applyStyle);
+    connect(m_range, &QComboBox::currentIndexChanged, this, [this](int index) {
+        m_canvas->setStretch(Stretch(std::clamp(index, 0, int(Stretch::Percentiles))));
+    });
     connect(m_opacity, &QSlider::valueChanged, this, &HeatmapView::applyStyle);
     connect(m_threshold, &QSlider::valueChanged, this, &HeatmapView::applyStyle);
     connect(m_compare, &QComboBox::currentIndexChanged, this,
@@ -232,6 +243,7 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     });
     connect(&m_session, &ProjectSession::projectOpened, this, [this] {
         reloadCheckpoints();
+        m_savedRequest.clear();
         m_restorePending = true;
         if (isVisible())
             restoreRequest();
@@ -405,7 +417,13 @@ bool HeatmapView::compute()
     const db::Project* project = m_session.project();
     const QString cacheDir =
         project ? QString::fromStdString((project->dataDir() / "heatmaps").string()) : QString();
-    HeatmapRequest request{first, m_source.frame, m_source.frameId, settings, cacheDir};
+    HeatmapRequest request{first, m_source.frame, m_source.frameId, settings, cacheDir, {}};
+    try {
+        request.handMask = handMask();
+    } catch (const std::exception& e) {
+        setStatus(QString::fromUtf8(e.what()));
+        return false;
+    }
     switch (second()) {
     case Second::Checkpoint:
         m_computer->start(0, request);
@@ -433,6 +451,57 @@ void HeatmapView::cancel()
     refreshBusy();
 }
 
+std::string HeatmapView::epicName() const
+{
+    // EPIC frame names count from 1, the player from 0.
+    return QStringLiteral("%1_frame_%2")
+        .arg(m_source.videoCode)
+        .arg(m_source.frameNumber + 1, 10, 10, QLatin1Char('0'))
+        .toStdString();
+}
+
+cv::Mat HeatmapView::handMask() const
+{
+    db::Project* project = m_session.project();
+    if (!project || m_source.videoCode.isEmpty() || m_source.frame.isNull())
+        return {};
+    const cv::Size size(m_source.frame.width(), m_source.frame.height());
+    db::Connection& connection = project->connection();
+    db::RoiRepository roi(connection);
+    if (const std::optional<db::RoiFrameRecord> frame = roi.frameByName(epicName())) {
+        const cv::Mat gt = core::gtLayer(roi.composedRaster(*frame), {"1234", 0});
+        cv::Mat mask(gt.size(), CV_8UC1, cv::Scalar(0));
+        mask.setTo(core::kGtHand, gt == core::kGtHand);
+        if (mask.size() != size)
+            cv::resize(mask, mask, size, 0, 0, cv::INTER_NEAREST);
+        return cv::countNonZero(mask) ? mask : cv::Mat(); // no hand: the same key as none
+    }
+    const std::optional<db::VideoRecord> video =
+        db::VideoRepository(connection).findByCode(m_source.videoCode.toStdString());
+    if (!video)
+        return {};
+    // The player's 0-based frame is the detections' 0-based list index.
+    const std::optional<core::FrameDetections> detections =
+        db::DetectionRepository(connection).frame(video->id, m_source.frameNumber);
+    if (!detections)
+        return {};
+    cv::Mat mask(size, CV_8UC1, cv::Scalar(0));
+    const double threshold = core::TrackHandOptions{}.handThreshold;
+    bool any = false;
+    for (const core::HandDetection& hand : detections->hands) {
+        if (!(hand.score > threshold) || !hand.box.isValid())
+            continue;
+        const core::Box b = hand.box.clamped(0, 1).scaled(size.width, size.height);
+        const cv::Point topLeft(int(std::floor(b.left)), int(std::floor(b.top)));
+        const cv::Point bottomRight(int(std::ceil(b.right)) - 1, int(std::ceil(b.bottom)) - 1);
+        if (bottomRight.x < topLeft.x || bottomRight.y < topLeft.y)
+            continue;
+        cv::rectangle(mask, topLeft, bottomRight, cv::Scalar(core::kGtHand), cv::FILLED);
+        any = true;
+    }
+    return any ? mask : cv::Mat();
+}
+
 bool HeatmapView::showEpicRoiTruth()
 {
     db::Project* project = m_session.project();
@@ -441,11 +510,7 @@ bool HeatmapView::showEpicRoiTruth()
         setStatus(tr("EPIC-ROI truth needs a project video frame."));
         return false;
     }
-    // EPIC frame names count from 1, the player from 0.
-    const std::string name = QStringLiteral("%1_frame_%2")
-                                 .arg(m_source.videoCode)
-                                 .arg(m_source.frameNumber + 1, 10, 10, QLatin1Char('0'))
-                                 .toStdString();
+    const std::string name = epicName();
     try {
         db::RoiRepository roi(project->connection());
         const std::optional<db::RoiFrameRecord> frame = roi.frameByName(name);
@@ -507,36 +572,35 @@ void HeatmapView::refreshBusy()
     m_computeButton->setText(busy ? tr("Cancel") : tr("Compute"));
 }
 
-void HeatmapView::saveRequest() const
+std::string HeatmapView::requestText() const
 {
-    const db::Project* project = m_session.project();
-    if (!project || m_source.frame.isNull())
-        return;
-    const fs::path dir = project->dataDir() / "heatmaps";
-    nlohmann::json j{
+    const nlohmann::json j{
         {"checkpoint", encode(checkpoint(0))},        {"second", int(second())},
         {"second_checkpoint", encode(checkpoint(1))}, {"kind", m_kind->currentIndex()},
         {"scales", m_scales->text().toStdString()},   {"grid", m_gridEdit->text().toStdString()},
         {"frame_id", m_source.frameId.toStdString()}, {"caption", m_source.caption.toStdString()},
         {"video", m_source.videoCode.toStdString()},  {"frame", m_source.frameNumber}};
-    try {
-        fs::create_directories(dir);
-        QByteArray png;
-        {
-            QBuffer buffer(&png);
-            buffer.open(QIODevice::WriteOnly);
-            m_source.frame.save(&buffer, "PNG");
-        }
-        core::writeFileAtomic(dir / kRequestFrame, std::string_view(png.constData(), png.size()));
-        core::writeFileAtomic(dir / kRequestFile, j.dump(2));
-    } catch (const std::exception&) {
-        // Only a convenience for the next session; the maps themselves are cached.
-    }
+    return j.dump(2);
+}
+
+void HeatmapView::saveRequest()
+{
+    const db::Project* project = m_session.project();
+    if (!project || m_source.frame.isNull())
+        return;
+    // A repeated request (a restored cache hit above all) is on disk already.
+    std::string text = requestText();
+    if (text == m_savedRequest)
+        return;
+    m_savedRequest = text;
+    m_saver.save(project->dataDir() / "heatmaps", kRequestFile, std::move(text), kRequestFrame,
+                 m_source.frame);
 }
 
 void HeatmapView::restoreRequest()
 {
     m_restorePending = false;
+    m_savedRequest.clear();
     const db::Project* project = m_session.project();
     if (!project)
         return;
@@ -564,6 +628,7 @@ void HeatmapView::restoreRequest()
         m_kind->setCurrentIndex(std::clamp(j.value("kind", 0), 0, 2));
         m_scales->setText(QString::fromStdString(j.value("scales", std::string("30,50,80"))));
         m_gridEdit->setText(QString::fromStdString(j.value("grid", std::string("80x50"))));
+        m_savedRequest = requestText();
         compute();
     } catch (const std::exception& e) {
         setStatus(tr("%1: %2").arg(QString::fromStdString((dir / kRequestFile).string()),

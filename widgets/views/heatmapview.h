@@ -2,11 +2,15 @@
 #pragma once
 
 #include "widgets/heatmaps/heatmapimage.h"
+#include "widgets/heatmaps/requestsaver.h"
 
 #include <QImage>
 #include <QWidget>
 
+#include <opencv2/core/mat.hpp>
+
 #include <array>
+#include <string>
 #include <vector>
 
 class QComboBox;
@@ -32,7 +36,8 @@ class ProjectSession;
 /// selector, and a swipe or side-by-side comparison of A with B: a second checkpoint, the
 /// project's EPIC-ROI annotation of the frame, or a file. Hovering shows the value. The last
 /// computed request (checkpoints, settings and the source picture) is kept in the cache
-/// folder and computed again (normally a cache hit) when the project is next shown here.
+/// folder (written off the GUI thread, and only when it changed) and computed again (normally
+/// a cache hit) when the project is next shown here.
 /// While a computation runs the dynamic property `hpLoading` is true. GUI thread only.
 class HeatmapView : public QWidget {
     Q_OBJECT
@@ -67,8 +72,12 @@ public:
     QLineEdit* gridEdit() const noexcept { return m_gridEdit; }
 
     /// Computes A from its checkpoint, and B (from the second checkpoint or the EPIC-ROI
-    /// annotation) as chosen. False with the reason in status() when it cannot start (no
-    /// picture, no checkpoint, bad scales or grid).
+    /// annotation) as chosen. A project frame gets §5.7's hand filter, as `handprobe infer
+    /// --hand-mask` does: squares whose context touches a hand are skipped, the hands being
+    /// those of the frame's EPIC-ROI annotation (value 128, the reference's `hand_cond`) or,
+    /// without one, its hand detections (score > 0.1) as boxes; a loose image has none. False
+    /// with the reason in status() when it cannot start (no picture, no checkpoint, bad scales
+    /// or grid, unreadable detections).
     bool compute();
     /// Cancels both layers' jobs.
     void cancel();
@@ -78,7 +87,11 @@ public:
     HeatmapComputer* computer() const noexcept { return m_computer; }
     /// A only / swipe / side by side (index = HeatmapCanvas::Compare).
     QComboBox* compareBox() const noexcept { return m_compare; }
+    /// Colour scale: index = Stretch (0 to 1, stretched to min..max or 2nd..98th percentile).
+    QComboBox* rangeBox() const noexcept { return m_range; }
     QString status() const;
+    /// Writes the last request for the next session (tests: waitForDone(), written()).
+    RequestSaver& requestSaver() noexcept { return m_saver; }
 
 Q_SIGNALS:
     /// A computed pass of `layer` is on the canvas (coarse ones first, `final` last).
@@ -103,7 +116,13 @@ private:
     void onUpdated(int layer, const HeatmapDelivery& delivery);
     void onFinished(int layer, const JobOutcome& outcome);
     bool showEpicRoiTruth();
-    void saveRequest() const;
+    /// The EPIC-ROI name of the source frame ("P01_01_frame_0000000008").
+    std::string epicName() const;
+    /// §5.7's hand filter of a project frame (see compute()); empty for a loose image.
+    cv::Mat handMask() const;
+    /// The request as view.json stores it.
+    std::string requestText() const;
+    void saveRequest();
     void restoreRequest();
     void refreshBusy();
 
@@ -116,6 +135,7 @@ private:
     QLineEdit* m_gridEdit;
     QPushButton* m_computeButton;
     QComboBox* m_colormap;
+    QComboBox* m_range;
     QComboBox* m_compare;
     QSlider* m_opacity;
     QSlider* m_threshold;
@@ -126,6 +146,8 @@ private:
     std::array<std::vector<HeatmapImage>, 2> m_maps;
     std::array<QString, 2> m_captions;
     bool m_restorePending = false;
+    std::string m_savedRequest; ///< requestText() last saved or restored
+    RequestSaver m_saver;
 };
 
 } // namespace hp::ui

@@ -9,6 +9,7 @@
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
+#include "core/roi/roiraster.h"
 #include "db/project.h"
 #include "db/roirepository.h"
 #include "ml/acp/acptraining.h"
@@ -26,12 +27,17 @@
 #include "testsupport.h"
 
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QLineEdit>
 #include <QSignalSpy>
 
+#include <opencv2/core.hpp>
 #include <torch/torch.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 using namespace hp;
 using namespace hp::ui;
@@ -162,6 +168,15 @@ private Q_SLOTS:
         square.frameId = frame.id;
         square.region.points = {{20, 20}, {60, 20}, {60, 60}, {20, 60}};
         roi.insertRegion(square);
+        // Frame 9: a hand over the left 60 columns (§5.7's hand filter).
+        db::RoiFrameRecord handFrame{0, "P01_01_frame_0000000010", "P01_01", 10, 160, 96, "", ""};
+        roi.ensureFrame(handFrame);
+        db::RoiRegionRecord hand;
+        hand.frameId = handFrame.id;
+        hand.region.shape = core::RoiShape::Hand;
+        hand.region.category = core::kRoiNoCategory;
+        hand.region.points = {{0, 0}, {60, 0}, {60, 96}, {0, 96}};
+        roi.insertRegion(hand);
 
         m_runner = std::make_unique<JobRunner>();
         m_log = std::make_unique<LogModel>();
@@ -237,8 +252,9 @@ private Q_SLOTS:
         m_view->setSourceFrame(picture(160, 96, 40), QStringLiteral("P01_01"), 5);
         QSignalSpy ended(m_runner.get(), &JobRunner::jobFinished);
         QVERIFY(m_view->compute());
+        // The cache lookup (a miss) comes first, off the compute pool; then the job.
+        QTRY_VERIFY_WITH_TIMEOUT(m_view->computer()->job(0) > 0, kTimeoutMs);
         const int job = m_view->computer()->job(0);
-        QVERIFY(job > 0);
         m_view->cancel();
         QVERIFY(!m_view->property("hpLoading").toBool());
         QTRY_VERIFY_WITH_TIMEOUT(!ended.isEmpty() && ended.last().at(0).toInt() == job, kTimeoutMs);
@@ -312,7 +328,13 @@ private Q_SLOTS:
 
     void requestIsRestored()
     {
-        // The last successful request (frame 7) comes back as a cache hit in a new view.
+        // The last successful request (frame 7), saved off the GUI thread, comes back as a
+        // cache hit in a new view, which does not write the unchanged request again.
+        m_view->requestSaver().waitForDone();
+        const fs::path requestFile = cacheDir() / "view.json";
+        QVERIFY(core::readFile(requestFile).find("\"P01_01:7\"") != std::string::npos);
+        const auto old = fs::last_write_time(requestFile) - std::chrono::hours(24);
+        fs::last_write_time(requestFile, old);
         HeatmapView again(*m_session);
         again.computer()->setPredictorOptions({"cpu", 8, 1});
         QSignalSpy shown(&again, &HeatmapView::mapShown);
@@ -330,6 +352,9 @@ private Q_SLOTS:
         for (const QList<QVariant>& p : progress)
             QVERIFY2(!p.at(2).toString().contains(QLatin1String("loading")),
                      qPrintable(p.at(2).toString()));
+        again.requestSaver().waitForDone();
+        QCOMPARE(again.requestSaver().written(), 0);
+        QVERIFY(fs::last_write_time(requestFile) == old);
     }
 
     void screenshotWaitsForTheRestoredMap()
@@ -357,6 +382,70 @@ private Q_SLOTS:
         QVERIFY(!frameOnly.isNull());
         QVERIFY2(differingPixels(withMap, frameOnly) > 2000,
                  qPrintable(QString::number(differingPixels(withMap, frameOnly))));
+    }
+
+    void cachedMapShowsWhileThePoolIsBusy()
+    {
+        // A long compute job (a t-SNE, an embedding) holds the serialized compute pool: the
+        // cached frame 3 still shows at once, without a job, looked up on the loader thread.
+        std::atomic<bool> release{false};
+        const int blocker = m_runner->submit(QStringLiteral("busy"), [&release](core::Feedback& f) {
+            while (!release) {
+                f.throwIfCanceled();
+                std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            }
+        });
+        QSignalSpy ended(m_runner.get(), &JobRunner::jobFinished);
+        QSignalSpy shown(m_view.get(), &HeatmapView::mapShown);
+        QSignalSpy finished(m_view->computer(), &HeatmapComputer::finished);
+        m_view->setSourceFrame(picture(160, 96, 0), QStringLiteral("P01_01"), 3);
+        QElapsedTimer clock;
+        clock.start();
+        const bool started = m_view->compute();
+        const bool hit = started && finished.wait(10000);
+        const qint64 ms = clock.elapsed();
+        const int job = m_view->computer()->job(0);
+        release = true;
+        QTRY_VERIFY_WITH_TIMEOUT(!ended.isEmpty() && ended.last().at(0).toInt() == blocker,
+                                 kTimeoutMs);
+        QVERIFY2(hit, qPrintable(m_view->status()));
+        qInfo("cache hit shown %lld ms after the request, behind a busy pool", ms);
+        QCOMPARE(shown.size(), 1);
+        QCOMPARE(shown.first().at(2).toBool(), true); // final
+        QCOMPARE(shown.first().at(3).toBool(), true); // from the cache
+        QCOMPARE(job, 0);
+        QVERIFY(!m_view->property("hpLoading").toBool());
+    }
+
+    void handFilterOfAProjectFrame()
+    {
+        // Frame 9's EPIC-ROI annotation has a hand over the left 60 columns: §5.7 skips every
+        // square whose context touches it, so the left edge gets no value (0) while the right
+        // one has; the map is cached under the mask's key, not under the unmasked one.
+        m_view->setSourceFrame(picture(160, 96, 0), QStringLiteral("P01_01"), 9);
+        const auto shown = computeAndWait();
+        QVERIFY2(!shown.isEmpty(), qPrintable(m_view->status()));
+        QCOMPARE(shown.last().at(3).toBool(), false);
+        QCOMPARE(m_view->canvas()->valueAt(0, {10, 48}), 0.0);
+        QVERIFY(m_view->canvas()->valueAt(0, {150, 48}) > 0);
+        ml::HeatmapSettings settings;
+        settings.grid.scales = {40, 64};
+        settings.grid.columns = 6;
+        settings.grid.rows = 4;
+        db::RoiRepository roi(m_session->project()->connection());
+        const cv::Mat gt = core::gtLayer(
+            roi.composedRaster(*roi.frameByName("P01_01_frame_0000000010")), {"1234", 0});
+        cv::Mat mask(gt.size(), CV_8UC1, cv::Scalar(0));
+        mask.setTo(128, gt == core::kGtHand);
+        QVERIFY(cv::countNonZero(mask.colRange(0, 59)) == 59 * 96);
+        QCOMPARE(cv::countNonZero(mask.colRange(61, 160)), 0);
+        QVERIFY(!ml::lookupCachedHeatmap(m_checkpoint, cacheDir(), "P01_01:9", settings, 160, 96));
+        QVERIFY(ml::lookupCachedHeatmap(m_checkpoint, cacheDir(), "P01_01:9", settings, 160, 96,
+                                        &mask));
+        // The same pixels as a loose image have no hand filter: values at the left edge too.
+        m_view->setSourceFrame(picture(160, 96, 0), QStringLiteral("P01_01"), 11);
+        QVERIFY(!computeAndWait().isEmpty());
+        QVERIFY(m_view->canvas()->valueAt(0, {10, 48}) > 0);
     }
 
     void bigMapsRenderShrunk()

@@ -194,9 +194,10 @@ private Q_SLOTS:
         QVERIFY(a.right() <= b.left() + 0.5);
         QCOMPARE(a.width(), 200.0);
         shot = canvas.grab().toImage();
-        QVERIFY(near(shot.pixel(int(a.center().x()), int(a.bottom() - 10)),
+        // Above the colour bar in the bottom-right corner.
+        QVERIFY(near(shot.pixel(int(a.center().x()), int(a.bottom() - 40)),
                      colormapColour(Colormap::Jet, 0)));
-        QVERIFY(near(shot.pixel(int(b.center().x()), int(b.bottom() - 10)),
+        QVERIFY(near(shot.pixel(int(b.center().x()), int(b.bottom() - 40)),
                      colormapColour(Colormap::Jet, 1)));
     }
 
@@ -219,6 +220,84 @@ private Q_SLOTS:
         QVERIFY(std::isnan(canvas.valueAt(0, QPointF(399, 199)))); // the NaN cell
         QVERIFY(std::isnan(canvas.valueAt(0, QPointF(-1, 5))));
         QVERIFY(std::isnan(canvas.valueAt(1, QPointF(10, 10)))); // no layer B
+    }
+
+    void stretchRanges_data()
+    {
+        QTest::addColumn<int>("stretch");
+        QTest::addColumn<double>("lo");
+        QTest::addColumn<double>("hi");
+        // 0..99 with a NaN: ranks round(0.02 * 99) = 2 and round(0.98 * 99) = 97.
+        QTest::newRow("fixed is 0..1") << int(Stretch::Fixed) << 0.0 << 1.0;
+        QTest::newRow("min..max of the finite values") << int(Stretch::MinMax) << 0.0 << 99.0;
+        QTest::newRow("2nd..98th percentile") << int(Stretch::Percentiles) << 2.0 << 97.0;
+    }
+
+    void stretchRanges()
+    {
+        QFETCH(int, stretch);
+        QFETCH(double, lo);
+        QFETCH(double, hi);
+        HeatmapImage heat{101, 1, {}};
+        for (int i = 99; i >= 0; --i) // unsorted
+            heat.values.push_back(float(i));
+        heat.values.push_back(NAN);
+        const auto range = stretchRange(heat, Stretch(stretch));
+        QCOMPARE(range.first, lo);
+        QCOMPARE(range.second, hi);
+        QCOMPARE(stretchRange(HeatmapImage{1, 1, {NAN}}, Stretch(stretch)),
+                 std::make_pair(0.0, 1.0));
+    }
+
+    void canvasStretchesAFlatMap()
+    {
+        // A model predicting about 0.5 everywhere: on the fixed scale both halves are the
+        // middle colour; stretched, they are the first and the last colour, and the colour bar
+        // (bottom right) is drawn from the map's colours.
+        HeatmapCanvas canvas;
+        canvas.resize(400, 200);
+        QImage frame(200, 100, QImage::Format_RGB32);
+        frame.fill(Qt::black);
+        canvas.setFrame(frame);
+        OverlayStyle style;
+        style.opacity = 1;
+        canvas.setOverlayStyle(style);
+        HeatmapImage heat = constant(20, 10, 0.45f);
+        for (int y = 0; y < 10; ++y)
+            for (int x = 10; x < 20; ++x)
+                heat.values[std::size_t(y * 20 + x)] = 0.55f;
+        canvas.setHeatmap(0, heat, QStringLiteral("flat"));
+        QImage shot = canvas.grab().toImage();
+        QVERIFY(near(shot.pixel(100, 100), colormapColour(Colormap::Viridis, 0.45)));
+        QVERIFY(near(shot.pixel(300, 100), colormapColour(Colormap::Viridis, 0.55)));
+        QCOMPARE(canvas.mappedRange(), std::make_pair(0.0, 1.0));
+        // The colour bar in the bottom-right corner holds (nearly: its end pixels are
+        // interpolated) the first and last colours, which the map itself does not.
+        const auto inCorner = [&shot](QRgb colour) {
+            for (int y = 160; y < 200; ++y)
+                for (int x = 240; x < 400; ++x)
+                    if (near(shot.pixel(x, y), colour, 6))
+                        return true;
+            return false;
+        };
+        QVERIFY(inCorner(colormapColour(Colormap::Viridis, 0)));
+        QVERIFY(inCorner(colormapColour(Colormap::Viridis, 1)));
+
+        canvas.setStretch(Stretch::MinMax);
+        QCOMPARE(canvas.mappedRange().first, double(0.45f));
+        QCOMPARE(canvas.mappedRange().second, double(0.55f));
+        shot = canvas.grab().toImage();
+        QVERIFY2(near(shot.pixel(100, 100), colormapColour(Colormap::Viridis, 0)),
+                 qPrintable(hex(shot.pixel(100, 100))));
+        QVERIFY2(near(shot.pixel(300, 100), colormapColour(Colormap::Viridis, 1)),
+                 qPrintable(hex(shot.pixel(300, 100))));
+        // A new map A is stretched anew; B shares A's scale.
+        canvas.setHeatmap(1, constant(20, 10, 1.0f));
+        QCOMPARE(canvas.mappedRange().second, double(0.55f));
+        canvas.setHeatmap(0, constant(20, 10, 0.2f));
+        QCOMPARE(canvas.mappedRange(), std::make_pair(double(0.2f), double(0.2f)));
+        canvas.setStretch(Stretch::Fixed);
+        QCOMPARE(canvas.mappedRange(), std::make_pair(0.0, 1.0));
     }
 
     void graspSelectorLists33Grasps()

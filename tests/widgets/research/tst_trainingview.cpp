@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The training view on the project's jobs table: persisted and headless jobs, lost
 // processes, live curves that grow while another connection (a headless job) writes.
+#include "core/base/feedback.h"
 #include "db/connection.h"
 #include "db/jobrepository.h"
 #include "db/project.h"
 #include "widgets/common/projectsession.h"
+#include "widgets/jobs/joblistmodel.h"
+#include "widgets/jobs/jobpanel.h"
 #include "widgets/jobs/jobrunner.h"
 #include "widgets/log/logmodel.h"
 #include "widgets/plots/lossplot.h"
@@ -15,7 +18,12 @@
 
 #include <QAbstractItemModelTester>
 #include <QComboBox>
+#include <QSignalSpy>
 #include <QTableView>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
 
 using namespace hp;
 using namespace hp::ui;
@@ -115,6 +123,54 @@ private Q_SLOTS:
                      .data()
                      .toString(),
                  QStringLiteral("canceled"));
+    }
+
+    void jobDockListsNewestFirst()
+    {
+        // The dock is two rows high: the newest job is row 0, a selection stays on its job
+        // while jobs are added, and a job that starts is scrolled into view.
+        JobRunner runner;
+        QAbstractItemModelTester tester(runner.model(),
+                                        QAbstractItemModelTester::FailureReportingMode::QtTest);
+        JobPanel panel(runner);
+        panel.resize(500, 110);
+        panel.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&panel));
+        std::atomic<int> released{0}; // jobs 1 and 2 wait until their number is released
+        const auto waitFor = [&released](int job) {
+            return [&released, job](core::Feedback& feedback) {
+                while (released < job) {
+                    feedback.throwIfCanceled();
+                    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+                }
+            };
+        };
+        const int first = runner.submit(QStringLiteral("blocker"), waitFor(1));
+        const int second = runner.submit(QStringLiteral("second"), waitFor(2));
+        QTableView* view = panel.view();
+        view->selectRow(runner.model()->rowOf(first));
+        std::vector<int> ids;
+        for (int i = 0; i < 6; ++i)
+            ids.push_back(runner.submit(QStringLiteral("job %1").arg(i), [](core::Feedback&) {}));
+        const JobListModel* model = runner.model();
+        QCOMPARE(model->index(0, 0).data(JobListModel::JobIdRole).toInt(), ids.back());
+        QCOMPARE(model->index(0, 0).data().toString(), QStringLiteral("job 5"));
+        QCOMPARE(model->rowOf(first), 7);
+        QCOMPARE(view->currentIndex().data(JobListModel::JobIdRole).toInt(), first);
+        QCOMPARE(view->selectionModel()->selectedRows().size(), 1);
+        QCOMPARE(view->selectionModel()->selectedRows().front().row(), 7);
+        QSignalSpy started(&runner, &JobRunner::jobStarted);
+        released = 1;
+        QTRY_VERIFY(started.contains(QList<QVariant>{second}));
+        QCoreApplication::processEvents();
+        const QRect row = view->visualRect(model->index(model->rowOf(second), 0));
+        QVERIFY2(view->viewport()->rect().intersects(row), "the started job is scrolled into view");
+        QCOMPARE(view->currentIndex().data(JobListModel::JobIdRole).toInt(), first);
+        released = 2;
+        runner.waitForDone();
+        QTRY_COMPARE(
+            model->index(model->rowOf(first), JobListModel::StatusColumn).data().toString(),
+            QStringLiteral("succeeded"));
     }
 };
 
