@@ -12,6 +12,14 @@
 #include <exception>
 
 namespace hp::ui {
+namespace {
+
+/// The background integrity check's nice value: the lowest. Nobody waits for it, and at
+/// kLoaderNice it was one more runnable thread beside the GUI thread while the user works
+/// (bench_gui "use" stalls 208-255 ms, mostly run-queue time, at load 6-7).
+constexpr int kCheckNice = 19;
+
+} // namespace
 
 std::unique_ptr<db::Project> openProjectOffThread(const std::filesystem::path& file, bool readOnly)
 {
@@ -78,7 +86,7 @@ void ProjectSession::startIntegrityCheck()
     auto problem = std::make_shared<QString>();
     m_checkFeedback = feedback;
     m_checker.reset(QThread::create([file = m_project->file(), feedback, problem] {
-        core::setThreadNice(kLoaderNice);
+        core::setThreadNice(kCheckNice);
         try {
             db::Project::verify(file, *feedback);
         } catch (const core::CanceledError&) {

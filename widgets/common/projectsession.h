@@ -41,7 +41,7 @@ public:
 
     /// Starts db::Project::verify() of the open project's file (the full integrity check, which
     /// reads every page: 1.3 s warm, 8-10 s cold for 500 MB) on a thread of its own at
-    /// kLoaderNice with its own read-only connection; the views keep working meanwhile.
+    /// nice 19 with its own read-only connection; the views keep working meanwhile.
     /// integrityChecked() tells the result. A new project, closeProject() or the session's
     /// end cancels it (within milliseconds). No-op without a project.
     void startIntegrityCheck();
