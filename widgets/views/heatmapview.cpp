@@ -136,10 +136,12 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     m_compare->addItems({tr("A only"), tr("Swipe A | B"), tr("Side by side")});
     m_opacity->setRange(0, 100);
     m_opacity->setValue(60);
+    m_opacity->setMinimumWidth(60);
     m_opacity->setMaximumWidth(100);
     m_opacity->setToolTip(tr("Opacity of the overlay"));
     m_threshold->setRange(0, 100);
     m_threshold->setValue(5); // near-zero values stay transparent, so the frame shows
+    m_threshold->setMinimumWidth(60);
     m_threshold->setMaximumWidth(100);
     m_threshold->setToolTip(tr("Values below this share of the range are not drawn"));
     m_value->setMinimumWidth(160);
@@ -160,6 +162,9 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
     bar->addWidget(openImage);
     bar->addWidget(openA);
     bar->addWidget(openB);
+    // The longest grasp name would take the sliders' room at 1280 px; the popup shows it whole.
+    m_grasp->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    m_grasp->setMinimumContentsLength(14);
     m_grasp->setMaximumWidth(240);
     bar->addWidget(m_grasp);
     bar->addWidget(m_colormap);
