@@ -42,6 +42,15 @@ QString hex(QRgb c)
     return QStringLiteral("#%1").arg(c & 0xffffff, 6, 16, QLatin1Char('0'));
 }
 
+/// Sizes `canvas` to 400x200 and shows a 200x100 frame of one colour under its overlay.
+void showPlainFrame(HeatmapCanvas& canvas, QColor colour)
+{
+    canvas.resize(400, 200);
+    QImage frame(200, 100, QImage::Format_RGB32);
+    frame.fill(colour);
+    canvas.setFrame(frame);
+}
+
 } // namespace
 
 class TestHeatmapOverlay : public QObject {
@@ -141,10 +150,7 @@ private Q_SLOTS:
     void canvasCompositesOverFrame()
     {
         HeatmapCanvas canvas;
-        canvas.resize(400, 200);
-        QImage frame(200, 100, QImage::Format_RGB32);
-        frame.fill(qRgb(200, 200, 200));
-        canvas.setFrame(frame);
+        showPlainFrame(canvas, QColor(200, 200, 200));
         // A coarse 4x2 preview: left half 0, right half 1.
         HeatmapImage heat{4, 2, {0, 0, 1, 1, 0, 0, 1, 1}};
         OverlayStyle style;
@@ -170,10 +176,7 @@ private Q_SLOTS:
     void canvasSwipeAndSideBySide()
     {
         HeatmapCanvas canvas;
-        canvas.resize(400, 200);
-        QImage frame(200, 100, QImage::Format_RGB32);
-        frame.fill(Qt::black);
-        canvas.setFrame(frame);
+        showPlainFrame(canvas, Qt::black);
         OverlayStyle style;
         style.opacity = 1;
         style.colormap = Colormap::Jet;
@@ -255,10 +258,7 @@ private Q_SLOTS:
         // middle colour; stretched, they are the first and the last colour, and the colour bar
         // (bottom right) is drawn from the map's colours.
         HeatmapCanvas canvas;
-        canvas.resize(400, 200);
-        QImage frame(200, 100, QImage::Format_RGB32);
-        frame.fill(Qt::black);
-        canvas.setFrame(frame);
+        showPlainFrame(canvas, Qt::black);
         OverlayStyle style;
         style.opacity = 1;
         canvas.setOverlayStyle(style);
