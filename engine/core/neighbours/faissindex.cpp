@@ -4,6 +4,7 @@
 
 #include "core/base/error.h"
 #include "core/base/feedback.h"
+#include "core/base/log.h"
 #include "core/base/text.h"
 
 #include <faiss/AutoTune.h>
@@ -25,8 +26,9 @@ namespace hp::core {
 namespace {
 
 using Idx = faiss::Index::idx_t;
-/// Rows normalised and added per call, between which the build polls for cancellation.
-constexpr std::int64_t kAddBatch = 16384;
+/// Rows normalised and added per call, between which the build polls for cancellation and
+/// reports progress (an HNSW build adds a few hundred to a few thousand rows per second).
+constexpr std::int64_t kAddBatch = 2048;
 /// HNSW candidate list per query (FAISS's default 16 is tuned for k = 1; the search asks for
 /// at least 64 candidates anyway).
 constexpr int kEfSearch = 128;
@@ -124,17 +126,75 @@ void checkDescription(const std::string& description, int dim, const std::string
                                             " do not divide the dimension ", codeDim));
 }
 
-/// Sets search defaults that suit an over-fetched top-k (setParameters() overrides them).
-void prepare(faiss::Index& index)
+/// The index itself when it is an HNSW one (possibly after a PCA), else null.
+faiss::IndexHNSW* topHnsw(faiss::Index& index)
 {
     faiss::Index* inner = &index;
     if (auto* pre = dynamic_cast<faiss::IndexPreTransform*>(inner))
         inner = pre->index;
-    if (auto* hnsw = dynamic_cast<faiss::IndexHNSW*>(inner))
+    return dynamic_cast<faiss::IndexHNSW*>(inner);
+}
+
+/// The HNSW graph of the index or of its IVF quantizer (IVF<n>_HNSW<M>), else null.
+faiss::HNSW* hnswGraph(faiss::Index& index)
+{
+    if (faiss::IndexHNSW* hnsw = topHnsw(index))
+        return &hnsw->hnsw;
+    if (faiss::IndexIVF* ivf = faiss::ivflib::try_extract_index_ivf(&index))
+        if (auto* quantizer = dynamic_cast<faiss::IndexHNSW*>(ivf->quantizer))
+            return &quantizer->hnsw;
+    return nullptr;
+}
+
+/// Sets search defaults that suit an over-fetched top-k (parameters override them).
+void prepare(faiss::Index& index)
+{
+    if (faiss::IndexHNSW* hnsw = topHnsw(index))
         hnsw->hnsw.efSearch = kEfSearch;
     if (faiss::IndexIVF* ivf = faiss::ivflib::try_extract_index_ivf(&index)) {
         ivf->nprobe = std::clamp<std::size_t>(ivf->nlist / kProbeFraction, 1, ivf->nlist);
     }
+}
+
+/// A "name=value,..." parameter string split into its build-time and search-time parts.
+struct Parameters {
+    int efConstruction = -1; ///< -1 when not given
+    std::string search;      ///< the rest, for faiss::ParameterSpace
+};
+
+/// Splits `text`, checking efConstruction's value (an integer in [1, kMaxEfConstruction]);
+/// errors are InvalidArgument named `name`.
+Parameters splitParameters(const std::string& text, const std::string& name)
+{
+    Parameters out;
+    std::vector<std::string> search;
+    for (const std::string& item : split(text, ',')) {
+        const std::string_view entry = trim(item);
+        const std::size_t equals = entry.find('=');
+        if (trim(entry.substr(0, equals)) != "efConstruction") {
+            if (!entry.empty())
+                search.emplace_back(entry);
+            continue;
+        }
+        const std::int64_t value =
+            parseInt(equals == std::string_view::npos ? "" : entry.substr(equals + 1), name);
+        if (value < 1 || value > FaissIndex::kMaxEfConstruction)
+            throw InvalidArgument(name, str("efConstruction ", value, " is not in [1, ",
+                                            FaissIndex::kMaxEfConstruction, "]"));
+        out.efConstruction = int(value);
+    }
+    out.search = join(search, ",");
+    return out;
+}
+
+/// Applies search parameters (ParameterSpace syntax) to `index`.
+void setSearchParameters(faiss::Index& index, const std::string& parameters,
+                         const std::string& name)
+{
+    if (!parameters.empty())
+        translated(name, [&] {
+            faiss::ParameterSpace().set_index_parameters(&index, parameters.c_str());
+        });
 }
 
 } // namespace
@@ -154,7 +214,7 @@ bool faissBuiltIn() noexcept
 void requireFaiss() {}
 
 FaissIndex::FaissIndex(std::span<const float> data, std::int64_t rows, int dim,
-                       const std::string& kind, Feedback& feedback)
+                       const std::string& kind, Feedback& feedback, const std::string& parameters)
     : m_impl(std::make_unique<Impl>())
 {
     if (dim < 1 || rows < 0 || data.size() != std::size_t(rows) * std::size_t(dim))
@@ -167,11 +227,27 @@ FaissIndex::FaissIndex(std::span<const float> data, std::int64_t rows, int dim,
     m_impl->description = kind == "flat" ? std::string("Flat") : kind;
     const std::string name = str("FAISS index '", printable(m_impl->description), "'");
     checkDescription(m_impl->description, dim, name);
+    const std::string parametersName = str("FAISS parameters '", printable(parameters), "'");
+    const Parameters given = splitParameters(parameters, parametersName);
     translated(name, [&] {
         m_impl->index.reset(
             faiss::index_factory(dim, m_impl->description.c_str(), faiss::METRIC_INNER_PRODUCT));
         faiss::Index& index = *m_impl->index;
         prepare(index);
+        // Parameters before the build, so that a bad one fails at once, not after minutes.
+        faiss::HNSW* graph = hnswGraph(index);
+        if (given.efConstruction > 0) {
+            if (!graph)
+                throw InvalidArgument(parametersName,
+                                      str("efConstruction needs an HNSW graph, '",
+                                          printable(m_impl->description), "' has none"));
+            graph->efConstruction = given.efConstruction;
+        }
+        setSearchParameters(index, given.search, parametersName);
+        feedback.message(
+            LogLevel::Info,
+            str("building FAISS ", printable(m_impl->description), " over ", rows, " x ", dim,
+                " rows", graph ? str(" (efConstruction ", graph->efConstruction, ")") : "", "..."));
         if (!index.is_trained) {
             feedback.setStage("training");
             const std::int64_t n = std::min(rows, kMaxTrainRows);
@@ -212,11 +288,19 @@ const std::string& FaissIndex::description() const noexcept
     return m_impl->description;
 }
 
+int FaissIndex::efConstruction() const noexcept
+{
+    const faiss::HNSW* graph = hnswGraph(*m_impl->index);
+    return graph ? graph->efConstruction : -1;
+}
+
 void FaissIndex::setParameters(const std::string& parameters)
 {
-    translated(str("FAISS parameters '", printable(parameters), "'"), [&] {
-        faiss::ParameterSpace().set_index_parameters(m_impl->index.get(), parameters.c_str());
-    });
+    const std::string name = str("FAISS parameters '", printable(parameters), "'");
+    if (splitParameters(parameters, name).efConstruction > 0)
+        throw InvalidArgument(name, "efConstruction is a build parameter (give it when building "
+                                    "the index)");
+    setSearchParameters(*m_impl->index, parameters, name);
 }
 
 std::vector<NeighbourHit> FaissIndex::search(std::span<const float> query,

@@ -17,7 +17,8 @@ void requireFaiss()
     throw Error("handprobe was built without FAISS (install libfaiss-dev and rebuild)");
 }
 
-FaissIndex::FaissIndex(std::span<const float>, std::int64_t, int, const std::string&, Feedback&)
+FaissIndex::FaissIndex(std::span<const float>, std::int64_t, int, const std::string&, Feedback&,
+                       const std::string&)
 {
     requireFaiss();
 }
@@ -39,6 +40,11 @@ const std::string& FaissIndex::description() const noexcept
 {
     static const std::string none;
     return none;
+}
+
+int FaissIndex::efConstruction() const noexcept
+{
+    return -1;
 }
 
 void FaissIndex::setParameters(const std::string&) {}

@@ -285,6 +285,120 @@ private Q_SLOTS:
         }
     }
 
+    void faissEfConstructionApplied_data()
+    {
+        QTest::addColumn<QString>("kind");
+        QTest::addColumn<QString>("parameters");
+        QTest::addColumn<int>("efConstruction");
+        QTest::newRow("HNSW default") << "HNSW16"
+                                      << "" << 40;
+        QTest::newRow("HNSW set") << "HNSW16"
+                                  << "efConstruction=16" << 16;
+        QTest::newRow("with a search parameter") << "HNSW16"
+                                                 << " efSearch=32 , efConstruction = 80" << 80;
+        QTest::newRow("after PCA") << "PCA8,HNSW16"
+                                   << "efConstruction=24" << 24;
+        QTest::newRow("IVF's HNSW quantizer") << "IVF8_HNSW8,Flat"
+                                              << "efConstruction=12" << 12;
+        QTest::newRow("last one wins") << "HNSW16"
+                                       << "efConstruction=8,efConstruction=64" << 64;
+        QTest::newRow("no graph") << "IVF8,Flat"
+                                  << "nprobe=2" << -1;
+        QTest::newRow("flat") << "flat"
+                              << "" << -1;
+    }
+    void faissEfConstructionApplied()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        QFETCH(QString, kind);
+        QFETCH(QString, parameters);
+        QFETCH(int, efConstruction);
+        const std::int64_t rows = 1000;
+        const int dim = 16;
+        const auto data = randomRows(rows, dim, 10);
+        Feedback feedback;
+        const FaissIndex index(data, rows, dim, kind.toStdString(), feedback,
+                               parameters.toStdString());
+        QCOMPARE(index.efConstruction(), efConstruction);
+        QCOMPARE(index.size(), rows);
+        // Still a working index: a row finds itself.
+        const std::span<const float> query(data.data() + 7 * dim, std::size_t(dim));
+        const auto hits = index.search(query, {});
+        QCOMPARE(int(hits.size()), 10);
+        QCOMPARE(hits[0].row, std::int64_t(7));
+    }
+
+    void faissRefusesBadParameters_data()
+    {
+        QTest::addColumn<QString>("kind");
+        QTest::addColumn<QString>("parameters");
+        QTest::addColumn<QString>("message");
+        QTest::newRow("efConstruction 0")
+            << "HNSW16"
+            << "efConstruction=0"
+            << "FAISS parameters 'efConstruction=0': efConstruction 0 is not in [1, 4096]";
+        QTest::newRow("efConstruction too large")
+            << "HNSW16"
+            << "efSearch=16,efConstruction=5000"
+            << "FAISS parameters 'efSearch=16,efConstruction=5000': efConstruction 5000 is not "
+               "in [1, 4096]";
+        QTest::newRow("efConstruction not a number")
+            << "HNSW16"
+            << "efConstruction=4O"
+            << "FAISS parameters 'efConstruction=4O': expected an integer, got '4O'";
+        QTest::newRow("efConstruction without a value")
+            << "HNSW16"
+            << "efConstruction"
+            << "FAISS parameters 'efConstruction': expected an integer, got ''";
+        QTest::newRow("efConstruction without a graph")
+            << "IVF8,Flat"
+            << "efConstruction=40"
+            << "FAISS parameters 'efConstruction=40': efConstruction needs an HNSW graph, "
+               "'IVF8,Flat' has none";
+        QTest::newRow("unknown search parameter (FAISS's reason)")
+            << "HNSW16"
+            << "efConstruction=40,noSuchParameter=3"
+            << "FAISS parameters 'efConstruction=40,noSuchParameter=3': ";
+    }
+    void faissRefusesBadParameters()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        QFETCH(QString, kind);
+        QFETCH(QString, parameters);
+        QFETCH(QString, message);
+        const auto data = randomRows(500, 16, 11);
+        Feedback feedback;
+        try {
+            FaissIndex index(data, 500, 16, kind.toStdString(), feedback, parameters.toStdString());
+            QFAIL("no error");
+        } catch (const InvalidArgument& e) {
+            const QString what = QString::fromUtf8(e.what());
+            QVERIFY2(what.startsWith(message), qPrintable(what));
+            QVERIFY2(!what.contains('\n'), qPrintable(what));
+        }
+    }
+
+    void faissEfConstructionIsNotASearchParameter()
+    {
+        if (!faissBuiltIn())
+            QSKIP("built without FAISS");
+        const auto data = randomRows(200, 8, 12);
+        Feedback feedback;
+        FaissIndex index(data, 200, 8, "HNSW8", feedback);
+        try {
+            index.setParameters("efConstruction=64");
+            QFAIL("no error");
+        } catch (const InvalidArgument& e) {
+            QCOMPARE(QString::fromUtf8(e.what()),
+                     QString("FAISS parameters 'efConstruction=64': efConstruction is a build "
+                             "parameter (give it when building the index)"));
+        }
+        QCOMPARE(index.efConstruction(), 40);
+        index.setParameters("efSearch=64");
+    }
+
     void faissRefusesBadShapes()
     {
         if (!faissBuiltIn()) {
