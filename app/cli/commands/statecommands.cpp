@@ -460,15 +460,15 @@ int runNeighbours(const Args& args, CommandContext& ctx)
     if (k < 1)
         throw core::InvalidArgument("-k", "must be >= 1");
 
-    // Exactly one of the two indexes; FAISS's is built (and trained) on every call.
+    // Exactly one of the two indexes; FAISS's is built (and trained) on every call, with its
+    // parameters checked before the build (which says so on stderr and polls Ctrl+C).
     std::optional<core::CosineIndex> exact;
     std::unique_ptr<core::FaissIndex> faiss;
     const auto b0 = std::chrono::steady_clock::now();
     if (useFaiss) {
-        faiss = std::make_unique<core::FaissIndex>(db.values(), db.rows, db.dim,
-                                                   args.value("faiss"), ctx.feedback);
-        if (args.has("faiss-parameters"))
-            faiss->setParameters(args.value("faiss-parameters"));
+        faiss = std::make_unique<core::FaissIndex>(
+            db.values(), db.rows, db.dim, args.value("faiss"), ctx.feedback,
+            args.has("faiss-parameters") ? args.value("faiss-parameters") : std::string());
     } else {
         exact.emplace(db.values(), db.rows, db.dim);
     }
@@ -562,13 +562,18 @@ const CommandRegistration neighboursCommand{{
             .flag("exclude-video", "Leave out the query's video.")
             .optionalValue("faiss", "KIND",
                            "Search with FAISS (when built in): flat is exact like the default "
-                           "search; HNSW32, IVF1024,Flat, IVF1024,PQ64, PCA128,HNSW32, ... are "
-                           "approximate, for millions of rows. The index is built on every "
-                           "call (HNSW and IVF take seconds to minutes).",
+                           "search but slower per query (prefer the default below millions of "
+                           "rows); HNSW32, IVF1024,Flat, IVF256,PQ64, PCA128,HNSW32, ... are "
+                           "approximate. The index is built on every call (Ctrl+C cancels): "
+                           "flat and IVF in seconds; HNSW grows faster than the rows and is "
+                           "slowest on unstructured rows (2 idle cores, 512-d: 20,000 random "
+                           "rows 25 s, 61,000 over 400 s; clustered embeddings faster, see "
+                           "docs/states.md).",
                            "flat")
             .option("faiss-parameters", "P",
-                    "FAISS search parameters, e.g. efSearch=256 (HNSW, default 128) or "
-                    "nprobe=64 (IVF, default lists/16).")
+                    "FAISS parameters, comma-separated: efConstruction=N (HNSW build beam, "
+                    "default 40, 1-4096; the build time grows about linearly with it), "
+                    "efSearch=N (HNSW, default 128), nprobe=N (IVF, default lists/16).")
             .epilog("Example:\n  handprobe neighbours --embeddings crops.npy --query "
                     "P01_01_01_3_0/4 -k 10 --one-per-video --exclude-video --json\n");
     },
