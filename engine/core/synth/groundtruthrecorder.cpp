@@ -250,7 +250,7 @@ std::string GroundTruthRecorder::json() const
     nlohmann::json roi = nlohmann::json::array();
     for (const RoiFrame& r : m_roi) {
         nlohmann::json regions = nlohmann::json::array();
-        for (const RoiRegion& g : r.regions)
+        for (const TrueRoiRegion& g : r.regions)
             regions.push_back(
                 {{"object", g.object},
                  {"category", categoryName(m_scene.objects()[std::size_t(g.object)].category)},

@@ -29,9 +29,10 @@ struct TrueHandTrack {
     int length() const noexcept { return end - start + 1; }
 };
 
-/// One region of an ROI-annotated frame: the object, which of its parts are regions, the
-/// mask file (relative to the ground_truth folder), its positive pixel count and box.
-struct RoiRegion {
+/// One true region of an ROI-annotated frame (not core::RoiRegion, an annotator's outline): the
+/// object, which of its parts are regions, the mask file (relative to the ground_truth folder), its
+/// positive pixel count and box.
+struct TrueRoiRegion {
     int object = 0;
     std::vector<std::string> parts;
     std::string mask;
@@ -46,7 +47,7 @@ struct RoiFrame {
     std::string mask;
     long long positive = 0;
     long long hands = 0;
-    std::vector<RoiRegion> regions;
+    std::vector<TrueRoiRegion> regions;
 };
 
 /// An EPIC-STATES-style label: an object crop (its true box) in one frame with its states.

@@ -125,7 +125,7 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
     ++masks;
     for (const ObjectTruth& o : truth.objects) {
         renderer.roiMask(frame, o.id, mask);
-        RoiRegion region;
+        TrueRoiRegion region;
         region.object = o.id;
         region.box = positiveBounds(mask, region.pixels);
         if (region.pixels == 0)
