@@ -17,7 +17,7 @@ add_custom_command(OUTPUT ${hp_migrations_cpp}
 hp_add_library(hp_db ALIAS db
     SOURCES connection.cpp migrations.cpp project.cpp videorepository.cpp jobrepository.cpp
             detectionrepository.cpp narrationrepository.cpp trackrepository.cpp
-            labelrepository.cpp roirepository.cpp evalrunrepository.cpp
+            labelrepository.cpp roirepository.cpp evalrunrepository.cpp handmask.cpp
             ${hp_migrations_cpp}
     INCLUDE_DIR ${PROJECT_SOURCE_DIR}
     PUBLIC_LIBS hp_core_base hp_core_geom hp_core_imaging hp_core_io hp_core_labels hp_core_roi

@@ -5,7 +5,6 @@
 #include "core/base/text.h"
 
 #include <algorithm>
-#include <cstdio>
 
 namespace hp::app {
 
@@ -33,13 +32,6 @@ std::vector<std::int64_t> parseFrameList(const std::string& text)
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
     return out;
-}
-
-std::string epicFrameName(const std::string& video, std::int64_t index)
-{
-    char number[24];
-    std::snprintf(number, sizeof number, "%010lld", static_cast<long long>(index + 1));
-    return video + "_frame_" + number;
 }
 
 } // namespace hp::app

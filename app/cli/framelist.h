@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Frame selections on the command line and EPIC frame names, shared by `infer` and
-// `export heatmaps`.
+// Frame selections on the command line, shared by `infer` and `export heatmaps`.
 #pragma once
 
 #include <cstdint>
@@ -13,8 +12,5 @@ namespace hp::app {
 /// ":S" takes every S-th). Throws core::InvalidArgument("--frames", ...) for a malformed part
 /// or a range of more than a million frames.
 std::vector<std::int64_t> parseFrameList(const std::string& text);
-
-/// EPIC-ROI's frame names: `<VID>_frame_<1-based number, 10 digits>` for 0-based `index`.
-std::string epicFrameName(const std::string& video, std::int64_t index);
 
 } // namespace hp::app

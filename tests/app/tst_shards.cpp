@@ -3,15 +3,18 @@
 // tiny synthetic world (4 videos of 3 s) with tiny, barely trained checkpoints: the shard
 // partition, 4-shard mining + embedding merged == unsharded, 4-shard EPIC-ROI evaluation
 // merged == unsharded, 3-shard GAO evaluation merged == unsharded (on the shared GAO data),
-// completeness checks, `infer --project` killed and resumed, and
-// `--keep-going`.
+// completeness checks, `infer --project` killed and resumed, `--keep-going`, and
+// `--project-hands`.
 #include "core/base/files.h"
 #include "core/base/shard.h"
 #include "core/base/text.h"
 #include "core/io/npy.h"
 #include "core/roi/greypng.h"
+#include "core/roi/roiregion.h"
 #include "db/connection.h"
+#include "db/handmask.h"
 #include "db/project.h"
+#include "db/videorepository.h"
 
 #include "testsupport.h"
 
@@ -423,6 +426,61 @@ private Q_SLOTS:
             QVERIFY2(bytes(resumed / f) == bytes(reference / f), f.c_str());
         // No temporary file of the killed write is left behind as a map.
         QCOMPARE(filesIn(resumed, ".png").size(), std::size_t(8));
+    }
+
+    /// `infer roi --project-hands` filters each frame with the hands the project stores
+    /// (db::storedHandMask, as the heatmap view does): its maps are byte-equal to a run given
+    /// those masks as files, and differ from an unmasked run. It needs --project.
+    void inferFiltersTheProjectsHands()
+    {
+        const fs::path masks = test::path(m_dir, "hand-masks");
+        fs::create_directories(masks);
+        const std::vector<std::int64_t> frames{10, 40, 70};
+        {
+            db::Project project = db::Project::open(m_whole);
+            const db::VideoRecord video =
+                *db::VideoRepository(project.connection()).findByCode("P01_01");
+            int withHands = 0;
+            for (const std::int64_t index : frames) {
+                const cv::Mat mask = db::storedHandMask(project.connection(), "P01_01", index,
+                                                        {video.width, video.height});
+                if (mask.empty())
+                    continue;
+                ++withHands;
+                core::writeFileAtomic(masks / (core::roiFrameName("P01_01", index) + ".png"),
+                                      core::encodeGreyPng(mask));
+            }
+            QVERIFY2(withHands > 0, "the synth video has confident hands in these frames");
+        }
+        const QStringList common{"infer",     "roi",      "--checkpoint", q(m_acp),
+                                 "--project", q(m_whole), "--video",      "P01_01",
+                                 "--frames",  "10,40,70", "--scales",     "64",
+                                 "--grid",    "3x2",      "--no-cache",   "--npy",
+                                 "--threads", "1",        "--quiet"};
+        const fs::path hands = test::path(m_dir, "maps-hands");
+        const fs::path files = test::path(m_dir, "maps-hand-files");
+        const fs::path plain = test::path(m_dir, "maps-plain");
+        QVERIFY(!runJson(common + QStringList{"--project-hands", "--out", q(hands)}).is_null());
+        QVERIFY(
+            !runJson(common + QStringList{"--hand-mask", q(masks), "--out", q(files)}).is_null());
+        QVERIFY(!runJson(common + QStringList{"--out", q(plain)}).is_null());
+        QCOMPARE(filesIn(hands, ".npy").size(), frames.size());
+        QCOMPARE(filesIn(hands, ".npy"), filesIn(files, ".npy"));
+        int changed = 0;
+        for (const std::string& f : filesIn(hands, ".npy")) {
+            QVERIFY2(bytes(hands / f) == bytes(files / f), f.c_str());
+            changed += bytes(hands / f) != bytes(plain / f);
+        }
+        QVERIFY(changed > 0);
+        const json manifest = json::parse(bytes(hands / "handprobe-infer.json"));
+        QCOMPARE(manifest["settings"]["hand_mask"].get<std::string>(),
+                 std::string("<project hands>"));
+
+        const test::ProcessResult r = test::runHandprobe(
+            {"infer", "roi", "--checkpoint", q(m_acp), "--image", q(masks / "x.png"),
+             "--project-hands", "--out", q(test::path(m_dir, "maps-image"))});
+        QCOMPARE(r.exitCode, 2);
+        QVERIFY2(r.err.contains("--project-hands: needs --project"), qPrintable(r.err));
     }
 
     /// Sharded inference over every video (2 parts): merge-shards lists missing parts and

@@ -4,12 +4,11 @@
 #include "core/base/files.h"
 #include "core/io/npy.h"
 #include "core/roi/roiraster.h"
-#include "core/tracks/trackhands.h"
+#include "core/roi/roiregion.h"
 #include "db/connection.h"
-#include "db/detectionrepository.h"
+#include "db/handmask.h"
 #include "db/project.h"
 #include "db/roirepository.h"
-#include "db/videorepository.h"
 #include "ml/acp/graspclasses.h"
 #include "ml/acp/heatmappredictor.h"
 #include "widgets/common/projectsession.h"
@@ -458,53 +457,17 @@ void HeatmapView::cancel()
 
 std::string HeatmapView::epicName() const
 {
-    // EPIC frame names count from 1, the player from 0.
-    return QStringLiteral("%1_frame_%2")
-        .arg(m_source.videoCode)
-        .arg(m_source.frameNumber + 1, 10, 10, QLatin1Char('0'))
-        .toStdString();
+    return core::roiFrameName(m_source.videoCode.toStdString(), m_source.frameNumber);
 }
 
 cv::Mat HeatmapView::handMask() const
 {
     db::Project* project = m_session.project();
-    if (!project || m_source.videoCode.isEmpty() || m_source.frame.isNull())
+    if (!project || m_source.frame.isNull())
         return {};
-    const cv::Size size(m_source.frame.width(), m_source.frame.height());
-    db::Connection& connection = project->connection();
-    db::RoiRepository roi(connection);
-    if (const std::optional<db::RoiFrameRecord> frame = roi.frameByName(epicName())) {
-        const cv::Mat gt = core::gtLayer(roi.composedRaster(*frame), {"1234", 0});
-        cv::Mat mask(gt.size(), CV_8UC1, cv::Scalar(0));
-        mask.setTo(core::kGtHand, gt == core::kGtHand);
-        if (mask.size() != size)
-            cv::resize(mask, mask, size, 0, 0, cv::INTER_NEAREST);
-        return cv::countNonZero(mask) ? mask : cv::Mat(); // no hand: the same key as none
-    }
-    const std::optional<db::VideoRecord> video =
-        db::VideoRepository(connection).findByCode(m_source.videoCode.toStdString());
-    if (!video)
-        return {};
-    // The player's 0-based frame is the detections' 0-based list index.
-    const std::optional<core::FrameDetections> detections =
-        db::DetectionRepository(connection).frame(video->id, m_source.frameNumber);
-    if (!detections)
-        return {};
-    cv::Mat mask(size, CV_8UC1, cv::Scalar(0));
-    const double threshold = core::TrackHandOptions{}.handThreshold;
-    bool any = false;
-    for (const core::HandDetection& hand : detections->hands) {
-        if (!(hand.score > threshold) || !hand.box.isValid())
-            continue;
-        const core::Box b = hand.box.clamped(0, 1).scaled(size.width, size.height);
-        const cv::Point topLeft(int(std::floor(b.left)), int(std::floor(b.top)));
-        const cv::Point bottomRight(int(std::ceil(b.right)) - 1, int(std::ceil(b.bottom)) - 1);
-        if (bottomRight.x < topLeft.x || bottomRight.y < topLeft.y)
-            continue;
-        cv::rectangle(mask, topLeft, bottomRight, cv::Scalar(core::kGtHand), cv::FILLED);
-        any = true;
-    }
-    return any ? mask : cv::Mat();
+    return db::storedHandMask(project->connection(), m_source.videoCode.toStdString(),
+                              m_source.frameNumber,
+                              {m_source.frame.width(), m_source.frame.height()});
 }
 
 bool HeatmapView::showEpicRoiTruth()

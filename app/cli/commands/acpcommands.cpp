@@ -15,9 +15,11 @@
 #include "core/eval/averageprecision.h"
 #include "core/imaging/pngreader.h"
 #include "core/io/npy.h"
+#include "core/roi/roiregion.h"
 #include "core/video/videoreader.h"
 #include "db/connection.h"
 #include "db/detectionrepository.h"
+#include "db/handmask.h"
 #include "db/jobrepository.h"
 #include "db/project.h"
 #include "db/videorepository.h"
@@ -590,6 +592,7 @@ struct InferFrame {
     fs::path video;          ///< --project: the media file
     std::int64_t index = -1; ///< --project: the 0-based frame index
     std::string cacheId;
+    std::string videoCode; ///< --project: the video's code
 };
 
 struct InferRequest {
@@ -601,8 +604,9 @@ struct InferRequest {
     bool fast = false;
     bool npy = false;
     bool redRule = true;
-    std::optional<fs::path> handMask; ///< a mask file, or a folder of <name>.png
-    fs::path cacheDir;                ///< empty: no cache
+    std::optional<fs::path> handMask;       ///< a mask file, or a folder of <name>.png
+    db::Connection* projectHands = nullptr; ///< --project-hands: the project's stored hands
+    fs::path cacheDir;                      ///< empty: no cache
     ml::PredictorOptions predictor;
     /// Where the run records its settings and frames (--project); empty: nowhere, and no
     /// frame is skipped. Frames whose outputs exist are skipped when the recorded settings
@@ -628,7 +632,9 @@ json inferSettings(const InferRequest& request)
             {"fast", request.fast},
             {"npy", request.npy},
             {"red_rule", request.redRule},
-            {"hand_mask", request.handMask ? request.handMask->string() : std::string()}};
+            {"hand_mask", request.projectHands ? std::string("<project hands>")
+                          : request.handMask   ? request.handMask->string()
+                                               : std::string()}};
 }
 
 /// Whether `manifest` exists and records `settings`.
@@ -648,6 +654,8 @@ bool sameSettings(const fs::path& manifest, const json& settings)
 /// The hand mask of `frame`, or an empty Mat.
 cv::Mat handMaskFor(const InferRequest& request, const InferFrame& frame, cv::Size size)
 {
+    if (request.projectHands)
+        return db::storedHandMask(*request.projectHands, frame.videoCode, frame.index, size);
     if (!request.handMask)
         return {};
     fs::path file = *request.handMask;
@@ -793,10 +801,13 @@ int runInfer(ml::HeatmapKind kind, const Args& args, CommandContext& ctx)
     });
     if (args.has("hand-mask"))
         request.handMask = fs::absolute(args.value("hand-mask"));
+    if (args.has("project-hands") && (args.has("hand-mask") || !args.has("project")))
+        throw UsageError("--project-hands: needs --project, and no --hand-mask");
     request.predictor.device = args.value("device");
     request.predictor.batch = intIn(args, "batch", 0, 65536);
     request.predictor.threads = intIn(args, "threads", 0, 1024);
 
+    std::optional<db::Project> project; // open for the run: --project-hands reads it
     const bool image = args.has("image");
     if (image == args.has("project"))
         throw UsageError("give either --image or --project with --video and --frames");
@@ -805,23 +816,29 @@ int runInfer(ml::HeatmapKind kind, const Args& args, CommandContext& ctx)
         std::error_code ec;
         const auto time = fs::last_write_time(file, ec).time_since_epoch().count();
         request.frames.push_back(
-            {file.stem().string(), file, {}, -1, core::str(file.string(), "@", time)});
+            {file.stem().string(), file, {}, -1, core::str(file.string(), "@", time), {}});
     } else {
         if (!args.has("frames"))
             throw UsageError("--project needs --frames LIST");
         const core::Shard shard = shardOption(args);
-        db::Project project = db::Project::open(args.value("project"));
+        project.emplace(db::Project::open(args.value("project")));
         for (ProjectInferFrame& f :
-             projectInferFrames(project, args.value("video"), args.value("frames")))
+             projectInferFrames(*project, args.value("video"), args.value("frames")))
             if (shard.contains(f.name))
-                request.frames.push_back(
-                    {f.name, {}, std::move(f.media), f.index, core::str(f.video, ":", f.index)});
+                request.frames.push_back({f.name,
+                                          {},
+                                          std::move(f.media),
+                                          f.index,
+                                          core::str(f.video, ":", f.index),
+                                          f.video});
         if (!args.has("no-cache"))
-            request.cacheDir = project.dataDir() / "heatmaps";
+            request.cacheDir = project->dataDir() / "heatmaps";
+        if (args.has("project-hands"))
+            request.projectHands = &project->connection();
         request.keepGoing = args.has("keep-going");
         request.manifest = request.out / shardedPath(kInferManifest, shard);
         request.manifestContent = {{"kind", "infer"},
-                                   {"project", project.file().string()},
+                                   {"project", project->file().string()},
                                    {"video", args.value("video")},
                                    {"frames", args.value("frames")},
                                    {"shard", shard.text()},
@@ -887,6 +904,10 @@ CommandLine inferOptions(const std::string& kind, const std::string& summary,
         .option("hand-mask", "PNG|DIR",
                 "Skip patches whose context touches 128 (hands) in "
                 "this mask, or DIR/<name>.png per frame.")
+        .flag("project-hands",
+              "With --project: skip patches whose context touches the frame's hands as the "
+              "project stores them (the EPIC-ROI hand layer of an annotated frame, else the "
+              "hand detections scoring above 0.1), as the heatmap view does.")
         .option("device", "DEV", "cpu, cuda or cuda:N.", "cpu")
         .option("batch", "N", "Patches per network call (0: by device).", "0")
         .option("threads", "N", "LibTorch threads (0: all cores).", "0")
@@ -967,7 +988,7 @@ std::vector<ProjectInferFrame> projectInferFrames(db::Project& project, const st
                 break; // every video: the list applies up to each one's length
             }
             out.push_back(
-                {epicFrameName(v.code, index), v.code, index, project.resolvePath(v.path)});
+                {core::roiFrameName(v.code, index), v.code, index, project.resolvePath(v.path)});
         }
     return out;
 }
@@ -1123,17 +1144,18 @@ void demoInfer(DemoContext& demo)
     const std::size_t step = std::max<std::size_t>(1, all.size() / wanted);
     for (std::size_t i = 0; i < all.size() && roi.frames.size() < wanted; i += step) {
         const std::string& name = all[i].first;
-        const auto cut = name.find("_frame_");
+        const std::optional<core::RoiFrameName> parsed = core::parseRoiFrameName(name);
         const std::optional<db::VideoRecord> video =
-            cut == std::string::npos ? std::nullopt : videos.findByCode(name.substr(0, cut));
+            parsed ? videos.findByCode(parsed->video) : std::nullopt;
         if (!video)
             continue;
-        const std::int64_t index = core::parseInt(name.substr(cut + 7), "frame") - 1;
+        const std::int64_t index = parsed->frame - 1;
         roi.frames.push_back({name,
                               {},
                               demo.project.resolvePath(video->path),
                               index,
-                              core::str(video->code, ":", index)});
+                              core::str(video->code, ":", index),
+                              video->code});
     }
     if (roi.frames.empty()) {
         demo.summary.emplace_back("heatmaps", "skipped (no ROI-annotated frames)");

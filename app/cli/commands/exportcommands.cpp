@@ -15,6 +15,7 @@
 #include "core/base/files.h"
 #include "core/base/text.h"
 #include "core/io/csv.h"
+#include "core/roi/roiregion.h"
 #include "core/video/videoreader.h"
 #include "db/connection.h"
 #include "db/evalrunrepository.h"
@@ -243,7 +244,7 @@ heatmapFrames(db::Project& project, const std::vector<db::VideoRecord>& videos, 
             throw core::InvalidArgument("--frames",
                                         core::str("frame ", index, " is beyond the ",
                                                   video.frameCount, " frames of ", video.code));
-        const std::string name = epicFrameName(video.code, index);
+        const std::string name = core::roiFrameName(video.code, index);
         if (shard.contains(name))
             out[video.code].push_back({name, index});
     };

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace hp::core {
@@ -80,6 +81,13 @@ std::optional<RoiFrameName> parseRoiFrameName(std::string_view name)
         !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
         return std::nullopt;
     return RoiFrameName{std::string(name.substr(0, marker)), parseInt(digits, "frame number")};
+}
+
+std::string roiFrameName(std::string_view video, std::int64_t index)
+{
+    char number[24];
+    std::snprintf(number, sizeof number, "%010lld", static_cast<long long>(index + 1));
+    return str(video, "_frame_", number);
 }
 
 std::size_t minimumPoints(RoiShape shape) noexcept

@@ -85,6 +85,9 @@ struct RoiFrameName {
     std::int64_t frame = 0;
 };
 std::optional<RoiFrameName> parseRoiFrameName(std::string_view name);
+/// The EPIC-ROI name of 0-based frame `index` of `video`: `<video>_frame_<index + 1, 10
+/// digits>` (EPIC numbers frames from 1; the HOA lists and the player from 0).
+std::string roiFrameName(std::string_view video, std::int64_t index);
 
 /// Checks a region before it is stored or rasterised; throws InvalidArgument("<what>",
 /// reason) for non-finite or huge coordinates, too few or too many points, a width outside

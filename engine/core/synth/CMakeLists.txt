@@ -17,5 +17,5 @@ hp_add_core_module(synth
         groundtruthrecorder.cpp
         worldgenerator.cpp
     PUBLIC_LIBS hp_core_geom hp_core_base opencv_core
-    PRIVATE_LIBS hp_core_io hp_core_video opencv_imgproc opencv_imgcodecs
+    PRIVATE_LIBS hp_core_io hp_core_roi hp_core_video opencv_imgproc opencv_imgcodecs
                  nlohmann_json::nlohmann_json Threads::Threads)

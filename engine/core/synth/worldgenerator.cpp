@@ -7,6 +7,7 @@
 #include "core/base/text.h"
 #include "core/io/csv.h"
 #include "core/io/hoa.h"
+#include "core/roi/roiregion.h"
 #include "core/synth/detectionsimulator.h"
 #include "core/synth/groundtruthrecorder.h"
 #include "core/synth/renderer.h"
@@ -71,13 +72,6 @@ std::string decimal(double value)
     return s;
 }
 
-std::string frameName(const std::string& videoId, int frame)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "_frame_%010d", frame + 1);
-    return videoId + text;
-}
-
 void writePng(const fs::path& file, const cv::Mat& mask)
 {
     std::vector<uchar> bytes;
@@ -119,7 +113,7 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
     if (roi.positive == 0)
         return;
     roi.hands = cv::countNonZero(mask == 128);
-    const std::string name = frameName(videoId, frame.index);
+    const std::string name = roiFrameName(videoId, frame.index);
     roi.mask = "roi/" + name + ".png";
     writePng(gtDir / roi.mask, mask);
     ++masks;

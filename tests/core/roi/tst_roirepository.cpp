@@ -1,13 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // RoiRepository: frames, regions stored exactly (ids and uids survive undo), raster layers,
-// and the composition of imported masks with drawn regions.
+// the composition of imported masks with drawn regions, and the stored hands of a frame
+// (db::storedHandMask).
 #include "core/base/error.h"
 #include "core/base/files.h"
 #include "core/imaging/pngreader.h"
+#include "core/io/hoa.h"
 #include "core/roi/greypng.h"
+#include "core/roi/roiraster.h"
 #include "db/connection.h"
+#include "db/detectionrepository.h"
+#include "db/handmask.h"
 #include "db/project.h"
 #include "db/roirepository.h"
+#include "db/videorepository.h"
 
 #include "testsupport.h"
 
@@ -68,6 +74,75 @@ private Q_SLOTS:
         db::RoiRegionRecord bad{0, f.id, "", {RoiShape::Hand, 1, "", 25, false, {{0, 0}}}};
         QVERIFY_THROWS_EXCEPTION(core::InvalidArgument, repo.insertRegion(bad));
         QCOMPARE(repo.annotationCounts().at(f.id), (std::pair<int, int>(1, 0)));
+    }
+
+    void frameNamesRoundTrip()
+    {
+        QCOMPARE(core::roiFrameName("P01_11", 3279), std::string("P01_11_frame_0000003280"));
+        const std::optional<core::RoiFrameName> back =
+            core::parseRoiFrameName(core::roiFrameName("P30_101", 0) + ".png");
+        QVERIFY(back);
+        QCOMPARE(back->video, std::string("P30_101"));
+        QCOMPARE(back->frame, std::int64_t(1)); // EPIC counts from 1
+    }
+
+    /// The hand filter's mask: an annotated frame's hand layer wins over its detections;
+    /// otherwise the confident hand boxes, filled; nothing known gives an empty Mat.
+    void storedHandMaskPrefersTheAnnotation()
+    {
+        db::Project p = newProject();
+        db::Connection& c = p.connection();
+        core::FrameDetections frame;
+        frame.videoId = "P01_11";
+        core::HandDetection confident;
+        confident.box = {0.25, 0.5, 0.5, 1.0}; // x 8..15, y 8..15 at 32x16
+        confident.score = 0.9f;
+        core::HandDetection unsure = confident;
+        unsure.box = {0.75, 0, 1, 0.5};
+        unsure.score = 0.05f; // at most TrackHandOptions::handThreshold (0.1): skipped
+        frame.hands = {confident, unsure};
+        db::writeTransaction(c, [&] {
+            const std::int64_t video =
+                db::VideoRepository(c).add({0, "P01_11", "P01", "v.mp4", "file", 30, 20, 32, 16});
+            db::DetectionSource source;
+            source.videoId = video;
+            source.format = "epic-hoa";
+            source.path = "synthetic";
+            source.frameCount = 10;
+            std::vector<db::DetectionFrameRow> rows;
+            for (int f = 0; f < 10; ++f) {
+                frame.frameNumber = f + 1;
+                rows.push_back({f, 2, 0, core::encodeDetections(frame)});
+            }
+            db::DetectionRepository(c).addVideo(source, rows);
+        });
+        const cv::Size size(32, 16);
+        const cv::Mat boxes = db::storedHandMask(c, "P01_11", 4, size);
+        QCOMPARE(boxes.size(), size);
+        QCOMPARE(boxes.type(), CV_8UC1);
+        QCOMPARE(cv::countNonZero(boxes), 8 * 8);
+        QCOMPARE(cv::countNonZero(boxes(cv::Rect(8, 8, 8, 8)) == core::kGtHand), 8 * 8);
+        QVERIFY(db::storedHandMask(c, "P01_11", 12, size).empty()); // no detections stored
+        QVERIFY(db::storedHandMask(c, "P02_01", 4, size).empty());  // no such video
+
+        // Frame 4 (0-based) is EPIC frame 5: annotate a hand over the left 4 columns at 16x8.
+        db::RoiRepository roi(c);
+        db::RoiFrameRecord annotated{0, "P01_11_frame_0000000005", "P01_11", 5, 16, 8, "", ""};
+        roi.ensureFrame(annotated);
+        db::RoiRegionRecord hand;
+        hand.frameId = annotated.id;
+        hand.region.shape = RoiShape::Hand;
+        hand.region.category = core::kRoiNoCategory;
+        hand.region.points = {{0, 0}, {4, 0}, {4, 8}, {0, 8}};
+        roi.insertRegion(hand);
+        const cv::Mat outlined = db::storedHandMask(c, "P01_11", 4, size);
+        QCOMPARE(outlined.size(), size); // scaled to the frame, nearest neighbour
+        QCOMPARE(cv::countNonZero(outlined.colRange(0, 7) == core::kGtHand), 7 * 16);
+        QCOMPARE(cv::countNonZero(outlined.colRange(10, 32)), 0); // the detection's box is not
+        // An annotated frame without a hand region has no hands, whatever was detected.
+        db::RoiFrameRecord plain{0, "P01_11_frame_0000000006", "P01_11", 6, 16, 8, "", ""};
+        roi.ensureFrame(plain);
+        QVERIFY(db::storedHandMask(c, "P01_11", 5, size).empty());
     }
 
     /// Imported masks plus drawn regions give one raster; setRaster stores all ten layers.
