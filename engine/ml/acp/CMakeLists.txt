@@ -14,7 +14,6 @@ hp_add_ml_module(acp
         detail/acplosses.cpp
         detail/acpbatch.cpp
         detail/modelcheckpoint.cpp
-        detail/plateau.cpp
         graspclassifier.cpp
         heatmapaccumulator.cpp
         acppredictor.cpp

@@ -9,7 +9,7 @@
 #include "ml/acp/detail/acpnet.h"
 #include "ml/acp/detail/graspmodel.h"
 #include "ml/acp/detail/modelcheckpoint.h"
-#include "ml/acp/detail/plateau.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/acp/detail/prefetcher.h"
 #include "ml/base/runtime.h"
 #include "ml/models/detail/statedict.h"

@@ -4,6 +4,7 @@
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/text.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/base/runtime.h"
 #include "ml/states/samplerng.h"
 #include "ml/states/samplers.h"
@@ -12,7 +13,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace hp::ml {
 namespace {
@@ -135,40 +135,6 @@ std::vector<ProbeExample> selectProbeExamples(std::span<const ProbeSample> train
     return out;
 }
 
-PlateauScheduler::PlateauScheduler(double lr, double factor, int patience, double threshold,
-                                   int cooldown, double minLr)
-    : m_lr(lr)
-    , m_factor(factor)
-    , m_threshold(threshold)
-    , m_minLr(minLr)
-    , m_patience(patience)
-    , m_cooldown(cooldown)
-    , m_best(std::numeric_limits<double>::infinity())
-{
-}
-
-double PlateauScheduler::step(double metric)
-{
-    if (metric < m_best * (1 - m_threshold)) {
-        m_best = metric;
-        m_bad = 0;
-    } else {
-        ++m_bad;
-    }
-    if (m_cooldownLeft > 0) {
-        --m_cooldownLeft;
-        m_bad = 0;
-    }
-    if (m_bad > m_patience) {
-        const double next = std::max(m_lr * m_factor, m_minLr);
-        if (m_lr - next > 1e-8)
-            m_lr = next;
-        m_cooldownLeft = m_cooldown;
-        m_bad = 0;
-    }
-    return m_lr;
-}
-
 ProbeResult runLinearProbe(std::span<const float> features, int dim,
                            std::span<const ProbeSample> samples, const ProbeConfig& config,
                            core::Feedback& feedback)
@@ -238,7 +204,7 @@ ProbeResult runLinearProbe(std::span<const float> features, int dim,
         torch::optim::AdamW adamw(
             classifier->parameters(),
             torch::optim::AdamWOptions(config.lr).weight_decay(config.weightDecay));
-        PlateauScheduler plateau(config.lr, 0.1, 10, 1e-3, 5, 1e-5);
+        detail::PlateauScheduler plateau({0.1, 10, 1e-3, 5, 1e-5});
         ProbeRun best;
         best.seed = seed;
         best.trainExamples = std::int64_t(examples.size());
@@ -269,9 +235,7 @@ ProbeResult runLinearProbe(std::span<const float> features, int dim,
                 lossSum += loss.item<double>();
                 ++batches;
             }
-            const double lr = plateau.step(lossSum / std::max(1, batches));
-            for (auto& group : adamw.param_groups())
-                static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
+            plateau.step(lossSum / std::max(1, batches), adamw);
             classifier->eval();
             // Without validation samples the last epoch is taken (each epoch replaces it).
             const core::StatesApResult val =

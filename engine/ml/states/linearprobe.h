@@ -94,21 +94,4 @@ ProbeResult runLinearProbe(std::span<const float> features, int dim,
                            std::span<const ProbeSample> samples, const ProbeConfig& config,
                            core::Feedback& feedback);
 
-/// ReduceLROnPlateau (mode min, relative threshold) as PyTorch implements it.
-class PlateauScheduler {
-public:
-    PlateauScheduler(double lr, double factor, int patience, double threshold, int cooldown,
-                     double minLr);
-    /// Feeds one epoch's metric; returns the learning rate to use next.
-    double step(double metric);
-    double lr() const noexcept { return m_lr; }
-
-private:
-    double m_lr, m_factor, m_threshold, m_minLr;
-    int m_patience, m_cooldown;
-    double m_best;
-    int m_bad = 0;
-    int m_cooldownLeft = 0;
-};
-
 } // namespace hp::ml

@@ -12,7 +12,7 @@
 #include "ml/acp/detail/acplosses.h"
 #include "ml/acp/detail/acpnet.h"
 #include "ml/acp/detail/modelcheckpoint.h"
-#include "ml/acp/detail/plateau.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/acp/graspclassifier.h"
 #include "ml/models/detail/statedict.h"
 

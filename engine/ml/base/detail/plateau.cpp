@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "ml/acp/detail/plateau.h"
+#include "ml/base/detail/plateau.h"
 
 #include <algorithm>
 
