@@ -4,11 +4,11 @@
 #include "ml/acp/heatmappredictor.h"
 #include "widgets/heatmaps/heatmapimage.h"
 #include "widgets/jobs/jobrunner.h"
+#include "widgets/video/serialloader.h"
 
 #include <QImage>
 #include <QObject>
 #include <QString>
-#include <QThreadPool>
 #include <QTimer>
 
 #include <array>
@@ -101,7 +101,7 @@ private:
     std::array<bool, 2> m_lookups{};         ///< a cache lookup of the layer is under way
     std::array<std::uint64_t, 2> m_tokens{}; ///< passes of older jobs are dropped
     QTimer m_poll;
-    QThreadPool m_loader; ///< the cache lookups, one at a time (milliseconds each)
+    SerialLoader m_loader; ///< the cache lookups, one at a time (milliseconds each)
 };
 
 /// The RGB pixels of `image` as CV_8UC3 (a copy). Thread-safe.

@@ -60,13 +60,9 @@ struct RequestSaver::Shared {
 RequestSaver::RequestSaver()
     : m_shared(std::make_shared<Shared>())
 {
-    m_pool.setMaxThreadCount(1);
 }
 
-RequestSaver::~RequestSaver()
-{
-    m_pool.waitForDone();
-}
+RequestSaver::~RequestSaver() = default; // m_writer waits for the write in progress
 
 void RequestSaver::save(const fs::path& dir, std::string name, std::string text,
                         std::string frameName, const QImage& frame)
@@ -77,12 +73,12 @@ void RequestSaver::save(const fs::path& dir, std::string name, std::string text,
     if (m_shared->writing)
         return;
     m_shared->writing = true;
-    m_pool.start([shared = m_shared] { shared->drain(); });
+    m_writer.start([shared = m_shared] { shared->drain(); });
 }
 
 void RequestSaver::waitForDone()
 {
-    m_pool.waitForDone();
+    m_writer.waitForDone();
 }
 
 int RequestSaver::written() const

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "widgets/video/serialloader.h"
+
 #include <QImage>
-#include <QThreadPool>
 
 #include <filesystem>
 #include <memory>
@@ -35,7 +36,7 @@ public:
 private:
     struct Shared;
     std::shared_ptr<Shared> m_shared;
-    QThreadPool m_pool;
+    SerialLoader m_writer;
 };
 
 } // namespace hp::ui
