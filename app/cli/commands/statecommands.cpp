@@ -565,10 +565,11 @@ const CommandRegistration neighboursCommand{{
                            "search but slower per query (prefer the default below millions of "
                            "rows); HNSW32, IVF1024,Flat, IVF256,PQ64, PCA128,HNSW32, ... are "
                            "approximate. The index is built on every call (Ctrl+C cancels): "
-                           "flat and IVF in seconds; HNSW grows faster than the rows and is "
-                           "slowest on unstructured rows (2 idle cores, 512-d: 20,000 random "
-                           "rows 25 s, 61,000 over 400 s; clustered embeddings faster, see "
-                           "docs/states.md).",
+                           "flat and IVF take seconds; an HNSW build grows with rows x "
+                           "efConstruction and is far slower on unstructured rows (512-d, 2 "
+                           "cores: clustered rows like embeddings 20,000 in 6.5 CPU s, 61,000 "
+                           "in 21 CPU s; random rows 20,000 in 47 CPU s, 61,000 over 400 s "
+                           "wall; docs/states.md).",
                            "flat")
             .option("faiss-parameters", "P",
                     "FAISS parameters, comma-separated: efConstruction=N (HNSW build beam, "
