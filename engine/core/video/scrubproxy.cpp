@@ -15,10 +15,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -70,7 +74,74 @@ std::string header(int width, int height, std::uint64_t frames, std::uint64_t so
     return out;
 }
 
+/// An exclusive flock on a lock file beside one proxy, held while a builder checks and builds
+/// it. flock, not fcntl: two opens in one process exclude each other too (the GUI's lazy
+/// builder and its proxies job). The holder removes the file on release; a waiter woken on a
+/// removed file (its inode is no longer the one the name points at) locks the new one.
+class BuildLock {
+public:
+    /// Takes the lock on `file`, waiting while another holds it (`waited` is then set),
+    /// polling `feedback` for cancel. Throws FileError when the file cannot be made or locked.
+    BuildLock(fs::path file, Feedback& feedback, bool& waited)
+        : m_file(std::move(file))
+    {
+        for (;;) {
+            m_fd = ::open(m_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+            if (m_fd < 0)
+                throw FileError(m_file,
+                                str("cannot create the build lock: ", std::strerror(errno)));
+            while (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
+                const int error = errno;
+                if (error != EWOULDBLOCK && error != EINTR)
+                    fail(str("cannot lock: ", std::strerror(error)));
+                waited = true;
+                if (feedback.isCanceled())
+                    fail({}); // throws CanceledError
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            }
+            struct stat held {};
+            struct stat named {};
+            if (::fstat(m_fd, &held) == 0 && ::stat(m_file.c_str(), &named) == 0 &&
+                held.st_dev == named.st_dev && held.st_ino == named.st_ino)
+                return;
+            ::close(m_fd); // the last holder removed it while we waited
+        }
+    }
+    BuildLock(const BuildLock&) = delete;
+    BuildLock& operator=(const BuildLock&) = delete;
+    ~BuildLock()
+    {
+        ::unlink(m_file.c_str()); // while still held, so no one locks a name about to vanish
+        ::close(m_fd);
+    }
+
+private:
+    /// Closes the file and throws FileError with `reason`, or CanceledError when it is empty.
+    [[noreturn]] void fail(const std::string& reason)
+    {
+        ::close(m_fd);
+        if (reason.empty())
+            throw CanceledError();
+        throw FileError(m_file, reason);
+    }
+
+    fs::path m_file;
+    int m_fd = -1;
+};
+
+/// ScrubProxy::open's reason without the file name it starts with.
+std::string withoutFile(const std::string& whyNot, const fs::path& proxyFile)
+{
+    const std::string prefix = proxyFile.string() + ": ";
+    return whyNot.rfind(prefix, 0) == 0 ? whyNot.substr(prefix.size()) : whyNot;
+}
+
 } // namespace
+
+fs::path scrubProxyDir(const fs::path& projectDataDir)
+{
+    return projectDataDir / "proxies";
+}
 
 fs::path scrubProxyPath(const fs::path& proxyDir, const fs::path& video)
 {
@@ -246,6 +317,47 @@ void buildScrubProxy(VideoReader& source, const fs::path& proxyFile,
     writer.write(index);
     writer.write(footer);
     writer.commit();
+}
+
+ScrubProxyReport ensureScrubProxy(VideoReader& source, const fs::path& proxyFile,
+                                  const ScrubProxyOptions& options, bool force, Feedback& feedback)
+{
+    ScrubProxyReport report;
+    if (source.info().isFrameFolder) {
+        report.state = ScrubProxyState::NotNeeded;
+        return report;
+    }
+    const std::int64_t frames = source.info().frameCount;
+    const auto valid = [&](std::string* whyNot) {
+        if (!ScrubProxy::open(proxyFile, source.path(), frames, whyNot))
+            return false;
+        std::error_code ec;
+        report.frames = frames;
+        report.bytes = fs::file_size(proxyFile, ec);
+        return true;
+    };
+    std::string whyNot;
+    if (!force && valid(&whyNot))
+        return report;
+    std::error_code ec;
+    fs::create_directories(proxyFile.parent_path(), ec);
+    if (ec)
+        throw FileError(proxyFile.parent_path(), "cannot create the folder: " + ec.message());
+    bool waited = false;
+    const BuildLock lock(fs::path(proxyFile) += ".lock", feedback, waited);
+    if (waited && valid(nullptr)) {
+        report.state = ScrubProxyState::BuiltElsewhere;
+        return report;
+    }
+    report.reason = force ? std::string("rebuild forced") : withoutFile(whyNot, proxyFile);
+    const auto start = std::chrono::steady_clock::now();
+    buildScrubProxy(source, proxyFile, options, feedback);
+    report.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    report.state = ScrubProxyState::Built;
+    report.frames = frames;
+    report.bytes = fs::file_size(proxyFile, ec);
+    return report;
 }
 
 } // namespace hp::core

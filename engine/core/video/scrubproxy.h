@@ -80,7 +80,12 @@ private:
     std::vector<unsigned char> m_buffer; ///< the JPEG being decoded, reused
 };
 
-/// The proxy file of `video` in `proxyDir` (the project passes `<project>.data/proxies/`):
+/// The folder of a project's scrub proxies: `<project>.data/proxies/` for the project data
+/// folder `projectDataDir` (db::Project::dataDir()). The one place the GUI players and the
+/// `handprobe proxies` command agree on it.
+std::filesystem::path scrubProxyDir(const std::filesystem::path& projectDataDir);
+
+/// The proxy file of `video` in `proxyDir` (the project passes scrubProxyDir()):
 /// `<file name>-<hash of the absolute path>.hpscrub`.
 std::filesystem::path scrubProxyPath(const std::filesystem::path& proxyDir,
                                      const std::filesystem::path& video);
@@ -94,5 +99,35 @@ std::filesystem::path scrubProxyPath(const std::filesystem::path& proxyDir,
 /// per frame.
 void buildScrubProxy(VideoReader& source, const std::filesystem::path& proxyFile,
                      const ScrubProxyOptions& options, Feedback& feedback);
+
+/// What ensureScrubProxy found or did.
+enum class ScrubProxyState {
+    UpToDate,       ///< the proxy was valid: nothing written
+    Built,          ///< built (it was missing, stale or damaged, or the build was forced)
+    BuiltElsewhere, ///< another builder held the proxy's lock and left a valid proxy
+    NotNeeded,      ///< a frame folder: its frames are all-intra already
+};
+
+/// The outcome of ensureScrubProxy for one video.
+struct ScrubProxyReport {
+    ScrubProxyState state = ScrubProxyState::UpToDate;
+    /// Why it was built: ScrubProxy::open's refusal without the file name ("no proxy yet",
+    /// "built from another version of the video ..."), or "rebuild forced".
+    std::string reason;
+    std::int64_t frames = 0; ///< frames in the proxy
+    std::uint64_t bytes = 0; ///< the proxy file's size
+    double seconds = 0;      ///< wall time of the build (0 when nothing was built)
+};
+
+/// Makes `proxyFile` a valid proxy of `source`'s video: leaves a valid one alone (unless
+/// `force`), else builds it with buildScrubProxy (same errors, same cancellation: nothing
+/// half-written is left). While it checks and builds it holds an exclusive lock on
+/// `proxyFile` + ".lock" (flock: it excludes other processes and other opens in this
+/// process; the file is removed afterwards), so two builders of one proxy (the GUI's lazy
+/// builder, a `handprobe proxies` run or the GUI's proxies job) never build it twice: the
+/// second waits, polling `feedback` for cancel every 100 ms, then finds the first one's proxy
+/// valid (BuiltElsewhere). Blocking; one call per thread.
+ScrubProxyReport ensureScrubProxy(VideoReader& source, const std::filesystem::path& proxyFile,
+                                  const ScrubProxyOptions& options, bool force, Feedback& feedback);
 
 } // namespace hp::core

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // ScrubProxy: proxy frame k is decoder frame k (across GOPs, both directions), the scaled
-// proxy of a large video, and refusal of stale, truncated, garbage and damaged proxies.
+// proxy of a large video, and refusal of stale, truncated, garbage and damaged proxies;
+// ensureScrubProxy skips valid proxies and waits for another builder of the same one.
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/video/scrubproxy.h"
@@ -13,7 +14,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 using namespace hp::core;
 namespace fs = std::filesystem;
@@ -213,6 +220,87 @@ private Q_SLOTS:
         QVERIFY_THROWS_EXCEPTION(InvalidArgument,
                                  buildScrubProxy(*reader, hp::test::path(m_dir, "f.hpscrub"),
                                                  ScrubProxyOptions{}, feedback));
+    }
+
+    /// ensureScrubProxy builds a missing proxy, leaves a valid one untouched (same mtime),
+    /// rebuilds it when forced, and names nothing for a frame folder.
+    void ensureBuildsOnlyWhatIsNeeded()
+    {
+        const fs::path file = hp::test::path(m_dir, "ensure/pattern.hpscrub");
+        auto reader = VideoReader::open(video());
+        Feedback feedback;
+        ScrubProxyReport r = ensureScrubProxy(*reader, file, {}, false, feedback);
+        QCOMPARE(r.state, ScrubProxyState::Built);
+        QCOMPARE(r.reason, std::string("no proxy yet"));
+        QCOMPARE(r.frames, std::int64_t(kFrames));
+        QCOMPARE(r.bytes, std::uint64_t(fs::file_size(file)));
+        QVERIFY(ScrubProxy::open(file, video(), kFrames));
+        QVERIFY(!fs::exists(fs::path(file) += ".lock")); // the lock file is removed
+        const auto mtime = fs::last_write_time(file);
+
+        r = ensureScrubProxy(*reader, file, {}, false, feedback);
+        QCOMPARE(r.state, ScrubProxyState::UpToDate);
+        QCOMPARE(r.frames, std::int64_t(kFrames));
+        QCOMPARE(fs::last_write_time(file), mtime);
+
+        r = ensureScrubProxy(*reader, file, {}, true, feedback);
+        QCOMPARE(r.state, ScrubProxyState::Built);
+        QCOMPARE(r.reason, std::string("rebuild forced"));
+        QVERIFY(fs::last_write_time(file) != mtime);
+
+        const fs::path folder = hp::test::path(m_dir, "ensure-frames");
+        hp::test::writePatternFolder(folder, 64, 32, 2, ".jpg");
+        auto frames = VideoReader::open(folder);
+        QCOMPARE(ensureScrubProxy(*frames, hp::test::path(m_dir, "ensure/f.hpscrub"), {}, false,
+                                  feedback)
+                     .state,
+                 ScrubProxyState::NotNeeded);
+    }
+
+    /// While another builder holds the proxy's lock (taken here as the header says: flock on
+    /// `<proxy>.lock`), ensureScrubProxy waits, then takes that builder's proxy without
+    /// building; a cancel while waiting stops it.
+    void ensureWaitsForAnotherBuilder()
+    {
+        const fs::path file = hp::test::path(m_dir, "waiting/pattern.hpscrub");
+        const fs::path lockFile = fs::path(file) += ".lock";
+        fs::create_directories(file.parent_path());
+        const int fd = ::open(lockFile.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        QVERIFY(fd >= 0);
+        QCOMPARE(::flock(fd, LOCK_EX | LOCK_NB), 0);
+
+        std::atomic<int> state{-1};
+        std::thread waiter([&] {
+            auto reader = VideoReader::open(video());
+            Feedback feedback;
+            state = int(ensureScrubProxy(*reader, file, {}, false, feedback).state);
+        });
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        QCOMPARE(state.load(), -1); // still waiting: it built nothing
+        QVERIFY(!fs::exists(file));
+        build(video(), file); // the other builder's proxy
+        const auto mtime = fs::last_write_time(file);
+        ::unlink(lockFile.c_str());
+        ::close(fd);
+        waiter.join();
+        QCOMPARE(state.load(), int(ScrubProxyState::BuiltElsewhere));
+        QCOMPARE(fs::last_write_time(file), mtime);
+
+        const int again = ::open(lockFile.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        QVERIFY(again >= 0 && ::flock(again, LOCK_EX | LOCK_NB) == 0);
+        fs::remove(file);
+        Feedback feedback;
+        std::thread canceler([&] {
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+            feedback.cancel();
+        });
+        auto reader = VideoReader::open(video());
+        QVERIFY_THROWS_EXCEPTION(CanceledError,
+                                 ensureScrubProxy(*reader, file, {}, false, feedback));
+        canceler.join();
+        QVERIFY(!fs::exists(file));
+        ::unlink(lockFile.c_str());
+        ::close(again);
     }
 
 private:
