@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/mainwindow.h"
 
+#include "app/cli/commands/proxiescommand.h"
 #include "app/settings.h"
 #include "app/version.h"
+#include "core/base/threadpriority.h"
 #include "db/project.h"
 #include "widgets/common/messagebar.h"
 #include "widgets/common/projectsession.h"
@@ -38,6 +40,9 @@
 #include <QTableView>
 #include <QTreeView>
 #include <QVBoxLayout>
+
+#include <exception>
+#include <thread>
 
 namespace hp::app {
 namespace {
@@ -190,6 +195,10 @@ void MainWindow::buildMenus()
     });
     file->addSeparator();
     file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+    QMenu* projectMenu = menuBar()->addMenu(tr("&Project"));
+    projectMenu->addAction(tr("Build &scrub proxies"), this, &MainWindow::buildScrubProxies)
+        ->setObjectName(QStringLiteral("buildScrubProxiesAction"));
 
     m_viewMenu = menuBar()->addMenu(tr("&View"));
 
@@ -351,6 +360,37 @@ void MainWindow::refreshStatus()
                                  .arg(info.objectTracks)
                                  .arg(info.stateLabels)
                                  .arg(info.schemaVersion));
+}
+
+void MainWindow::buildScrubProxies()
+{
+    const db::Project* project = m_session->project();
+    if (!project) {
+        statusBar()->showMessage(tr("Open a project first"), 5000);
+        return;
+    }
+    const std::filesystem::path file = project->file();
+    // On the I/O pool: hours of decoding must not hold back training or heatmaps on the
+    // compute pool. On a thread of its own at nice 19 (a pool thread would keep that priority
+    // for later jobs), so it takes what the GUI and other work leave. A player showing a
+    // video whose proxy this job is building waits for it and then uses it.
+    m_jobs->submit(
+        tr("Build scrub proxies"),
+        [file](core::Feedback& feedback) {
+            std::exception_ptr failure;
+            std::thread worker([&] {
+                core::setThreadNice(19);
+                try {
+                    buildAllScrubProxies(file, feedback);
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+            });
+            worker.join();
+            if (failure)
+                std::rethrow_exception(failure);
+        },
+        ui::JobRunner::Pool::Io);
 }
 
 void MainWindow::newProject()

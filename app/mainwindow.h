@@ -50,6 +50,8 @@ private:
     void buildDocks();
     void newProject();
     void chooseProject();
+    /// Builds the missing scrub proxies of every video of the project as a job (Jobs dock).
+    void buildScrubProxies();
     void rebuildRecentMenu();
     void refreshStatus();
     void onProjectOpened();

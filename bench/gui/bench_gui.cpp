@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // bench_gui [--out DIR] [--json FILE] [--quick] [--only video|project|timeline] [--cold]
 //           [--screenshot PNG] (the window in mid-drag on a proxy frame, 456x256 video)
+//           [--proxy-dir PROXIES] (the video group drags only, on the proxies already built
+//           in PROXIES, a project's <project>.data/proxies/ after `handprobe import videos
+//           --scrub-proxies DIR/epic456.mp4 DIR/hd1080.mp4` or `handprobe proxies`; no build)
 //
 // The video browser under load, in a real event loop (offscreen unless a display is set):
 //   * scrubbing: the mouse drags across the whole timeline of a 456x256 59.94 fps video and
@@ -728,7 +731,8 @@ int main(int argc, char** argv)
     bool quick = false;
     bool cold = false;
     std::string screenshot;
-    std::string only; // empty: every case
+    std::string only;  // empty: every case
+    fs::path prebuilt; // proxies built by the CLI: drag on them, build none
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--out" && i + 1 < argc)
@@ -739,6 +743,8 @@ int main(int argc, char** argv)
             quick = true;
         else if (a == "--cold")
             cold = true;
+        else if (a == "--proxy-dir" && i + 1 < argc)
+            prebuilt = argv[++i];
         else if (a == "--screenshot" && i + 1 < argc)
             screenshot = argv[++i];
         else if (a == "--only" && i + 1 < argc &&
@@ -747,7 +753,8 @@ int main(int argc, char** argv)
             only = argv[++i];
         else {
             std::fprintf(stderr, "usage: bench_gui [--out DIR] [--json FILE] [--quick] "
-                                 "[--only video|project|timeline] [--cold] [--screenshot PNG]\n");
+                                 "[--only video|project|timeline] [--cold] [--screenshot PNG] "
+                                 "[--proxy-dir PROXIES]\n");
             return 2;
         }
     }
@@ -778,6 +785,19 @@ int main(int argc, char** argv)
         window.show();
         spin(100);
         for (const auto& [spec, file] : {std::pair{small, smallFile}, std::pair{hd, hdFile}}) {
+            if (!prebuilt.empty()) {
+                rows.push_back(openVideo(*player, file, spec.name, prebuilt));
+                if (!waitFor([&] { return player->hasProxy(); }, 10000)) {
+                    std::fprintf(stderr, "no valid proxy of %s in %s\n", file.c_str(),
+                                 prebuilt.c_str());
+                    return 1;
+                }
+                for (Stats& s : scrub(*player, std::string("scrub ") + spec.name + " proxy",
+                                      quick ? 2000 : 4000, identityOk))
+                    rows.push_back(std::move(s));
+                player->closeVideo();
+                continue;
+            }
             rows.push_back(openVideo(*player, file, spec.name));
             for (Stats& s :
                  scrub(*player, std::string("scrub ") + spec.name, quick ? 2000 : 4000, identityOk))

@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # Tests of the executable itself: they run the built `handprobe` headless.
-hp_add_qtest(tst_cli SOURCES tst_cli.cpp LIBS handprobe::db TIMEOUT 1200)
+hp_add_qtest(tst_cli SOURCES tst_cli.cpp LIBS handprobe::db hp_core_video TIMEOUT 1200)
+# videofixtures.h: tiny pattern videos for the scrub proxy commands.
+target_include_directories(tst_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/video)
 add_dependencies(tst_cli handprobe)
 hp_add_qtest(tst_guiscreenshot SOURCES tst_guiscreenshot.cpp LIBS handprobe::db Qt6::Gui)
 add_dependencies(tst_guiscreenshot handprobe)

@@ -1,11 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "core/base/files.h"
+#include "core/video/scrubproxy.h"
 #include "db/project.h"
+#include "db/videorepository.h"
 
 #include "testsupport.h"
+#include "videofixtures.h"
 
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+
+#include <filesystem>
+
+namespace fs = std::filesystem;
 
 using hp::test::runHandprobe;
 
@@ -175,6 +183,67 @@ private Q_SLOTS:
         }
     }
 
+    /// `handprobe proxies` builds a proxy that ScrubProxy::open accepts for each video at the
+    /// GUI's path, names a corrupt video (exit 1) while the others still get theirs; a second
+    /// run says up to date and rewrites nothing; --force rebuilds.
+    void proxiesCommandBuildsSkipsAndForces()
+    {
+        QTemporaryDir dir;
+        const QString project = dir.filePath(QStringLiteral("p.handprobe"));
+        writeVideos(dir, {"P01_01", "P01_02", "P01_03"});
+        QCOMPARE(runHandprobe({"project", "create", project}).exitCode, 0);
+        auto r = runHandprobe({"import", "videos", "--project", project, dir.filePath("P01")});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        const fs::path broken = dir.filePath("P01/P01_02.mp4").toStdString();
+        hp::core::writeFileAtomic(broken, std::string(20000, 'x')); // no longer a video
+
+        r = runHandprobe({"proxies", "--project", project, "--json"}, 60000);
+        QCOMPARE(r.exitCode, 1);
+        QVERIFY2(r.err.contains("P01_02") && r.err.contains(QString::fromStdString(broken)),
+                 qPrintable(r.err));
+        const QJsonArray videos = QJsonDocument::fromJson(r.out.toUtf8())["videos"].toArray();
+        QCOMPARE(videos.size(), 3);
+        QCOMPARE(videos[1]["status"].toString(), QStringLiteral("failed"));
+        const auto proxies = proxyFiles(project, {"P01_01", "P01_03"});
+        for (int k : {0, 2}) {
+            QCOMPARE(videos[k]["status"].toString(), QStringLiteral("built"));
+            QCOMPARE(videos[k]["frames"].toInt(), kVideoFrames);
+        }
+        QCOMPARE(videos[0]["proxy"].toString(), QString::fromStdString(proxies[0].first.string()));
+        for (const auto& [proxy, video] : proxies)
+            QVERIFY2(hp::core::ScrubProxy::open(proxy, video, kVideoFrames), proxy.c_str());
+        const auto mtime = fs::last_write_time(proxies[0].first);
+
+        r = runHandprobe(
+            {"proxies", "--project", project, "--video", "P01_01", "--video", "P01_03"});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains("P01_01: up to date") && r.out.contains("P01_03: up to date"),
+                 qPrintable(r.out));
+        QCOMPARE(fs::last_write_time(proxies[0].first), mtime);
+
+        r = runHandprobe({"proxies", "--project", project, "--video", "P01_01", "--force"});
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains("P01_01: built"), qPrintable(r.out));
+        QVERIFY(fs::last_write_time(proxies[0].first) != mtime);
+        QVERIFY(hp::core::ScrubProxy::open(proxies[0].first, proxies[0].second, kVideoFrames));
+    }
+
+    /// `import videos --scrub-proxies` leaves a valid proxy of each imported video.
+    void importBuildsScrubProxies()
+    {
+        QTemporaryDir dir;
+        const QString project = dir.filePath(QStringLiteral("p.handprobe"));
+        writeVideos(dir, {"P02_01", "P02_02"});
+        QCOMPARE(runHandprobe({"project", "create", project}).exitCode, 0);
+        const auto r = runHandprobe(
+            {"import", "videos", "--project", project, "--scrub-proxies", dir.filePath("P02")},
+            60000);
+        QVERIFY2(r.exitCode == 0, qPrintable(r.err));
+        QVERIFY2(r.out.contains("2 scrub proxies built"), qPrintable(r.out));
+        for (const auto& [proxy, video] : proxyFiles(project, {"P02_01", "P02_02"}))
+            QVERIFY2(hp::core::ScrubProxy::open(proxy, video, kVideoFrames), proxy.c_str());
+    }
+
     void demoRefusesAForeignFolder()
     {
         QTemporaryDir dir;
@@ -183,6 +252,39 @@ private Q_SLOTS:
         QCOMPARE(r.exitCode, 1);
         QVERIFY2(r.err.contains(dir.path()), qPrintable(r.err));
         QVERIFY(QFile::exists(dir.filePath(QStringLiteral("thesis.tex"))));
+    }
+
+private:
+    static constexpr int kVideoFrames = 12;
+
+    /// Tiny TestPattern videos <dir>/<participant>/<code>.mp4.
+    static void writeVideos(const QTemporaryDir& dir, const std::vector<std::string>& codes)
+    {
+        hp::core::VideoWriterOptions options;
+        options.preset = "ultrafast";
+        for (const std::string& code : codes) {
+            const fs::path file =
+                fs::path(dir.path().toStdString()) / code.substr(0, 3) / (code + ".mp4");
+            fs::create_directories(file.parent_path());
+            hp::test::writePatternVideo(file, 96, 64, kVideoFrames, options);
+        }
+    }
+
+    /// (proxy file at the GUI players' path, video file) of each of `codes` in `project`.
+    static std::vector<std::pair<fs::path, fs::path>>
+    proxyFiles(const QString& project, const std::vector<std::string>& codes)
+    {
+        hp::db::Project p = hp::db::Project::open(project.toStdString(), true);
+        std::vector<std::pair<fs::path, fs::path>> out;
+        for (const std::string& code : codes) {
+            const auto video = hp::db::VideoRepository(p.connection()).findByCode(code);
+            if (!video)
+                return {};
+            const fs::path file = p.resolvePath(video->path);
+            out.emplace_back(hp::core::scrubProxyPath(hp::core::scrubProxyDir(p.dataDir()), file),
+                             file);
+        }
+        return out;
     }
 };
 

@@ -81,7 +81,9 @@ void ScrubProxyBuilder::start(quint64 buildId, const QString& videoFile,
                 options.indexCacheDir = cache;
                 options.decoderThreads = 1; // one core at most, beside the player's decoder
                 auto reader = core::VideoReader::open(video, options);
-                core::buildScrubProxy(*reader, proxy, core::ScrubProxyOptions{}, *feedback);
+                // Waits instead when a proxies job (or another player) builds the same
+                // proxy, and then reports that one.
+                core::ensureScrubProxy(*reader, proxy, core::ScrubProxyOptions{}, false, *feedback);
                 ok = true;
             } catch (const core::CanceledError&) {
             } catch (const std::exception& e) {

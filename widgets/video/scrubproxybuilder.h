@@ -12,12 +12,14 @@
 
 namespace hp::ui {
 
-/// Builds the scrub proxy of one video (core::buildScrubProxy) on a thread of its own at the
+/// Builds the scrub proxy of one video (core::ensureScrubProxy) on a thread of its own at the
 /// lowest CPU priority (nice 19 for that thread only), so it takes what the decode and GUI
-/// threads leave. start() cancels the build before it, without waiting for it (a cancelled
-/// build stops within one frame and reports nothing but its cancel). Reports progress and the
-/// result as queued signals on the GUI thread. The destructor cancels every build and waits
-/// for them. GUI thread only.
+/// threads leave. When another builder holds the proxy's lock (a `handprobe proxies` run, the
+/// main window's proxies job, the other player) it waits for that one and reports its proxy
+/// as built, so a proxy is never built twice and the player picks up one built outside it. start()
+/// cancels the build before it, without waiting for it (a cancelled build stops within one frame
+/// and reports nothing but its cancel). Reports progress and the result as queued signals on the
+/// GUI thread. The destructor cancels every build and waits for them. GUI thread only.
 class ScrubProxyBuilder : public QObject {
     Q_OBJECT
 public:

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/views/browserview.h"
 
+#include "core/video/scrubproxy.h"
 #include "db/project.h"
 #include "db/videorepository.h"
 #include "widgets/common/projectsession.h"
@@ -170,7 +171,7 @@ bool BrowserView::openVideo(qint64 videoId, qint64 frame, qint64 trackId)
     source.code = QString::fromStdString(video->code);
     source.path = QString::fromStdString(project->resolvePath(video->path).string());
     source.indexCacheDir = QString::fromStdString((project->dataDir() / "video-index").string());
-    source.proxyDir = QString::fromStdString((project->dataDir() / "proxies").string());
+    source.proxyDir = QString::fromStdString(core::scrubProxyDir(project->dataDir()).string());
     m_pendingTrack = same ? 0 : trackId;
     m_player->openVideo(source, frame,
                         same ? AnnotationLoader{}

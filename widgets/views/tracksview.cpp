@@ -2,6 +2,7 @@
 #include "widgets/views/tracksview.h"
 
 #include "core/base/feedback.h"
+#include "core/video/scrubproxy.h"
 #include "db/connection.h"
 #include "db/project.h"
 #include "db/videorepository.h"
@@ -340,7 +341,7 @@ void TracksView::showTrack(int sourceRow)
     source.code = QString::fromStdString(video->code);
     source.path = QString::fromStdString(project->resolvePath(video->path).string());
     source.indexCacheDir = QString::fromStdString((project->dataDir() / "video-index").string());
-    source.proxyDir = QString::fromStdString((project->dataDir() / "proxies").string());
+    source.proxyDir = QString::fromStdString(core::scrubProxyDir(project->dataDir()).string());
     m_trackFps = video->fps;
     m_trackVideo = row.videoId;
     const bool sameVideo = m_player->source().videoId == row.videoId;

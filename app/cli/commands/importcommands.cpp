@@ -7,6 +7,7 @@
 // --keep-going is given (the inputs before it stay imported).
 #include "app/cli/command.h"
 #include "app/cli/commands/importreport.h"
+#include "app/cli/commands/proxiescommand.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
 #include "core/base/error.h"
@@ -124,6 +125,28 @@ core::EpicVideoName videoName(const fs::path& path)
     return {path.parent_path().filename().string(), stem};
 }
 
+/// The `--scrub-proxies` step: builds the proxies of `imported` (added now or already in the
+/// project), printing a line per video (not with --json); a failure is a rejection of its
+/// video's input.
+void buildImportedProxies(db::Project& project, const std::vector<db::VideoRecord>& imported,
+                          const std::vector<std::string>& inputs, ImportReport& report,
+                          CommandContext& ctx)
+{
+    std::size_t k = 0;
+    const auto results =
+        buildScrubProxies(project, imported, false, ctx.feedback, [&](const VideoProxyResult& r) {
+            ctx.feedback.finishLine();
+            if (r.failed())
+                report.rejected(ctx, inputs[k], "scrub proxy: " + r.error);
+            else if (!ctx.json)
+                ctx.out << "scrub proxy " << r.line() << "\n";
+            ++k;
+        });
+    for (const VideoProxyResult& r : results)
+        if (!r.failed() && r.report.state == core::ScrubProxyState::Built)
+            report.count("scrub proxies built", 1);
+}
+
 int importVideos(const Args& args, CommandContext& ctx)
 {
     db::Project project = openProject(args);
@@ -133,6 +156,14 @@ int importVideos(const Args& args, CommandContext& ctx)
     db::VideoRepository videos(project.connection());
     core::VideoOpenOptions options;
     options.indexCacheDir = project.dataDir() / "video-index";
+    // The videos the inputs name that are in the project now, for --scrub-proxies.
+    std::vector<db::VideoRecord> imported;
+    std::vector<std::string> importedInputs;
+    const auto finish = [&](std::size_t notTried) {
+        if (args.has("scrub-proxies"))
+            buildImportedProxies(project, imported, importedInputs, report, ctx);
+        return report.stopAfter(ctx, notTried);
+    };
     ctx.feedback.setStage("import videos");
     for (std::size_t k = 0; k < inputs.size(); ++k) {
         ctx.feedback.throwIfCanceled();
@@ -141,13 +172,15 @@ int importVideos(const Args& args, CommandContext& ctx)
         if (!fs::exists(path)) {
             report.rejected(ctx, path.string(), "no such file or folder");
             if (!keepGoing)
-                return report.stopAfter(ctx, inputs.size() - k - 1);
+                return finish(inputs.size() - k - 1);
             continue;
         }
         const core::EpicVideoName name = videoName(path);
-        if (videos.findByCode(name.video)) {
+        if (const auto present = videos.findByCode(name.video)) {
             report.skipped(path.string(),
                            core::str("video ", name.video, " is already in the project"));
+            imported.push_back(*present);
+            importedInputs.push_back(path.string());
             continue;
         }
         db::VideoRecord record;
@@ -170,18 +203,20 @@ int importVideos(const Args& args, CommandContext& ctx)
         } catch (const core::Error& e) {
             report.rejected(ctx, path.string(), e.what());
             if (!keepGoing)
-                return report.stopAfter(ctx, inputs.size() - k - 1);
+                return finish(inputs.size() - k - 1);
             continue;
         }
-        db::writeTransaction(project.connection(), [&] { videos.add(record); });
+        db::writeTransaction(project.connection(), [&] { record.id = videos.add(record); });
         report.added(path.string(), {{"video", record.code},
                                      {"participant", record.participant},
                                      {"frames", record.frameCount},
                                      {"fps", record.fps},
                                      {"size", core::str(record.width, "x", record.height)}});
         report.count("frames", record.frameCount);
+        imported.push_back(record);
+        importedInputs.push_back(path.string());
     }
-    return report.finish(ctx);
+    return finish(0);
 }
 
 // ---- detections ---------------------------------------------------------------------------
@@ -636,7 +671,13 @@ const CommandRegistration videosCommand{{
                                     "Participant and video come from EPIC names (P01_11), "
                                     "else from the folder and file names."))
                 .positionals("DIR|FILE", "Videos, frame folders, or folders searched for them.", 1,
-                             -1));
+                             -1)
+                .flag("scrub-proxies",
+                      "Then build the scrub proxies of these videos (as `handprobe proxies` "
+                      "does), so the browser scrubs them from the first drag. Costs about "
+                      "1.5x real time for 1080p video (0.3x at 456x256) and about 1 MB per "
+                      "second of video; without it the GUI builds each proxy slowly in the "
+                      "background when the video is first shown."));
     },
     importVideos,
     true,

@@ -23,6 +23,10 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 using namespace hp;
 
 namespace {
@@ -458,6 +462,38 @@ private Q_SLOTS:
         QTest::mouseRelease(timeline, Qt::LeftButton, {}, at(35.5));
         QTRY_VERIFY_WITH_TIMEOUT(player.displayedFrame() == 35 && !player.view()->isProxy(), 5000);
         QCOMPARE(test::patternNumber(player.view()->image()), qint64(35));
+    }
+
+    /// A proxy built outside the player while it waits (a `handprobe proxies` run or the main
+    /// window's proxies job, which hold the proxy's build lock) is picked up without a
+    /// restart, and the player's own builder does not build a second copy.
+    void proxyBuiltOutsideThePlayerIsUsed()
+    {
+        ui::VideoSource s = source();
+        s.proxyDir = m_dir.path() + QStringLiteral("/outside-proxies");
+        const auto file = core::scrubProxyPath(s.proxyDir.toStdString(), m_video);
+        const auto lockFile = std::filesystem::path(file) += ".lock";
+        std::filesystem::create_directories(file.parent_path());
+        const int lock = ::open(lockFile.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        QVERIFY(lock >= 0 && ::flock(lock, LOCK_EX | LOCK_NB) == 0);
+        ui::VideoPlayer player(true);
+        QSignalSpy status(&player, &ui::VideoPlayer::proxyStatus);
+        player.openVideo(s, 0);
+        QVERIFY(showsFrame(player, 0));
+        QTRY_VERIFY_WITH_TIMEOUT(!status.isEmpty(), 10000); // no proxy: its builder starts
+        QVERIFY(!player.hasProxy());
+        {
+            auto reader = core::VideoReader::open(m_video);
+            core::Feedback feedback;
+            core::buildScrubProxy(*reader, file, core::ScrubProxyOptions{}, feedback);
+        }
+        const auto mtime = std::filesystem::last_write_time(file);
+        ::unlink(lockFile.c_str());
+        ::close(lock);
+        QTRY_VERIFY_WITH_TIMEOUT(player.hasProxy(), 20000);
+        QCOMPARE(std::filesystem::last_write_time(file), mtime); // not built again
+        QVERIFY2(status.last().at(0).toString().contains(QStringLiteral("ready")),
+                 qPrintable(status.last().at(0).toString()));
     }
 
     void damagedProxyIsNotUsed()
