@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "app/mainwindow.h"
 
-#include "app/cli/commands/proxiescommand.h"
+#include "app/scrubproxies.h"
 #include "app/settings.h"
 #include "app/version.h"
 #include "core/base/threadpriority.h"
@@ -21,8 +21,8 @@
 #include "widgets/views/neighboursview.h"
 #include "widgets/views/roiview.h"
 #include "widgets/views/statesview.h"
-#include "widgets/views/trainingview.h"
 #include "widgets/views/tracksview.h"
+#include "widgets/views/trainingview.h"
 
 #include <QAction>
 #include <QActionGroup>

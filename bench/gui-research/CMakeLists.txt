@@ -14,7 +14,8 @@ target_link_libraries(bench_heatmap_preview PRIVATE handprobe::widgets handprobe
 # the real MainWindow (compiled in from app/); started jobs run the handprobe built here.
 add_executable(bench_gui_tour bench_gui_tour.cpp ${PROJECT_SOURCE_DIR}/app/mainwindow.cpp
     ${PROJECT_SOURCE_DIR}/app/mainwindow.h ${PROJECT_SOURCE_DIR}/app/settings.cpp
-    ${PROJECT_SOURCE_DIR}/app/settings.h)
+    ${PROJECT_SOURCE_DIR}/app/settings.h ${PROJECT_SOURCE_DIR}/app/scrubproxies.cpp
+    ${PROJECT_SOURCE_DIR}/app/scrubproxies.h)
 set_target_properties(bench_gui_tour PROPERTIES AUTOMOC ON)
 target_include_directories(bench_gui_tour PRIVATE ${PROJECT_SOURCE_DIR}
     ${CMAKE_BINARY_DIR}/app/include)

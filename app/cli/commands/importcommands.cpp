@@ -7,9 +7,9 @@
 // --keep-going is given (the inputs before it stay imported).
 #include "app/cli/command.h"
 #include "app/cli/commands/importreport.h"
-#include "app/cli/commands/proxiescommand.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/scrubproxies.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Scrub proxies of a project's videos, built ahead of time: `handprobe proxies`, the
 // `--scrub-proxies` step of `handprobe import videos` and the GUI's "Build scrub proxies" job
-// all run buildScrubProxies().
+// all run buildScrubProxies(). Outside app/cli, so the GUI does not depend on a command.
 #pragma once
 
 #include "core/video/scrubproxy.h"
