@@ -17,10 +17,14 @@
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
+//   [--validation N] [--validation-items 512]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
-// held-out AP), to see whether the head is still learning.
+// held-out AP), to see whether the head is still learning. --validation N keeps the N
+// participants before the held-out ones out of training, measures the ROI loss on them at
+// every snapshot and selects the model with the lowest one (early stopping that never looks at
+// the held-out kitchens; needs --snapshot-every).
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -370,17 +374,24 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
     return result;
 }
 
-/// Prints each epoch's mean loss and learning rate as training goes.
+/// Prints each epoch's mean loss and learning rate as training goes, and keeps the
+/// validation losses by epoch.
 class EpochPrinter final : public ml::TrainingObserver {
 public:
     void onMetric(std::string_view series, std::int64_t step, double epoch, double value) override
     {
-        if (series == "epoch/loss")
+        if (series == "epoch/loss") {
             m_loss = value;
-        else if (series == "lr")
+        } else if (series == "lr") {
             std::printf("epoch %.0f (step %lld): loss %.4f, lr %.2g (load %s)\n", epoch,
                         static_cast<long long>(step), m_loss, value, loadAverage().c_str());
+        } else if (series == "val/loss_roi") {
+            validationLoss[int(std::lround(epoch))] = value;
+            std::printf("epoch %.0f: validation ROI loss %.4f\n", epoch, value);
+        }
     }
+
+    std::map<int, double> validationLoss;
 
 private:
     double m_loss = 0;
@@ -405,7 +416,9 @@ int main(int argc, char** argv)
     config.checkpointEvery = 0;
     ml::InferenceGrid grid{{30, 50, 80}, 16, 9};
     std::int64_t maxFrames = 4000;
-    int heldOutCount = 1, evalFrames = 24, diagnosticPatches = 512, overlays = 4;
+    int heldOutCount = 1, validationCount = 0, evalFrames = 24, diagnosticPatches = 512,
+        overlays = 4;
+    config.validationItems = 512;
     bool fastPath = false, snapshotAp = false;
     fs::path worldDir, checkpoint;
     for (int i = 1; i < argc; ++i) {
@@ -417,6 +430,10 @@ int main(int argc, char** argv)
             world.participants = std::stoi(next());
         else if (a == "--held-out")
             heldOutCount = std::stoi(next());
+        else if (a == "--validation")
+            validationCount = std::stoi(next());
+        else if (a == "--validation-items")
+            config.validationItems = std::stoi(next());
         else if (a == "--eval-frames")
             evalFrames = std::stoi(next());
         else if (a == "--patches")
@@ -494,14 +511,22 @@ int main(int argc, char** argv)
                     summary.videos.size(), since(t0),
                     world.contactDetector ? " (contact detector)" : "");
 
-        // The last participants are held out.
-        if (heldOutCount < 1 || heldOutCount >= world.participants)
-            throw core::InvalidArgument("--held-out", "must leave at least one participant to "
-                                                      "train on");
-        std::set<std::string> heldOut;
+        // The last participants are held out, the ones before them validate.
+        if (heldOutCount < 1 || validationCount < 0 ||
+            heldOutCount + validationCount >= world.participants)
+            throw core::InvalidArgument("--held-out", "with --validation, must leave at least "
+                                                      "one participant to train on");
+        if (validationCount > 0 && (!checkpoint.empty() || config.checkpointEvery <= 0))
+            throw core::InvalidArgument("--validation", "selects among snapshots: needs "
+                                                        "--snapshot-every and no --checkpoint");
+        config.validationEvery = validationCount > 0 ? config.checkpointEvery : 0;
+        std::set<std::string> heldOut, validating;
         for (int p = world.participants - heldOutCount; p < world.participants; ++p)
             heldOut.insert(core::participantId(p));
-        std::vector<ml::AcpVideoSource> train, testSources;
+        for (int p = world.participants - heldOutCount - validationCount;
+             p < world.participants - heldOutCount; ++p)
+            validating.insert(core::participantId(p));
+        std::vector<ml::AcpVideoSource> train, validationSources, testSources;
         std::vector<const core::SynthVideoSummary*> test;
         for (const core::SynthVideoSummary& v : summary.videos) {
             ml::AcpVideoSource source{v.videoId, v.participantId, dir / v.video,
@@ -509,6 +534,8 @@ int main(int argc, char** argv)
             if (heldOut.count(v.participantId)) {
                 test.push_back(&v);
                 testSources.push_back(std::move(source));
+            } else if (validating.count(v.participantId)) {
+                validationSources.push_back(std::move(source));
             } else {
                 train.push_back(std::move(source));
             }
@@ -518,18 +545,26 @@ int main(int argc, char** argv)
         double trainWall = 0, trainCpu = 0;
         ml::AcpDatasetOptions data;
         data.maxItems = maxFrames;
-        ml::AcpDataset trainSet;
+        ml::AcpDataset trainSet, validationSet;
+        EpochPrinter observer;
         if (checkpoint.empty() || diagnosticPatches > 0) {
             trainSet = ml::AcpDataset::build(train, data, feedback);
             std::printf("training: %zu frames of %zu videos (%zu participants), %s in memory\n",
                         trainSet.size(), train.size(), trainSet.participants().size(),
                         core::formatBytes(double(trainSet.memoryBytes())).c_str());
         }
+        if (!validationSources.empty()) {
+            validationSet = ml::AcpDataset::build(validationSources, data, feedback);
+            std::printf("validation: %zu frames of %zu videos (%zu participants), %d patches "
+                        "every %d epochs\n",
+                        validationSet.size(), validationSources.size(),
+                        validationSet.participants().size(), config.validationItems,
+                        config.validationEvery);
+        }
         if (checkpoint.empty()) {
-            EpochPrinter observer;
             const auto t1 = Clock::now();
             const double cpu1 = cpuSeconds();
-            r = ml::trainAcp(config, trainSet, {}, ckpt, {}, observer, feedback);
+            r = ml::trainAcp(config, trainSet, validationSet, ckpt, {}, observer, feedback);
             trainWall = since(t1);
             trainCpu = cpuSeconds() - cpu1;
             std::printf("trained %s: %d epochs x %d steps of %d in %.0f s wall, %.0f s CPU (load "
@@ -596,6 +631,41 @@ int main(int argc, char** argv)
             eval.heldOutPatches ? evaluatePatches(predictor, eval, feedback) : nlohmann::json();
         const nlohmann::json frameFigures =
             evaluateFrames(predictor, eval, out, true, overlays, feedback);
+        // Early stopping: the model of the lowest validation loss, scored on the held-out
+        // kitchens like the others.
+        nlohmann::json selection;
+        if (!observer.validationLoss.empty()) {
+            const auto best =
+                std::min_element(observer.validationLoss.begin(), observer.validationLoss.end(),
+                                 [](const auto& a, const auto& b) { return a.second < b.second; });
+            const int epoch = best->first;
+            nlohmann::json heldOutFigures = epoch == r.epochs ? frameFigures : nlohmann::json();
+            for (const nlohmann::json& snapshot : snapshots)
+                if (snapshot["epoch"] == epoch && snapshot.contains("held_out"))
+                    heldOutFigures = snapshot["held_out"];
+            if (heldOutFigures.is_null()) {
+                std::printf("selected snapshot after epoch %d:\n", epoch);
+                ml::AcpPredictor model(ml::snapshotPath(ckpt, epoch), {"cpu", 256, config.threads});
+                heldOutFigures = evaluateFrames(model, eval, out, false, 0, feedback);
+            }
+            const double acp = heldOutFigures["ap"]["acp_blur25"]["ap"].get<double>();
+            const double centre = heldOutFigures["ap"]["centre_bias"]["ap"].get<double>();
+            std::printf("selected by the validation ROI loss (%.4f): the model after epoch %d; "
+                        "held-out ACP blur 25 AP %.2f %% against the centre bias's %.2f %% "
+                        "(%.2fx)\n",
+                        best->second, epoch, 100 * acp, 100 * centre, acp / centre);
+            std::string validatingText;
+            for (const std::string& p : validating)
+                validatingText += (validatingText.empty() ? "" : ",") + p;
+            nlohmann::json losses = nlohmann::json::object();
+            for (const auto& [e, loss] : observer.validationLoss)
+                losses[std::to_string(e)] = loss;
+            selection = {{"validation_participants", validatingText},
+                         {"validation_frames", validationSet.size()},
+                         {"validation_loss_roi", losses},
+                         {"epoch", epoch},
+                         {"held_out", heldOutFigures}};
+        }
         std::string heldOutText;
         for (const std::string& p : heldOut)
             heldOutText += (heldOutText.empty() ? "" : ",") + p;
@@ -604,6 +674,7 @@ int main(int argc, char** argv)
         result["contact_detector"] = world.contactDetector;
         result["patch_diagnostics"] = patchFigures;
         result["snapshots"] = snapshots;
+        result["model_selection"] = selection;
         result["checkpoint"] = ckpt.string();
         result["train"] = {{"config", checkpoint.empty() ? nlohmann::json::parse(config.toJson())
                                                          : nlohmann::json()},
