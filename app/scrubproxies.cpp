@@ -32,42 +32,6 @@ const char* stateName(core::ScrubProxyState state)
     return "?";
 }
 
-/// One video's build as part of the whole run: the parent's progress counts the frames of
-/// every video, its stage names this one ("scrub proxy 2/5 P01_11 40%").
-class VideoFeedback final : public core::Feedback {
-public:
-    VideoFeedback(core::Feedback& parent, std::string stage, double before, double frames,
-                  double total)
-        : m_parent(parent)
-        , m_stage(std::move(stage))
-        , m_before(before)
-        , m_frames(frames)
-        , m_total(total)
-    {
-        m_parent.setStage(m_stage);
-    }
-
-protected:
-    void onProgress(const core::Progress& progress) override
-    {
-        const double f = progress.fraction();
-        m_parent.setStage(core::str(m_stage, " ", int(f * 100), "%"));
-        m_parent.setProgress(m_before + f * m_frames, m_total, "frames");
-    }
-    void onMessage(core::LogLevel level, std::string_view text) override
-    {
-        m_parent.message(level, text);
-    }
-    bool externalCancel() const override { return m_parent.isCanceled(); }
-
-private:
-    core::Feedback& m_parent;
-    std::string m_stage;
-    double m_before;
-    double m_frames;
-    double m_total;
-};
-
 } // namespace
 
 std::string VideoProxyResult::line() const
@@ -126,9 +90,12 @@ buildScrubProxies(db::Project& project, const std::vector<db::VideoRecord>& vide
         const fs::path path = project.resolvePath(video.path);
         VideoProxyResult result{video.code, core::scrubProxyPath(proxyDir, path), {}, {}};
         const double frames = double(std::max<std::int64_t>(1, video.frameCount));
-        VideoFeedback videoFeedback(
-            feedback, core::str("scrub proxy ", k + 1, "/", videos.size(), " ", video.code), before,
-            frames, total);
+        // The parent counts the frames of every video; its stage names this one.
+        const std::string stage =
+            core::str("scrub proxy ", k + 1, "/", videos.size(), " ", video.code);
+        feedback.setStage(stage);
+        core::SubFeedback videoFeedback(feedback, before / total, (before + frames) / total, stage,
+                                        {total, "frames"});
         try {
             options.feedback = &videoFeedback; // the first open of a file scans it: cancellable
             const auto reader = core::VideoReader::open(path, options);

@@ -167,6 +167,20 @@ private Q_SLOTS:
         QVERIFY(child.isCanceled());
     }
 
+    void subFeedbackCountsInTheParentsUnit()
+    {
+        // Two videos of 300 and 100 frames: the second one's half is frame 350 of 400.
+        RecordingFeedback parent;
+        SubFeedback second(parent, 0.75, 1.0, "proxy 2/2", {400, "frames"});
+        second.setProgress(50, 100, "frames");
+        // The parent's hook is throttled after the stage change; its state is current.
+        const Progress& p = parent.lastProgress();
+        QCOMPARE(p.done, 350.0);
+        QCOMPARE(p.total, 400.0);
+        QCOMPARE(QString::fromStdString(p.unit), QStringLiteral("frames"));
+        QCOMPARE(QString::fromStdString(p.stage), QStringLiteral("proxy 2/2"));
+    }
+
     void rateMeterEstimatesEta()
     {
         RateMeter meter;

@@ -106,11 +106,13 @@ std::string RateMeter::describe(std::string_view unit) const
     return out;
 }
 
-SubFeedback::SubFeedback(Feedback& parent, double begin, double end, std::string stagePrefix)
+SubFeedback::SubFeedback(Feedback& parent, double begin, double end, std::string stagePrefix,
+                         ProgressScale scale)
     : m_parent(parent)
     , m_begin(begin)
     , m_end(end)
     , m_prefix(std::move(stagePrefix))
+    , m_scale(std::move(scale))
 {
 }
 
@@ -121,9 +123,8 @@ void SubFeedback::onProgress(const Progress& progress)
         stage += m_prefix.empty() ? progress.stage : ": " + progress.stage;
     if (!stage.empty())
         m_parent.setStage(stage);
-    // The parent counts in fractions of 1000 so that nested ranges keep their resolution.
     const double f = m_begin + (m_end - m_begin) * progress.fraction();
-    m_parent.setProgress(f * 1000.0, 1000.0);
+    m_parent.setProgress(f * m_scale.total, m_scale.total, m_scale.unit);
 }
 
 void SubFeedback::onMessage(LogLevel level, std::string_view text)

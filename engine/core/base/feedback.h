@@ -81,11 +81,19 @@ private:
     double m_rate = 0;
 };
 
+/// How a SubFeedback counts in its parent: `total` items of `unit`. The default, 1000 unnamed
+/// items, keeps the resolution of nested ranges; a batch of videos may count "frames".
+struct ProgressScale {
+    double total = 1000.0;
+    std::string unit;
+};
+
 /// Maps the progress of a sub-step into [begin, end] of a parent's progress and forwards
 /// messages and cancellation, so a pipeline can hand each stage its own Feedback.
 class SubFeedback final : public Feedback {
 public:
-    SubFeedback(Feedback& parent, double begin, double end, std::string stagePrefix = {});
+    SubFeedback(Feedback& parent, double begin, double end, std::string stagePrefix = {},
+                ProgressScale scale = {});
 
 protected:
     void onProgress(const Progress& progress) override;
@@ -97,6 +105,7 @@ private:
     double m_begin;
     double m_end;
     std::string m_prefix;
+    ProgressScale m_scale;
 };
 
 } // namespace hp::core
