@@ -34,6 +34,7 @@
 #include <filesystem>
 #include <iostream>
 #include <random>
+#include <string_view>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -83,9 +84,13 @@ std::vector<ml::TrackStrip> makeStrips(const fs::path& dir, int count, int lengt
 }
 
 /// Times the steps after the first (which pays for allocation and warm-up).
-struct StepTimer final : ml::TrainObserver {
+struct StepTimer final : ml::TrainingObserver {
     std::vector<Clock::time_point> at;
-    void onStep(const ml::TrainStep&) override { at.push_back(Clock::now()); }
+    void onMetric(std::string_view series, std::int64_t, double, double) override
+    {
+        if (series == "loss")
+            at.push_back(Clock::now());
+    }
 };
 
 double endToEnd(const ml::TrainConfig& base, const std::vector<ml::TrackStrip>& strips,

@@ -8,6 +8,7 @@
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
 #include "app/cli/framelist.h"
+#include "app/cli/trainingjob.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -20,7 +21,6 @@
 #include "db/connection.h"
 #include "db/detectionrepository.h"
 #include "db/handmask.h"
-#include "db/jobrepository.h"
 #include "db/project.h"
 #include "db/videorepository.h"
 #include "ml/acp/acpcheckpoint.h"
@@ -44,7 +44,6 @@
 #include <ostream>
 #include <random>
 #include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -139,140 +138,6 @@ void splitVideos(std::vector<ml::AcpVideoSource> all, double fraction, std::uint
         (k < held ? validation : train).push_back(std::move(all[order[k]]));
 }
 
-// ---- job recording -------------------------------------------------------------------------
-
-/// A job row for one training run: created running, finished with the outcome.
-class JobScope {
-public:
-    JobScope(db::Project& project, std::string_view kind, std::string_view title,
-             std::string_view config)
-        : m_jobs(project.connection())
-    {
-        m_id = m_jobs.create(kind, title, config);
-        m_jobs.markRunning(m_id, getpid());
-    }
-    ~JobScope()
-    {
-        if (m_open) {
-            try {
-                m_jobs.finish(m_id, std::uncaught_exceptions() ? db::JobStatus::Failed
-                                                               : db::JobStatus::Succeeded);
-            } catch (...) {
-            }
-        }
-    }
-    /// Records how the run ended (called from the catch blocks).
-    void fail(const std::exception& e)
-    {
-        m_open = false;
-        const bool canceled = dynamic_cast<const core::CanceledError*>(&e) != nullptr;
-        m_jobs.finish(m_id, canceled ? db::JobStatus::Canceled : db::JobStatus::Failed, e.what());
-    }
-    void succeed()
-    {
-        m_open = false;
-        m_jobs.finish(m_id, db::JobStatus::Succeeded);
-    }
-    std::int64_t id() const noexcept { return m_id; }
-    db::JobRepository& jobs() noexcept { return m_jobs; }
-
-private:
-    db::JobRepository m_jobs;
-    std::int64_t m_id = 0;
-    bool m_open = true;
-};
-
-/// Forwards progress, messages and cancellation to `parent` (the console) and mirrors them
-/// into the job row (progress at most once a second, messages as job_log lines).
-class JobFeedback final : public core::Feedback {
-public:
-    JobFeedback(core::Feedback& parent, JobScope& job)
-        : m_parent(parent)
-        , m_job(job)
-    {
-    }
-
-protected:
-    void onProgress(const core::Progress& p) override
-    {
-        if (p.stage != m_parent.lastProgress().stage)
-            m_parent.setStage(p.stage);
-        m_parent.setProgress(p.done, p.total, p.unit);
-        m_meter.update(p.done, p.total);
-        const auto now = std::chrono::steady_clock::now();
-        if (now - m_last < std::chrono::seconds(1) && p.done < p.total)
-            return;
-        m_last = now;
-        const double eta = m_meter.etaSeconds();
-        m_job.jobs().updateProgress(m_job.id(), p.stage, p.fraction(),
-                                    m_meter.rate() > 0 ? std::optional(m_meter.rate())
-                                                       : std::nullopt,
-                                    p.unit, eta >= 0 ? std::optional(eta) : std::nullopt);
-    }
-    void onMessage(core::LogLevel level, std::string_view text) override
-    {
-        m_parent.message(level, text);
-        m_job.jobs().appendLog(m_job.id(), core::logLevelName(level), text);
-    }
-    bool externalCancel() const override { return m_parent.isCanceled(); }
-
-private:
-    core::Feedback& m_parent;
-    JobScope& m_job;
-    core::RateMeter m_meter;
-    std::chrono::steady_clock::time_point m_last{};
-};
-
-/// Training metrics into job_metrics, checkpoints into the models table.
-class JobRecorder final : public ml::TrainingObserver {
-public:
-    JobRecorder(db::Project& project, JobScope& job, std::string kind, std::string method,
-                std::string config)
-        : m_project(project)
-        , m_job(job)
-        , m_kind(std::move(kind))
-        , m_method(std::move(method))
-        , m_config(std::move(config))
-    {
-    }
-
-    void onMetric(std::string_view series, std::int64_t step, double epoch, double value) override
-    {
-        m_job.jobs().addMetric(m_job.id(), series, step, epoch, value);
-    }
-    void onCheckpoint(const fs::path& file, int epoch, bool) override
-    {
-        const std::string name = file.stem().string();
-        db::writeTransaction(m_project.connection(), [&] {
-            m_project.connection()
-                .prepare("INSERT INTO models (kind, method, name, path, job_id, epoch, config) "
-                         "VALUES (?, ?, ?, ?, ?, ?, ?)")
-                .bindAll(m_kind, m_method, name, m_project.storePath(fs::absolute(file)),
-                         m_job.id(), std::int64_t(epoch), m_config)
-                .run();
-        });
-    }
-
-private:
-    db::Project& m_project;
-    JobScope& m_job;
-    std::string m_kind, m_method, m_config;
-};
-
-/// Runs `work` with the job row kept up to date: succeeded, failed (error) or canceled.
-template <typename F>
-auto recordJob(JobScope& job, F&& work)
-{
-    try {
-        auto result = work();
-        job.succeed();
-        return result;
-    } catch (const std::exception& e) {
-        job.fail(e);
-        throw;
-    }
-}
-
 // ---- train acp -----------------------------------------------------------------------------
 
 struct AcpTrainRequest {
@@ -315,8 +180,8 @@ json trainAcpInProject(const AcpTrainRequest& request, core::Feedback& feedback)
     JobScope job(project, "train-acp", core::str("train ACP (", ablationName(request.config), ")"),
                  request.config.toJson());
     JobFeedback jobFeedback(feedback, job);
-    JobRecorder recorder(project, job, "acp", ablationName(request.config),
-                         request.config.toJson());
+    JobRecorder recorder(project, job, "acp", ablationName(request.config), request.config.toJson(),
+                         ModelRows::EveryCheckpoint);
     return recordJob(job, [&] {
         ml::AcpDatasetOptions data;
         data.contactOnly = request.config.contactFilter;
@@ -503,7 +368,7 @@ json trainGraspRun(const GraspTrainRequest& request, core::Feedback& feedback)
     JobScope job(*project, "train-grasp", "train GUN-71 grasp classifier", request.config.toJson());
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(*project, job, "grasp", request.config.adaptation ? "gun71+lt" : "gun71",
-                         request.config.toJson());
+                         request.config.toJson(), ModelRows::EveryCheckpoint);
     return recordJob(job, [&] { return run(recorder, jobFeedback, job.id()); });
 }
 

@@ -7,6 +7,7 @@
 #include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/cli/trainingjob.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -15,7 +16,6 @@
 #include "core/io/npy.h"
 #include "core/neighbours/cosineindex.h"
 #include "core/neighbours/faissindex.h"
-#include "db/jobrepository.h"
 #include "db/project.h"
 #include "db/videorepository.h"
 #include "ml/embedding/cropembedding.h"
@@ -40,7 +40,6 @@
 #include <memory>
 #include <optional>
 #include <ostream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -78,80 +77,8 @@ ml::TrainData splitStrips(std::vector<ml::TrackStrip> strips)
 
 // ---- train states -------------------------------------------------------------------------
 
-/// Records the run in the project: the job row (progress, loss curve, img/s) and, at the
-/// end, a `models` row for the checkpoint, so the GUI can plot and re-run it.
-class JobRecorder final : public ml::TrainObserver {
-public:
-    JobRecorder(db::Project& project, const ml::TrainConfig& config, const fs::path& out)
-        : m_project(project)
-        , m_jobs(project.connection())
-        , m_config(config)
-    {
-        json j = json::parse(config.toJson());
-        j["out"] = out.string();
-        m_job = m_jobs.create(
-            "train-states",
-            core::str("train ", ml::methodName(config.method), " ", out.filename().string()),
-            j.dump());
-        m_jobs.markRunning(m_job, ::getpid());
-    }
-
-    std::int64_t job() const noexcept { return m_job; }
-
-    void onStep(const ml::TrainStep& s) override
-    {
-        m_jobs.addMetric(m_job, "loss", s.step, s.epoch + double(s.batchInEpoch) / s.batchesInEpoch,
-                         s.loss);
-        const auto now = std::chrono::steady_clock::now();
-        if (now - m_lastProgress > std::chrono::seconds(1)) {
-            m_lastProgress = now;
-            const double total = double(m_config.epochs);
-            const double done = s.epoch + double(s.batchInEpoch) / s.batchesInEpoch;
-            m_jobs.updateProgress(m_job, core::str("epoch ", s.epoch + 1, "/", s.epochs),
-                                  done / total, s.imagesPerSecond, "img/s",
-                                  s.etaSeconds >= 0 ? std::optional<double>(s.etaSeconds)
-                                                    : std::nullopt);
-        }
-    }
-
-    void onEpoch(const ml::EpochSummary& e) override
-    {
-        m_jobs.addMetric(m_job, "epoch_loss", e.epoch + 1, e.epoch + 1, e.trainLoss);
-        m_jobs.addMetric(m_job, "img_per_s", e.epoch + 1, e.epoch + 1, e.imagesPerSecond);
-        if (e.validationLoss)
-            m_jobs.addMetric(m_job, "val/loss", e.epoch + 1, e.epoch + 1, *e.validationLoss);
-    }
-
-    void onCheckpoint(const fs::path& file, int epochs, bool final) override
-    {
-        m_jobs.appendLog(m_job, "info",
-                         core::str("checkpoint ", file.string(), " (", epochs, " epochs)"));
-        if (!final)
-            return;
-        db::writeTransaction(m_project.connection(), [&] {
-            m_project.connection()
-                .prepare("INSERT INTO models (kind, method, name, path, job_id, epoch, config) "
-                         "VALUES ('states', ?, ?, ?, ?, ?, ?)")
-                .bindAll(std::string(ml::methodName(m_config.method)), file.stem().string(),
-                         m_project.storePath(fs::absolute(file)), m_job, epochs, m_config.toJson())
-                .run();
-        });
-    }
-
-    void finish(db::JobStatus status, std::string_view error = {})
-    {
-        m_jobs.finish(m_job, status, error);
-    }
-
-private:
-    db::Project& m_project;
-    db::JobRepository m_jobs;
-    ml::TrainConfig m_config;
-    std::int64_t m_job = 0;
-    std::chrono::steady_clock::time_point m_lastProgress{};
-};
-
-/// Trains and records the job; returns the result or rethrows after marking the job.
+/// Trains with the run recorded in the project (job row, loss curves, the final model's
+/// `models` row); returns the result or rethrows after marking the job.
 ml::TrainResult trainRecorded(db::Project& project, const ml::TrainConfig& config,
                               const fs::path& out, bool resume, core::Feedback& feedback)
 {
@@ -162,18 +89,15 @@ ml::TrainResult trainRecorded(db::Project& project, const ml::TrainConfig& confi
         if (!from)
             throw core::FileError(out, "--resume: no readable checkpoint of this run");
     }
-    JobRecorder recorder(project, config, out);
-    try {
-        ml::TrainResult result = ml::trainStates(config, data, out, from, recorder, feedback);
-        recorder.finish(db::JobStatus::Succeeded);
-        return result;
-    } catch (const core::CanceledError&) {
-        recorder.finish(db::JobStatus::Canceled);
-        throw;
-    } catch (const std::exception& e) {
-        recorder.finish(db::JobStatus::Failed, e.what());
-        throw;
-    }
+    json jobConfig = json::parse(config.toJson());
+    jobConfig["out"] = out.string();
+    const std::string method(ml::methodName(config.method));
+    JobScope job(project, "train-states", core::str("train ", method, " ", out.filename().string()),
+                 jobConfig.dump());
+    JobFeedback jobFeedback(feedback, job);
+    JobRecorder recorder(project, job, "states", method, config.toJson(), ModelRows::FinalOnly);
+    return recordJob(
+        job, [&] { return ml::trainStates(config, data, out, from, recorder, jobFeedback); });
 }
 
 ml::TrainConfig trainConfig(const Args& args)

@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // Training the ACP network (reference §5.3-§5.4): the configuration with the ablation
-// switches of Table S4, the observer the CLI records the run through, and trainAcp().
+// switches of Table S4 and trainAcp().
 #pragma once
 
 #include "ml/acp/acpsampler.h"
+#include "ml/base/trainingobserver.h"
 #include "ml/models/resnet.h"
 
 #include <cstdint>
@@ -48,18 +49,6 @@ struct AcpTrainConfig {
     /// Parses toJson()'s output; missing keys keep their defaults. Throws
     /// core::InvalidArgument on malformed JSON or bad values.
     static AcpTrainConfig fromJson(std::string_view json);
-};
-
-/// Receives a run's time series and checkpoints (the CLI writes job_metrics and models rows).
-/// Called on the training thread; an exception stops training.
-class TrainingObserver {
-public:
-    virtual ~TrainingObserver() = default;
-    /// One value of `series` ("loss", "loss/roi", "loss/grasp", "lr", "img_per_s",
-    /// "val/loss", ...) at optimiser step `step`, `epoch` fractional (step / steps per epoch).
-    virtual void onMetric(std::string_view series, std::int64_t step, double epoch, double value) {}
-    /// A checkpoint was written after `epoch` epochs; `final` for the run's --out file.
-    virtual void onCheckpoint(const std::filesystem::path& file, int epoch, bool final) {}
 };
 
 struct AcpTrainResult {

@@ -4,8 +4,8 @@
 // a torch-free classifier for hand crops.
 #pragma once
 
-#include "ml/acp/acptraining.h"
 #include "ml/acp/graspclasses.h"
+#include "ml/base/trainingobserver.h"
 
 #include <opencv2/core/mat.hpp>
 

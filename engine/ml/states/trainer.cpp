@@ -69,7 +69,7 @@ void setGeneratorState(at::Generator generator, const torch::Tensor& state)
 class Run {
 public:
     Run(const TrainConfig& config, const TrainData& data, const fs::path& out,
-        TrainObserver& observer, core::Feedback& feedback)
+        TrainingObserver& observer, core::Feedback& feedback)
         : m_config(config)
         , m_out(out)
         , m_observer(observer)
@@ -125,10 +125,9 @@ public:
         const std::int64_t perEpoch = batchesPerEpoch();
         const std::int64_t totalSteps = perEpoch * (m_config.epochs - m_epoch);
         std::int64_t stepsDone = 0;
-        const auto runStart = Clock::now();
         for (; m_epoch < m_config.epochs; ++m_epoch) {
             m_feedback.setStage(core::str("epoch ", m_epoch + 1, "/", m_config.epochs));
-            EpochSummary summary = trainEpoch(perEpoch, totalSteps, stepsDone, runStart);
+            EpochSummary summary = trainEpoch(perEpoch, totalSteps, stepsDone);
             const int done = m_epoch + 1;
             const bool last = done == m_config.epochs;
             if (done % every == 0 || last)
@@ -137,7 +136,9 @@ public:
             m_validationLoss.push_back(
                 summary.validationLoss.value_or(std::numeric_limits<double>::quiet_NaN()));
             m_result.history.push_back(summary);
-            m_observer.onEpoch(summary);
+            m_observer.onMetric("epoch/loss", m_step, done, summary.trainLoss);
+            if (summary.validationLoss)
+                m_observer.onMetric("val/loss", m_step, done, *summary.validationLoss);
             m_feedback.message(core::LogLevel::Info, describe(summary));
             if (done % every == 0 || last) {
                 const fs::path interval = intervalCheckpointPath(m_out, m_nextSlot);
@@ -167,8 +168,7 @@ private:
         return std::min<std::int64_t>(all, m_config.effectiveMaxBatches() + 1);
     }
 
-    EpochSummary trainEpoch(std::int64_t perEpoch, std::int64_t totalSteps, std::int64_t& stepsDone,
-                            Clock::time_point runStart)
+    EpochSummary trainEpoch(std::int64_t perEpoch, std::int64_t totalSteps, std::int64_t& stepsDone)
     {
         m_model->train(true);
         BatchLoader loader(m_train, m_train.epochOrder(m_config.seed, m_epoch), m_config.batch,
@@ -192,17 +192,10 @@ private:
             ++m_step;
             ++stepsDone;
             ++index;
-            TrainStep step;
-            step.epoch = m_epoch;
-            step.epochs = m_config.epochs;
-            step.step = m_step;
-            step.batchInEpoch = index;
-            step.batchesInEpoch = int(perEpoch);
-            step.loss = value;
-            step.imagesPerSecond = double(images) / std::max(1e-9, seconds(start));
-            step.etaSeconds =
-                seconds(runStart) / double(stepsDone) * double(totalSteps - stepsDone);
-            m_observer.onStep(step);
+            const double epochPos = m_epoch + double(index) / double(perEpoch);
+            m_observer.onMetric("loss", m_step, epochPos, value);
+            m_observer.onMetric("img_per_s", m_step, epochPos,
+                                double(images) / std::max(1e-9, seconds(start)));
             m_feedback.setProgress(double(stepsDone), double(totalSteps), "steps");
             loader.recycle(std::move(batch)); // backward has released the graph's views
         }
@@ -273,7 +266,7 @@ private:
 
     TrainConfig m_config;
     fs::path m_out;
-    TrainObserver& m_observer;
+    TrainingObserver& m_observer;
     core::Feedback& m_feedback;
     torch::Device m_device;
     std::shared_ptr<StripCache> m_cache;
@@ -320,7 +313,7 @@ double measureTrainingStepRate(const TrainConfig& config, int steps)
 }
 
 TrainResult trainStates(const TrainConfig& config, const TrainData& data, const fs::path& out,
-                        const std::optional<fs::path>& resume, TrainObserver& observer,
+                        const std::optional<fs::path>& resume, TrainingObserver& observer,
                         core::Feedback& feedback)
 {
     config.validate();

@@ -3,6 +3,7 @@
 // losses, Adam, the epoch and checkpoint schedule, and exact resumption.
 #pragma once
 
+#include "ml/base/trainingobserver.h"
 #include "ml/states/statesconfig.h"
 #include "ml/states/strips.h"
 
@@ -17,34 +18,12 @@ class Feedback;
 
 namespace hp::ml {
 
-/// Reported after every optimiser step.
-struct TrainStep {
-    int epoch = 0; ///< 0-based epoch being trained
-    int epochs = 0;
-    std::int64_t step = 0; ///< optimiser steps so far (1-based after this one)
-    int batchInEpoch = 0;  ///< 1-based
-    int batchesInEpoch = 0;
-    double loss = 0;
-    double imagesPerSecond = 0; ///< end to end (data loading included), smoothed over the epoch
-    double etaSeconds = -1;     ///< for the whole run
-};
-
 struct EpochSummary {
     int epoch = 0; ///< 0-based
     double trainLoss = 0;
     std::optional<double> validationLoss;
     double seconds = 0;
     double imagesPerSecond = 0;
-};
-
-/// Hooks for callers that record the run (the CLI writes the job row and metrics). Called on
-/// the training thread; exceptions propagate and stop training.
-class TrainObserver {
-public:
-    virtual ~TrainObserver() = default;
-    virtual void onStep(const TrainStep& step) {}
-    virtual void onEpoch(const EpochSummary& summary) {}
-    virtual void onCheckpoint(const std::filesystem::path& file, int epochsDone, bool final) {}
 };
 
 struct TrainData {
@@ -67,13 +46,14 @@ struct TrainResult {
 /// the epoch are restored and the remaining epochs give the same result as an uninterrupted
 /// run; `config.epochs` may extend the run, the other fields must match the checkpoint's.
 ///
-/// Blocking; polls `feedback` once per batch (cancel keeps the last interval checkpoint) and
-/// reports progress in steps. Throws core::InvalidArgument (config, no usable tracks, CUDA
-/// unavailable), core::FileError (strips, --init, checkpoints), core::CanceledError.
+/// Reports "loss" and "img_per_s" each step and "epoch/loss" (and "val/loss") each epoch to
+/// `observer`. Blocking; polls `feedback` once per batch (cancel keeps the last interval
+/// checkpoint) and reports progress in steps. Throws core::InvalidArgument (config, no usable
+/// tracks, CUDA unavailable), core::FileError (strips, --init, checkpoints), core::CanceledError.
 TrainResult trainStates(const TrainConfig& config, const TrainData& data,
                         const std::filesystem::path& out,
-                        const std::optional<std::filesystem::path>& resume, TrainObserver& observer,
-                        core::Feedback& feedback);
+                        const std::optional<std::filesystem::path>& resume,
+                        TrainingObserver& observer, core::Feedback& feedback);
 
 /// The pure compute rate of one method's training step, for benchmarks: forward, loss,
 /// backward and Adam step of the same model on random tensors (no data loading), after one

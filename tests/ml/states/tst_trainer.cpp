@@ -16,6 +16,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
+#include <string>
+#include <string_view>
+
 using namespace hp::ml;
 namespace fs = std::filesystem;
 
@@ -36,20 +40,19 @@ TrainConfig tinyConfig(StatesMethod method)
     return c;
 }
 
-struct Recorder final : TrainObserver {
-    std::vector<TrainStep> steps;
-    std::vector<EpochSummary> epochs;
+struct Recorder final : TrainingObserver {
+    std::map<std::string, std::vector<double>, std::less<>> series;
     std::vector<std::pair<fs::path, bool>> checkpoints;
     int cancelAfter = -1;
     hp::core::Feedback* feedback = nullptr;
 
-    void onStep(const TrainStep& s) override
+    void onMetric(std::string_view name, std::int64_t, double, double value) override
     {
-        steps.push_back(s);
-        if (cancelAfter >= 0 && int(steps.size()) == cancelAfter)
+        auto& values = series[std::string(name)];
+        values.push_back(value);
+        if (name == "loss" && cancelAfter >= 0 && int(values.size()) == cancelAfter)
             feedback->cancel();
     }
-    void onEpoch(const EpochSummary& e) override { epochs.push_back(e); }
     void onCheckpoint(const fs::path& f, int, bool final) override
     {
         checkpoints.emplace_back(f, final);
@@ -135,11 +138,16 @@ private Q_SLOTS:
         const TrainResult result =
             trainStates(config, m_data, out, std::nullopt, recorder, feedback);
         QCOMPARE(result.epochs, 1);
-        QVERIFY(!recorder.steps.empty());
-        QVERIFY(int(recorder.steps.size()) <= 2);
-        for (const auto& s : recorder.steps)
-            QVERIFY(std::isfinite(s.loss) && s.loss > 0 && s.imagesPerSecond > 0);
-        QVERIFY(recorder.epochs.back().validationLoss.has_value());
+        const std::vector<double>& losses = recorder.series["loss"];
+        QVERIFY(!losses.empty());
+        QVERIFY(losses.size() <= 2);
+        QCOMPARE(recorder.series["img_per_s"].size(), losses.size());
+        for (std::size_t i = 0; i < losses.size(); ++i)
+            QVERIFY(std::isfinite(losses[i]) && losses[i] > 0 &&
+                    recorder.series["img_per_s"][i] > 0);
+        QCOMPARE(recorder.series["epoch/loss"].size(), std::size_t(1));
+        QCOMPARE(recorder.series["val/loss"].size(), std::size_t(1));
+        QVERIFY(result.history.back().validationLoss.has_value());
         const CheckpointInfo info = readCheckpointInfo(out);
         QCOMPARE(int(info.config.method), method);
         QCOMPARE(info.epoch, 1);
