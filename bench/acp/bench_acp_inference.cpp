@@ -13,7 +13,8 @@
 // paths cover, raw and smoothed inside that support (σ = 25 px at 1920 wide, the evaluator's),
 // and for comparison the earlier figure, both whole maps blurred.
 // Usage: bench_acp_inference [--backbone resnet50] [--batch 256] [--threads 2] [--device cpu]
-//                            [--grid 80x50] [--scales 30,50,80] [--skip-full] [--skip-fast]
+//                            [--grid 80x50] [--scales 30,50,80] [--skip-full] [--skip-slow]
+//                            [--skip-fast]
 //                            [--checkpoint acp.pth --image frame.jpg]
 #include "../benchsupport.h"
 #include "core/base/error.h"
@@ -138,7 +139,7 @@ int main(int argc, char** argv)
     std::string backbone = "resnet50", device = "cpu", gridText = "80x50", scalesText;
     std::string checkpoint, imageFile;
     int batch = 256, threads = 2;
-    bool full = true, fast = true;
+    bool full = true, slow = true, fast = true;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -160,6 +161,8 @@ int main(int argc, char** argv)
             imageFile = next();
         else if (a == "--skip-full")
             full = false;
+        else if (a == "--skip-slow")
+            slow = false;
         else if (a == "--skip-fast")
             fast = false;
         else {
@@ -223,9 +226,12 @@ int main(int argc, char** argv)
             if (full) {
                 // 2. Full protocol, slow path, then the fast path.
                 ml::AcpPredictor predictor(ckpt, options);
-                const Timer t1;
-                const ml::RoiResult r = predictor.predictRoi(image, grid, nullptr, true, feedback);
-                printRate("full protocol (slow path)", r.patches, t1, rate);
+                if (slow) {
+                    const Timer t1;
+                    const ml::RoiResult r =
+                        predictor.predictRoi(image, grid, nullptr, true, feedback);
+                    printRate("full protocol (slow path)", r.patches, t1, rate);
+                }
                 if (fast) {
                     const Timer t2;
                     const ml::RoiResult f =

@@ -6,7 +6,10 @@
 // should learn to predict. The exact metric is the headline; since its appended (R = 0, P = 1)
 // point gives any constant map (1 + positive rate) / 2, the same curves are also given without
 // that point (trapezoid, and sklearn's step AP, where a constant map scores the positive rate)
-// as labelled diagnostics. Wall and process CPU seconds per stage, with the load average.
+// as labelled diagnostics. Wall and process CPU seconds per stage, with the load average. The
+// held-out maps follow the paper's protocol (README: --hand_cond True): squares whose context
+// shows a ground-truth hand pixel (128) are skipped; --no-hand-cond scores every square, as the
+// figures of docs/acp.md before 2026-12-14 did.
 // Diagnostics of why an AP is what it is: the ROI head on its own task (pixel AUC against the
 // §5.1 targets of held-out patches, next to a map that only knows where in the square targets
 // tend to lie, and the patch AUC of hand-centred against random squares), and the supervision
@@ -17,7 +20,7 @@
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
-//   [--validation N] [--validation-items 512]
+//   [--validation N] [--validation-items 512] [--no-hand-cond]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -268,6 +271,7 @@ struct Evaluation {
     ml::InferenceGrid grid;
     int diagnosticPatches = 0;
     bool fastPath = false;
+    bool handCondition = true; ///< §5.7 hand_cond: skip squares whose context shows a GT hand
 };
 
 /// The patch diagnostics of `model` on the held-out patches, printed and returned.
@@ -312,9 +316,10 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
         cv::Mat rgb;
         cv::cvtColor(reader->frame(index), rgb, cv::COLOR_BGR2RGB);
         const cv::Mat gt = core::readPng(maskFile);
-        const ml::RoiResult roi =
-            e.fastPath ? predictor.predictRoiFast(rgb, e.grid, nullptr, true, feedback)
-                       : predictor.predictRoi(rgb, e.grid, nullptr, true, feedback);
+        const cv::Mat* hands = e.handCondition ? &gt : nullptr;
+        const ml::RoiResult roi = e.fastPath
+                                      ? predictor.predictRoiFast(rgb, e.grid, hands, true, feedback)
+                                      : predictor.predictRoi(rgb, e.grid, hands, true, feedback);
         patches += roi.patches;
         const cv::Mat pred = ml::heatmapToGray8(roi.heatmap);
         const cv::Mat supervision =
@@ -341,6 +346,7 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
     const nlohmann::json result{
         {"frames", frames},
         {"path", e.fastPath ? "fast" : "slow"},
+        {"hand_condition", e.handCondition},
         {"patches", patches},
         {"inference_seconds", evalWall},
         {"inference_cpu_seconds", evalCpu},
@@ -355,10 +361,10 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
         {"supervision",
          {{"gt_recall", gtSupervised / std::max(1.0, gtPositive)},
           {"frame_fraction", supervisedPixels / std::max(1.0, framePixels)}}}};
-    std::printf("inference (%s path): %lld patches on %d frames in %.0f s wall, %.0f s CPU (load "
-                "%s)\n",
-                e.fastPath ? "fast" : "slow", static_cast<long long>(patches), frames, evalWall,
-                evalCpu, loadAverage().c_str());
+    std::printf("inference (%s path%s): %lld patches on %d frames in %.0f s wall, %.0f s CPU "
+                "(load %s)\n",
+                e.fastPath ? "fast" : "slow", e.handCondition ? ", hand_cond" : "",
+                static_cast<long long>(patches), frames, evalWall, evalCpu, loadAverage().c_str());
     std::printf("EPIC-ROI-style AP (%%) on %d held-out frames, positive rate %.2f %%:\n  %-12s "
                 "%6s   diagnostics: %s %s\n",
                 frames, 100 * result["positive_rate"].get<double>(), "method", "AP",
@@ -419,7 +425,7 @@ int main(int argc, char** argv)
     int heldOutCount = 1, validationCount = 0, evalFrames = 24, diagnosticPatches = 512,
         overlays = 4;
     config.validationItems = 512;
-    bool fastPath = false, snapshotAp = false;
+    bool fastPath = false, snapshotAp = false, handCondition = true;
     fs::path worldDir, checkpoint;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -440,6 +446,8 @@ int main(int argc, char** argv)
             diagnosticPatches = std::stoi(next());
         else if (a == "--overlays")
             overlays = std::stoi(next());
+        else if (a == "--no-hand-cond")
+            handCondition = false;
         else if (a == "--fast")
             fastPath = true;
         else if (a == "--contact-detector")
@@ -547,6 +555,7 @@ int main(int argc, char** argv)
         data.maxItems = maxFrames;
         ml::AcpDataset trainSet, validationSet;
         EpochPrinter observer;
+        feedback.setStage("read ACP frames"); // AcpDataset::build reports progress, no stage
         if (checkpoint.empty() || diagnosticPatches > 0) {
             trainSet = ml::AcpDataset::build(train, data, feedback);
             std::printf("training: %zu frames of %zu videos (%zu participants), %s in memory\n",
@@ -602,6 +611,7 @@ int main(int argc, char** argv)
         eval.grid = grid;
         eval.diagnosticPatches = diagnosticPatches;
         eval.fastPath = fastPath;
+        eval.handCondition = handCondition;
         ml::AcpDataset testSet;
         if (diagnosticPatches > 0) {
             ml::AcpDatasetOptions testData = data;
