@@ -579,7 +579,7 @@ private:
                     gt.at<unsigned char>(y, x) = values[(x / 24 + y / 24 + f + random() % 2) % 7];
             cv::Mat pred(216, 384, CV_8UC1);
             cv::randu(pred, 0, 256);
-            pred.setTo(255, gt == 255 & pred > 100);
+            pred.setTo(255, (gt == 255) & (pred > 100));
             for (const char* cat : {"1", "2", "3", "4", "1234"})
                 for (const char* slack : {"0", "20"}) {
                     const fs::path dir = root / "roi-data" / core::str("GT", slack, "_cat", cat);

@@ -8,6 +8,18 @@
 namespace hp::ui {
 namespace {
 
+/// A job with no settings yet (the catalog fills `fields` after).
+JobSchema schema(QString kind, QString title, QStringList command,
+                 QString projectOption = QStringLiteral("project"))
+{
+    JobSchema s;
+    s.kind = std::move(kind);
+    s.title = std::move(title);
+    s.command = std::move(command);
+    s.projectOption = std::move(projectOption);
+    return s;
+}
+
 using Type = ConfigField::Type;
 
 ConfigField integer(QString key, QString label, int value, int lo, int hi, QString tip)
@@ -55,8 +67,8 @@ ConfigField out(QString tip, Type type = Type::File)
 
 JobSchema trainStates(const QString& method, const QString& title)
 {
-    JobSchema s{
-        QStringLiteral("train-states"), title, {QStringLiteral("train"), QStringLiteral("states")}};
+    JobSchema s = schema(QStringLiteral("train-states"), title,
+                         {QStringLiteral("train"), QStringLiteral("states")});
     ConfigField m =
         choice(QStringLiteral("method"), QStringLiteral("Method"),
                {QStringLiteral("tsc"), QStringLiteral("tsc+ohc"), QStringLiteral("simclr"),
@@ -103,7 +115,8 @@ JobSchema trainStates(const QString& method, const QString& title)
 QVector<JobSchema> buildCatalog()
 {
     QVector<JobSchema> c;
-    c.push_back({QStringLiteral("mine"), QStringLiteral("Mine tracks"), {QStringLiteral("mine")}});
+    c.push_back(
+        schema(QStringLiteral("mine"), QStringLiteral("Mine tracks"), {QStringLiteral("mine")}));
     c.back().fields = {
         choice(QStringLiteral("kind"), QStringLiteral("Tracks"),
                {QStringLiteral("all"), QStringLiteral("objects"), QStringLiteral("hands"),
@@ -124,9 +137,8 @@ QVector<JobSchema> buildCatalog()
           std::pair{"simclr+tcn", "Train states: SimCLR+TCN"}})
         c.push_back(trainStates(QString::fromLatin1(method), QString::fromLatin1(title)));
 
-    c.push_back({QStringLiteral("train-acp"),
-                 QStringLiteral("Train ACP"),
-                 {QStringLiteral("train"), QStringLiteral("acp")}});
+    c.push_back(schema(QStringLiteral("train-acp"), QStringLiteral("Train ACP"),
+                       {QStringLiteral("train"), QStringLiteral("acp")}));
     c.back().fields = {
         out(QStringLiteral("Final checkpoint; snapshots are written beside it.")),
         integer(QStringLiteral("epochs"), QStringLiteral("Epochs"), 400, 1, 100000,
@@ -166,10 +178,9 @@ QVector<JobSchema> buildCatalog()
              QStringLiteral("Continue a run from its output or .resume file.")),
     };
 
-    c.push_back({QStringLiteral("train-grasp"),
-                 QStringLiteral("Train grasp classifier"),
-                 {QStringLiteral("train"), QStringLiteral("grasp")},
-                 QStringLiteral("hand-tracks")});
+    c.push_back(schema(QStringLiteral("train-grasp"), QStringLiteral("Train grasp classifier"),
+                       {QStringLiteral("train"), QStringLiteral("grasp")},
+                       QStringLiteral("hand-tracks")));
     c.back().fields = {
         path(QStringLiteral("gun71"), QStringLiteral("GUN-71 crops"), Type::Folder, true,
              QStringLiteral("GUN-71 crops: a CSV (file,grasp,subject) or G01..G73 folders.")),
@@ -189,7 +200,7 @@ QVector<JobSchema> buildCatalog()
     };
 
     c.push_back(
-        {QStringLiteral("embed"), QStringLiteral("Embed crops"), {QStringLiteral("embed")}});
+        schema(QStringLiteral("embed"), QStringLiteral("Embed crops"), {QStringLiteral("embed")}));
     c.back().fields = {
         path(QStringLiteral("checkpoint"), QStringLiteral("Checkpoint"), Type::File, true,
              QStringLiteral("A `train states` checkpoint.")),
@@ -206,9 +217,9 @@ QVector<JobSchema> buildCatalog()
     for (const auto& [what, title] :
          {std::pair{"roi", "Infer ROI heatmaps"}, std::pair{"grasp", "Infer grasp heatmaps"},
           std::pair{"affordance", "Infer affordance heatmaps"}}) {
-        c.push_back({QStringLiteral("infer-") + QLatin1String(what),
-                     QString::fromLatin1(title),
-                     {QStringLiteral("infer"), QString::fromLatin1(what)}});
+        c.push_back(schema(QStringLiteral("infer-") + QLatin1String(what),
+                           QString::fromLatin1(title),
+                           {QStringLiteral("infer"), QString::fromLatin1(what)}));
         c.back().fields = {
             path(QStringLiteral("checkpoint"), QStringLiteral("Checkpoint"), Type::File, true,
                  QStringLiteral("ACP checkpoint from `train acp`.")),
@@ -224,9 +235,8 @@ QVector<JobSchema> buildCatalog()
         };
     }
 
-    c.push_back({QStringLiteral("eval-roi"),
-                 QStringLiteral("Evaluate EPIC-ROI"),
-                 {QStringLiteral("eval"), QStringLiteral("roi")}});
+    c.push_back(schema(QStringLiteral("eval-roi"), QStringLiteral("Evaluate EPIC-ROI"),
+                       {QStringLiteral("eval"), QStringLiteral("roi")}));
     c.back().fields = {
         path(QStringLiteral("gt"), QStringLiteral("Ground truth"), Type::Folder, true,
              QStringLiteral("The EPIC-ROI data folder.")),
@@ -238,9 +248,8 @@ QVector<JobSchema> buildCatalog()
                {QStringLiteral("val"), QStringLiteral("test")},
                QStringLiteral("Which frames to evaluate.")),
     };
-    c.push_back({QStringLiteral("eval-gao"),
-                 QStringLiteral("Evaluate GAO"),
-                 {QStringLiteral("eval"), QStringLiteral("gao")}});
+    c.push_back(schema(QStringLiteral("eval-gao"), QStringLiteral("Evaluate GAO"),
+                       {QStringLiteral("eval"), QStringLiteral("gao")}));
     c.back().fields = {
         path(QStringLiteral("gt"), QStringLiteral("Ground truth"), Type::Folder, true,
              QStringLiteral("The GAO data folder.")),
@@ -250,9 +259,8 @@ QVector<JobSchema> buildCatalog()
                {QStringLiteral("val"), QStringLiteral("test")},
                QStringLiteral("Which frames to evaluate.")),
     };
-    c.push_back({QStringLiteral("eval-states"),
-                 QStringLiteral("Evaluate EPIC-STATES"),
-                 {QStringLiteral("eval"), QStringLiteral("states")}});
+    c.push_back(schema(QStringLiteral("eval-states"), QStringLiteral("Evaluate EPIC-STATES"),
+                       {QStringLiteral("eval"), QStringLiteral("states")}));
     c.back().fields = {
         path(QStringLiteral("checkpoint"), QStringLiteral("Checkpoint"), Type::File, true,
              QStringLiteral("Linear probe on this trunk (a `train states` checkpoint).")),
