@@ -278,6 +278,7 @@ struct Evaluation {
 nlohmann::json evaluatePatches(ml::AcpPredictor& predictor, const Evaluation& e,
                                core::Feedback& feedback)
 {
+    feedback.setStage("patch diagnostics");
     const auto t = Clock::now();
     const double cpu = cpuSeconds();
     nlohmann::json f = patchDiagnostics(predictor, *e.heldOutPatches, e.prior, e.diagnosticSampling,
@@ -304,6 +305,7 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
     core::ScoreHistogram acp, acpSharp, uniform, centre;
     int frames = 0;
     std::int64_t patches = 0;
+    feedback.setStage("held-out maps");
     const auto t2 = Clock::now();
     const double cpu2 = cpuSeconds();
     std::map<std::string, std::unique_ptr<core::VideoReader>> readers;
