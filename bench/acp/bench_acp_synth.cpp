@@ -14,13 +14,17 @@
 // §5.1 targets of held-out patches, next to a map that only knows where in the square targets
 // tend to lie, and the patch AUC of hand-centred against random squares), and the supervision
 // against the ground truth (how much of the regions the frame's kept object and hand boxes
-// cover, and the AP of that mask as a heatmap); overlay_*.png show both.
+// cover, and the AP of that mask as a heatmap); overlay_*.png show both. Per kind of true
+// region (drawer/handle, potato/body, ...), the mean AUC of its pixels against the frame's
+// negatives, for ACP and the centre bias: which regions the AP is won or lost on. And a frame
+// bootstrap of ACP's AP over the centre bias's, so a margin can be told from frame luck.
 // Usage: bench_acp_synth [--out DIR] [--participants 4] [--held-out 1] [--videos 2]
 //   [--seconds 20] [--backbone resnet18] [--epochs 6] [--iters 32] [--batch 32] [--lr 3e-4]
 //   [--seed 0] [--threads 2] [--scales 30,50,80] [--grid 16x9] [--eval-frames 24]
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
-//   [--validation N] [--validation-items 512] [--no-hand-cond]
+//   [--validation N] [--validation-items 512] [--no-hand-cond] [--maps DIR]
+//   [--roi-size 1920x1080]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -28,14 +32,20 @@
 // participants before the held-out ones out of training, measures the ROI loss on them at
 // every snapshot and selects the model with the lowest one (early stopping that never looks at
 // the held-out kitchens; needs --snapshot-every).
+// --roi-size 1920x1080 generates the world with ROI stills at that size (SynthConfig::roiWidth):
+// the held-out maps are then made on them, at EPIC-ROI's size, as in the reference.
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
+// --maps DIR (with --world) scores the final_<stem>.png maps an earlier run wrote into DIR
+// instead of running a model, e.g. to add the breakdowns to figures already computed.
 #include "../benchsupport.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
+#include "core/eval/roibenchmark.h"
+#include "core/imaging/pillowresample.h"
 #include "core/imaging/pngreader.h"
 #include "core/io/hoa.h"
 #include "core/synth/worldgenerator.h"
@@ -55,12 +65,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
+#include <random>
 #include <set>
 #include <span>
 
@@ -128,6 +141,173 @@ double rocAuc(std::vector<std::pair<float, bool>> samples)
     const double negatives = negativesBelow;
     return positives > 0 && negatives > 0 ? u / (positives * negatives)
                                           : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// ROC AUC of a histogram's positives against its negatives (the same Mann-Whitney U on 8-bit
+/// scores); NaN without both.
+double histogramAuc(const core::ScoreHistogram& h)
+{
+    double u = 0, negativesBelow = 0;
+    for (std::size_t v = 0; v < h.positives.size(); ++v) {
+        u += double(h.positives[v]) * (negativesBelow + 0.5 * double(h.negatives[v]));
+        negativesBelow += double(h.negatives[v]);
+    }
+    const double positives = double(h.positiveCount()), negatives = double(h.negativeCount());
+    return positives > 0 && negatives > 0 ? u / (positives * negatives)
+                                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// One true region of a held-out ROI frame: its kind ("drawer/handle", "jar/rim+lid") and mask.
+struct TrueRegion {
+    std::string kind;
+    fs::path mask;
+};
+
+/// The true regions of every ROI frame of `videos`, by frame mask stem, from the world's
+/// ground_truth/<VID>.json.
+std::map<std::string, std::vector<TrueRegion>>
+readTrueRegions(const fs::path& world, const std::vector<const core::SynthVideoSummary*>& videos)
+{
+    std::map<std::string, std::vector<TrueRegion>> regions;
+    for (const core::SynthVideoSummary* v : videos) {
+        const fs::path file = world / "ground_truth" / (v->videoId + ".json");
+        const auto truth = nlohmann::json::parse(core::readFile(file));
+        for (const auto& frame : truth.at("roi").at("annotated_frames")) {
+            auto& list = regions[fs::path(frame.at("mask").get<std::string>()).stem().string()];
+            for (const auto& r : frame.at("regions")) {
+                std::string parts;
+                for (const auto& part : r.at("parts"))
+                    parts += (parts.empty() ? "" : "+") + part.get<std::string>();
+                list.push_back({r.at("category").get<std::string>() + "/" + parts,
+                                world / "ground_truth" / r.at("mask").get<std::string>()});
+            }
+        }
+    }
+    return regions;
+}
+
+/// How well the maps pick out each kind of true region: per region, the AUC of its pixels
+/// against the frame's negatives, averaged by kind, for ACP (blurred as scored) and the centre
+/// bias. Says which regions the pooled AP is won or lost on.
+class RegionBreakdown {
+public:
+    /// `gt`, `acp` and `centre` at the evaluation size, the maps prepared as scored.
+    void add(const std::vector<TrueRegion>& regions, const cv::Mat& gt, const cv::Mat& acp,
+             const cv::Mat& centre)
+    {
+        const cv::Mat negative = gt == 0;
+        for (const TrueRegion& region : regions) {
+            const cv::Mat mask = core::pillowResize(core::readPng(region.mask), gt.size(),
+                                                    core::PillowFilter::Nearest) == 255;
+            if (cv::countNonZero(mask) == 0)
+                continue; // too small to survive the resampling
+            const double a = histogramAuc(histogram(acp, mask, negative));
+            const double c = histogramAuc(histogram(centre, mask, negative));
+            Kind& k = m_kinds[region.kind];
+            ++k.regions;
+            k.acpAuc += a;
+            k.centreAuc += c;
+            k.acpAbove += a > c;
+        }
+    }
+
+    nlohmann::json toJson() const
+    {
+        nlohmann::json out = nlohmann::json::object();
+        for (const auto& [kind, k] : m_kinds)
+            out[kind] = {{"regions", k.regions},
+                         {"acp_auc", k.acpAuc / k.regions},
+                         {"centre_bias_auc", k.centreAuc / k.regions},
+                         {"acp_above_centre", k.acpAbove}};
+        return out;
+    }
+
+    void print() const
+    {
+        std::printf("per-region AUC against the frame's negatives (ACP blur 25 | centre bias | "
+                    "regions where ACP is above):\n");
+        std::vector<std::pair<std::string, Kind>> kinds(m_kinds.begin(), m_kinds.end());
+        std::stable_sort(kinds.begin(), kinds.end(), [](const auto& a, const auto& b) {
+            return a.second.regions > b.second.regions;
+        });
+        Kind all;
+        for (const auto& [kind, k] : kinds) {
+            std::printf("  %-22s %3d regions  %.3f | %.3f | %d\n", kind.c_str(), k.regions,
+                        k.acpAuc / k.regions, k.centreAuc / k.regions, k.acpAbove);
+            all.regions += k.regions;
+            all.acpAuc += k.acpAuc;
+            all.centreAuc += k.centreAuc;
+            all.acpAbove += k.acpAbove;
+        }
+        if (all.regions > 0)
+            std::printf("  %-22s %3d regions  %.3f | %.3f | %d\n", "all", all.regions,
+                        all.acpAuc / all.regions, all.centreAuc / all.regions, all.acpAbove);
+    }
+
+private:
+    struct Kind {
+        int regions = 0;
+        double acpAuc = 0, centreAuc = 0;
+        int acpAbove = 0;
+    };
+
+    static core::ScoreHistogram histogram(const cv::Mat& scores, const cv::Mat& positive,
+                                          const cv::Mat& negative)
+    {
+        core::ScoreHistogram h;
+        for (int y = 0; y < scores.rows; ++y) {
+            const std::uint8_t* s = scores.ptr<std::uint8_t>(y);
+            const std::uint8_t* p = positive.ptr<std::uint8_t>(y);
+            const std::uint8_t* n = negative.ptr<std::uint8_t>(y);
+            for (int x = 0; x < scores.cols; ++x) {
+                if (p[x])
+                    ++h.positives[s[x]];
+                else if (n[x])
+                    ++h.negatives[s[x]];
+            }
+        }
+        return h;
+    }
+
+    std::map<std::string, Kind> m_kinds;
+};
+
+/// The ratio of two methods' pooled AP when the frames are resampled with replacement (a frame
+/// bootstrap, 2,000 resamples of a fixed seed): its 2.5, 50 and 97.5 % quantiles and the
+/// share of resamples in which `a` scores above `b`. Whether a margin is more than the luck of
+/// which frames were picked.
+nlohmann::json bootstrapApRatio(const std::vector<core::ScoreHistogram>& a,
+                                const std::vector<core::ScoreHistogram>& b)
+{
+    constexpr int kResamples = 2000;
+    std::mt19937_64 rng(7);
+    std::uniform_int_distribution<std::size_t> pick(0, a.size() - 1);
+    std::vector<double> ratios;
+    int above = 0;
+    for (int r = 0; r < kResamples; ++r) {
+        core::ScoreHistogram sa, sb;
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            const std::size_t f = pick(rng);
+            sa += a[f];
+            sb += b[f];
+        }
+        const double apA = ml::roiAveragePrecision(sa), apB = ml::roiAveragePrecision(sb);
+        if (std::isnan(apA) || std::isnan(apB))
+            continue; // a resample without positives
+        ratios.push_back(apA / apB);
+        above += apA > apB;
+    }
+    if (ratios.empty())
+        return nlohmann::json();
+    std::sort(ratios.begin(), ratios.end());
+    const auto quantile = [&](double q) {
+        return ratios[std::min(ratios.size() - 1, std::size_t(q * double(ratios.size())))];
+    };
+    return {{"resamples", ratios.size()},
+            {"ratio_q025", quantile(0.025)},
+            {"ratio_median", quantile(0.5)},
+            {"ratio_q975", quantile(0.975)},
+            {"share_above", double(above) / double(ratios.size())}};
 }
 
 /// The sampling of the diagnostics: the training sampler without flips and motion blur (the
@@ -264,7 +444,8 @@ struct Evaluation {
     fs::path dir;
     std::vector<std::pair<const core::SynthVideoSummary*, fs::path>> masks;
     std::map<std::string, const ml::AcpVideoSource*> sources;
-    const ml::AcpDataset* heldOutPatches = nullptr; ///< null: no patch diagnostics
+    std::map<std::string, std::vector<TrueRegion>> regions; ///< by frame mask stem
+    const ml::AcpDataset* heldOutPatches = nullptr;         ///< null: no patch diagnostics
     cv::Mat prior;
     ml::AcpSamplingOptions sampling;
     ml::AcpSamplingOptions diagnosticSampling;
@@ -295,14 +476,59 @@ nlohmann::json evaluatePatches(ml::AcpPredictor& predictor, const Evaluation& e,
     return f;
 }
 
-/// The held-out AP of `predictor`'s maps against the baselines and the supervision mask
-/// (writes final_*.png and overlay_*.png into `out` when `images`), printed and returned.
-nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, const fs::path& out,
-                              bool images, int overlays, core::Feedback& feedback)
+/// One held-out frame's 8-bit heatmap and the patches it took.
+struct FrameMap {
+    cv::Mat gray8;
+    std::int64_t patches = 0;
+};
+
+/// Where the maps come from: a model, or the final_<stem>.png files of an earlier run.
+using MapSource = std::function<FrameMap(const cv::Mat& rgb, const cv::Mat& gt,
+                                         const std::string& stem, core::Feedback& feedback)>;
+
+MapSource modelMaps(ml::AcpPredictor& predictor, const Evaluation& e)
+{
+    return [&predictor, &e](const cv::Mat& rgb, const cv::Mat& gt, const std::string&,
+                            core::Feedback& feedback) {
+        const cv::Mat* hands = e.handCondition ? &gt : nullptr;
+        const ml::RoiResult roi = e.fastPath
+                                      ? predictor.predictRoiFast(rgb, e.grid, hands, true, feedback)
+                                      : predictor.predictRoi(rgb, e.grid, hands, true, feedback);
+        return FrameMap{ml::heatmapToGray8(roi.heatmap), roi.patches};
+    };
+}
+
+MapSource savedMaps(const fs::path& dir)
+{
+    return [dir](const cv::Mat&, const cv::Mat& gt, const std::string& stem, core::Feedback&) {
+        const fs::path file = dir / ("final_" + stem + ".png");
+        cv::Mat map = core::readPng(file);
+        if (map.type() != CV_8UC1 || map.size() != gt.size())
+            throw core::InvalidArgument(file.string(), "not an 8-bit greyscale map of the "
+                                                       "ground truth's size");
+        return FrameMap{std::move(map), 0};
+    };
+}
+
+/// How `modelMaps` makes the maps, in words.
+std::string modelSourceName(const Evaluation& e)
+{
+    return std::string(e.fastPath ? "fast path" : "slow path") +
+           (e.handCondition ? ", hand_cond" : "");
+}
+
+/// The held-out AP of the maps of `mapOf` against the baselines and the supervision mask
+/// (writes final_*.png and overlay_*.png into `out` when `images`), with the per-region
+/// breakdown and a frame bootstrap of ACP's ratio to the centre bias, printed and returned.
+nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
+                              const Evaluation& e, const fs::path& out, bool images, int overlays,
+                              core::Feedback& feedback)
 {
     core::ScoreHistogram supervised;
     double gtPositive = 0, gtSupervised = 0, supervisedPixels = 0, framePixels = 0;
     core::ScoreHistogram acp, acpSharp, uniform, centre;
+    std::vector<core::ScoreHistogram> acpByFrame, centreByFrame;
+    RegionBreakdown regions;
     int frames = 0;
     std::int64_t patches = 0;
     feedback.setStage("held-out maps");
@@ -310,20 +536,29 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
     const double cpu2 = cpuSeconds();
     std::map<std::string, std::unique_ptr<core::VideoReader>> readers;
     for (const auto& [v, maskFile] : e.masks) {
-        auto& reader = readers[v->videoId];
-        if (!reader)
-            reader = core::VideoReader::open(e.dir / v->video);
         const std::string stem = maskFile.stem().string();
         const std::int64_t index = core::parseInt(stem.substr(v->videoId.size() + 7), "frame") - 1;
+        // The world's still of the frame (--roi-size) when it has one, as EPIC-ROI's frames
+        // are; the video frame otherwise.
+        const fs::path still = maskFile.parent_path() / (stem + ".jpg");
+        cv::Mat bgr;
+        if (fs::exists(still)) {
+            bgr = cv::imread(still.string(), cv::IMREAD_COLOR);
+            if (bgr.empty())
+                throw core::FileError(still, "cannot decode the ROI still");
+        } else {
+            auto& reader = readers[v->videoId];
+            if (!reader)
+                reader = core::VideoReader::open(e.dir / v->video);
+            bgr = reader->frame(index);
+        }
         cv::Mat rgb;
-        cv::cvtColor(reader->frame(index), rgb, cv::COLOR_BGR2RGB);
+        cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
         const cv::Mat gt = core::readPng(maskFile);
-        const cv::Mat* hands = e.handCondition ? &gt : nullptr;
-        const ml::RoiResult roi = e.fastPath
-                                      ? predictor.predictRoiFast(rgb, e.grid, hands, true, feedback)
-                                      : predictor.predictRoi(rgb, e.grid, hands, true, feedback);
-        patches += roi.patches;
-        const cv::Mat pred = ml::heatmapToGray8(roi.heatmap);
+        const FrameMap map = mapOf(rgb, gt, stem, feedback);
+        patches += map.patches;
+        const cv::Mat& pred = map.gray8;
+        const cv::Mat centreMap = ml::centreBiasHeatmap(gt.size());
         const cv::Mat supervision =
             supervisionMask(e.sources.at(v->videoId)->detections.at(std::size_t(index)), gt.cols,
                             gt.rows, e.sampling);
@@ -338,16 +573,26 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
                 cv::imwrite((out / ("overlay_" + stem + ".png")).string(),
                             overlay(rgb, gt, supervision, pred));
         }
-        ml::poolRoiFrame(acp, gt, pred, ml::kAcpBlurRadius);
+        ml::poolRoiFrame(acpByFrame.emplace_back(), gt, pred, ml::kAcpBlurRadius);
+        ml::poolRoiFrame(centreByFrame.emplace_back(), gt, centreMap, 0);
+        acp += acpByFrame.back();
+        centre += centreByFrame.back();
         ml::poolRoiFrame(acpSharp, gt, pred, 0);
         ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
-        ml::poolRoiFrame(centre, gt, ml::centreBiasHeatmap(gt.size()), 0);
+        if (const auto r = e.regions.find(stem); r != e.regions.end()) {
+            const cv::Size size(core::kRoiEvalWidth, core::kRoiEvalHeight);
+            regions.add(r->second, core::pillowResize(gt, size, core::PillowFilter::Nearest),
+                        core::prepareRoiPrediction(pred, ml::kAcpBlurRadius),
+                        core::prepareRoiPrediction(centreMap, 0));
+        }
         ++frames;
     }
     const double evalWall = since(t2), evalCpu = cpuSeconds() - cpu2;
+    const nlohmann::json bootstrap =
+        frames > 0 ? bootstrapApRatio(acpByFrame, centreByFrame) : nlohmann::json();
     const nlohmann::json result{
         {"frames", frames},
-        {"path", e.fastPath ? "fast" : "slow"},
+        {"source", source},
         {"hand_condition", e.handCondition},
         {"patches", patches},
         {"inference_seconds", evalWall},
@@ -358,15 +603,16 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
           {"centre_bias", apFigures(centre)},
           {"supervision_mask", apFigures(supervised)},
           {"uniform", apFigures(uniform)}}},
+        {"acp_blur25_over_centre_bias_bootstrap", bootstrap},
+        {"regions", regions.toJson()},
         {"positive_rate", double(uniform.positiveCount()) /
                               double(uniform.positiveCount() + uniform.negativeCount())},
         {"supervision",
          {{"gt_recall", gtSupervised / std::max(1.0, gtPositive)},
           {"frame_fraction", supervisedPixels / std::max(1.0, framePixels)}}}};
-    std::printf("inference (%s path%s): %lld patches on %d frames in %.0f s wall, %.0f s CPU "
-                "(load %s)\n",
-                e.fastPath ? "fast" : "slow", e.handCondition ? ", hand_cond" : "",
-                static_cast<long long>(patches), frames, evalWall, evalCpu, loadAverage().c_str());
+    std::printf("maps (%s): %lld patches on %d frames in %.0f s wall, %.0f s CPU (load %s)\n",
+                source.c_str(), static_cast<long long>(patches), frames, evalWall, evalCpu,
+                loadAverage().c_str());
     std::printf("EPIC-ROI-style AP (%%) on %d held-out frames, positive rate %.2f %%:\n  %-12s "
                 "%6s   diagnostics: %s %s\n",
                 frames, 100 * result["positive_rate"].get<double>(), "method", "AP",
@@ -379,6 +625,14 @@ nlohmann::json evaluateFrames(ml::AcpPredictor& predictor, const Evaluation& e, 
         std::printf("  %-12s %6.1f   %23.1f %7.1f\n", name.c_str(), 100 * ap["ap"].get<double>(),
                     100 * ap["trapezoid_no_end_point"].get<double>(),
                     100 * ap["step_ap"].get<double>());
+    if (!bootstrap.is_null())
+        std::printf("ACP blur 25 / centre bias AP, frame bootstrap: %.2fx (95 %% interval "
+                    "%.2f-%.2fx), ACP above in %.1f %% of %d resamples\n",
+                    bootstrap["ratio_median"].get<double>(), bootstrap["ratio_q025"].get<double>(),
+                    bootstrap["ratio_q975"].get<double>(),
+                    100 * bootstrap["share_above"].get<double>(),
+                    bootstrap["resamples"].get<int>());
+    regions.print();
     return result;
 }
 
@@ -428,7 +682,7 @@ int main(int argc, char** argv)
         overlays = 4;
     config.validationItems = 512;
     bool fastPath = false, snapshotAp = false, handCondition = true;
-    fs::path worldDir, checkpoint;
+    fs::path worldDir, checkpoint, mapsDir;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
@@ -454,6 +708,8 @@ int main(int argc, char** argv)
             fastPath = true;
         else if (a == "--contact-detector")
             world.contactDetector = true;
+        else if (a == "--roi-size")
+            core::parseVideoSize(next(), world.roiWidth, world.roiHeight);
         else if (a == "--snapshot-every")
             config.checkpointEvery = std::stoi(next());
         else if (a == "--snapshot-ap")
@@ -462,6 +718,8 @@ int main(int argc, char** argv)
             worldDir = next();
         else if (a == "--checkpoint")
             checkpoint = next();
+        else if (a == "--maps")
+            mapsDir = next();
         else if (a == "--videos")
             world.videosPerParticipant = std::stoi(next());
         else if (a == "--seconds")
@@ -526,6 +784,13 @@ int main(int argc, char** argv)
             heldOutCount + validationCount >= world.participants)
             throw core::InvalidArgument("--held-out", "with --validation, must leave at least "
                                                       "one participant to train on");
+        if (!mapsDir.empty() && (worldDir.empty() || !checkpoint.empty() ||
+                                 config.checkpointEvery > 0 || validationCount > 0))
+            throw core::InvalidArgument("--maps", "scores the maps of an earlier run: needs "
+                                                  "--world, and no model options");
+        if (!mapsDir.empty())
+            diagnosticPatches = 0; // they need a model
+        const bool trains = checkpoint.empty() && mapsDir.empty();
         if (validationCount > 0 && (!checkpoint.empty() || config.checkpointEvery <= 0))
             throw core::InvalidArgument("--validation", "selects among snapshots: needs "
                                                         "--snapshot-every and no --checkpoint");
@@ -558,7 +823,7 @@ int main(int argc, char** argv)
         ml::AcpDataset trainSet, validationSet;
         EpochPrinter observer;
         feedback.setStage("read ACP frames"); // AcpDataset::build reports progress, no stage
-        if (checkpoint.empty() || diagnosticPatches > 0) {
+        if (trains || diagnosticPatches > 0) {
             trainSet = ml::AcpDataset::build(train, data, feedback);
             std::printf("training: %zu frames of %zu videos (%zu participants), %s in memory\n",
                         trainSet.size(), train.size(), trainSet.participants().size(),
@@ -572,7 +837,7 @@ int main(int argc, char** argv)
                         validationSet.participants().size(), config.validationItems,
                         config.validationEvery);
         }
-        if (checkpoint.empty()) {
+        if (trains) {
             const auto t1 = Clock::now();
             const double cpu1 = cpuSeconds();
             r = ml::trainAcp(config, trainSet, validationSet, ckpt, {}, observer, feedback);
@@ -592,7 +857,7 @@ int main(int argc, char** argv)
             for (const auto& entry : fs::directory_iterator(dir / "ground_truth" / "roi")) {
                 const std::string stem = entry.path().stem().string();
                 if (core::startsWith(stem, v->videoId + "_frame_") &&
-                    stem.find("_o") == std::string::npos)
+                    stem.find("_o") == std::string::npos && entry.path().extension() == ".png")
                     masks.emplace_back(v, entry.path());
             }
         std::sort(masks.begin(), masks.end(),
@@ -608,6 +873,7 @@ int main(int argc, char** argv)
         eval.masks = std::move(masks);
         for (const ml::AcpVideoSource& v : testSources)
             eval.sources[v.videoId] = &v;
+        eval.regions = readTrueRegions(dir, test);
         eval.sampling = config.sampling;
         eval.diagnosticSampling = plainSampling(config.sampling);
         eval.grid = grid;
@@ -624,7 +890,7 @@ int main(int argc, char** argv)
         }
         // The snapshots first (oldest to newest), then the final model.
         nlohmann::json snapshots = nlohmann::json::array();
-        if (checkpoint.empty() && config.checkpointEvery > 0)
+        if (trains && config.checkpointEvery > 0)
             for (int epoch = config.checkpointEvery; epoch < config.epochs;
                  epoch += config.checkpointEvery) {
                 const fs::path file = ml::snapshotPath(ckpt, epoch);
@@ -634,15 +900,24 @@ int main(int argc, char** argv)
                 if (eval.heldOutPatches)
                     figures["patch_diagnostics"] = evaluatePatches(model, eval, feedback);
                 if (snapshotAp)
-                    figures["held_out"] = evaluateFrames(model, eval, out, false, 0, feedback);
+                    figures["held_out"] =
+                        evaluateFrames(modelMaps(model, eval), modelSourceName(eval), eval, out,
+                                       false, 0, feedback);
                 snapshots.push_back(std::move(figures));
             }
-        std::printf("final model (%s):\n", ckpt.string().c_str());
-        ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
-        const nlohmann::json patchFigures =
-            eval.heldOutPatches ? evaluatePatches(predictor, eval, feedback) : nlohmann::json();
-        const nlohmann::json frameFigures =
-            evaluateFrames(predictor, eval, out, true, overlays, feedback);
+        nlohmann::json patchFigures, frameFigures;
+        if (mapsDir.empty()) {
+            std::printf("final model (%s):\n", ckpt.string().c_str());
+            ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
+            if (eval.heldOutPatches)
+                patchFigures = evaluatePatches(predictor, eval, feedback);
+            frameFigures = evaluateFrames(modelMaps(predictor, eval), modelSourceName(eval), eval,
+                                          out, true, overlays, feedback);
+        } else {
+            std::printf("maps of %s:\n", mapsDir.string().c_str());
+            frameFigures = evaluateFrames(savedMaps(mapsDir), "maps of " + mapsDir.string(), eval,
+                                          out, false, 0, feedback);
+        }
         // Early stopping: the model of the lowest validation loss, scored on the held-out
         // kitchens like the others.
         nlohmann::json selection;
@@ -658,7 +933,8 @@ int main(int argc, char** argv)
             if (heldOutFigures.is_null()) {
                 std::printf("selected snapshot after epoch %d:\n", epoch);
                 ml::AcpPredictor model(ml::snapshotPath(ckpt, epoch), {"cpu", 256, config.threads});
-                heldOutFigures = evaluateFrames(model, eval, out, false, 0, feedback);
+                heldOutFigures = evaluateFrames(modelMaps(model, eval), modelSourceName(eval), eval,
+                                                out, false, 0, feedback);
             }
             const double acp = heldOutFigures["ap"]["acp_blur25"]["ap"].get<double>();
             const double centre = heldOutFigures["ap"]["centre_bias"]["ap"].get<double>();
@@ -687,13 +963,16 @@ int main(int argc, char** argv)
         result["patch_diagnostics"] = patchFigures;
         result["snapshots"] = snapshots;
         result["model_selection"] = selection;
-        result["checkpoint"] = ckpt.string();
-        result["train"] = {{"config", checkpoint.empty() ? nlohmann::json::parse(config.toJson())
-                                                         : nlohmann::json()},
-                           {"epoch_loss", r.epochLoss},
-                           {"images_per_second", r.imagesPerSecond},
-                           {"seconds", trainWall},
-                           {"cpu_seconds", trainCpu}};
+        if (mapsDir.empty())
+            result["checkpoint"] = ckpt.string();
+        else
+            result["maps"] = mapsDir.string();
+        result["train"] = {
+            {"config", trains ? nlohmann::json::parse(config.toJson()) : nlohmann::json()},
+            {"epoch_loss", r.epochLoss},
+            {"images_per_second", r.imagesPerSecond},
+            {"seconds", trainWall},
+            {"cpu_seconds", trainCpu}};
         result["load_average_end"] = loadAverage();
         result["total_seconds"] = since(t0);
         result["total_cpu_seconds"] = cpuSeconds();

@@ -35,6 +35,15 @@ core::SynthConfig configFrom(const Args& args)
             throw core::InvalidArgument("--seed", core::str("must be 0 or more, not ", seed));
         config.seed = std::uint64_t(seed);
         config.contactDetector = args.has("contact-detector");
+        if (args.has("roi-size")) {
+            try {
+                core::parseVideoSize(args.value("roi-size"), config.roiWidth, config.roiHeight);
+            } catch (const core::InvalidArgument&) {
+                throw core::InvalidArgument("--roi-size",
+                                            "must be 456x256 or 1920x1080, not '" +
+                                                core::printable(args.value("roi-size"), 20) + "'");
+            }
+        }
         config.validate();
     } catch (const core::InvalidArgument& e) {
         throw UsageError(e.what());
@@ -105,6 +114,10 @@ const CommandRegistration synth{{
             .flag("contact-detector",
                   "Detector realism on contacted objects: an object a hand touches scores "
                   "0.85-0.98, as a hand-object contact detector scores it (default off).")
+            .option("roi-size", "WxH",
+                    "Also write each ROI-annotated frame as a still, ground_truth/roi/<name>.jpg, "
+                    "with its masks at this size (456x256 or 1920x1080), as EPIC-ROI's "
+                    "full-resolution stills are. Default: masks at the video size, no stills.")
             .epilog("Writes videos/<PID>/<VID>.mp4, hand-objects/<PID>/<VID>.pkl, "
                     "EPIC_100_video_info.csv, ground_truth/ (per-video JSON, ROI masks, "
                     "states.csv) and manifest.json. See docs/synth.md.\n\n"

@@ -258,12 +258,12 @@ std::string GroundTruthRecorder::json() const
                  {"mask", g.mask},
                  {"pixels", g.pixels},
                  {"box", boxJson(g.box)}});
-        roi.push_back({{"frame", r.frame},
-                       {"frame_number", r.frame + 1},
-                       {"mask", r.mask},
-                       {"positive_pixels", r.positive},
-                       {"hand_pixels", r.hands},
-                       {"regions", regions}});
+        nlohmann::json entry{{"frame", r.frame},       {"frame_number", r.frame + 1},
+                             {"mask", r.mask},         {"positive_pixels", r.positive},
+                             {"hand_pixels", r.hands}, {"regions", regions}};
+        if (!r.image.empty()) // only with stills: other worlds stay byte-identical
+            entry["image"] = r.image;
+        roi.push_back(std::move(entry));
     }
     doc["roi"] = {{"values", {{"positive", 255}, {"negative", 0}, {"hands", 128}}},
                   {"annotated_frames", roi}};

@@ -45,6 +45,7 @@ struct TrueRoiRegion {
 struct RoiFrame {
     int frame = 0;
     std::string mask;
+    std::string image; ///< the still (relative to the ground_truth folder); empty: none
     long long positive = 0;
     long long hands = 0;
     std::vector<TrueRoiRegion> regions;

@@ -54,6 +54,10 @@ void SynthConfig::validate() const
     if (!((width == 456 && height == 256) || (width == 1920 && height == 1080)))
         throw InvalidArgument("--size",
                               str("must be 456x256 or 1920x1080, not ", width, "x", height));
+    if (!((roiWidth == 0 && roiHeight == 0) || (roiWidth == 456 && roiHeight == 256) ||
+          (roiWidth == 1920 && roiHeight == 1080)))
+        throw InvalidArgument("--roi-size",
+                              str("must be 456x256 or 1920x1080, not ", roiWidth, "x", roiHeight));
 }
 
 FrameRate parseFrameRate(std::string_view text)

@@ -36,6 +36,15 @@ struct SynthConfig {
     /// object its score level is U(0.85, 0.98), as a hand-object contact detector scores the
     /// object in contact. Off by default: the worlds of every other use stay byte-identical.
     bool contactDetector = false;
+    /// The size of the ROI-annotated frames (`--roi-size`). 0x0 (default): the video's size,
+    /// masks only. Otherwise each annotated frame is also written as a still, roi/<name>.jpg,
+    /// with its masks at that size, as EPIC-ROI's frames are stills of the full-resolution
+    /// videos (1920x1080, the size ACP's 30/50/80 px inference squares are set for) while
+    /// training reads 456x256 frames.
+    int roiWidth = 0;
+    int roiHeight = 0;
+
+    bool roiStills() const noexcept { return roiWidth > 0; }
 
     /// Frames per video: seconds x fps, rounded.
     int framesPerVideo() const noexcept;

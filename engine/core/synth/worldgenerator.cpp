@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -72,13 +73,20 @@ std::string decimal(double value)
     return s;
 }
 
-void writePng(const fs::path& file, const cv::Mat& mask)
+/// Writes `image` encoded as `ext` (".png", ".jpg") with the encoder's `params`.
+void writeImage(const fs::path& file, const cv::Mat& image, const std::string& ext,
+                const std::vector<int>& params)
 {
     std::vector<uchar> bytes;
-    if (!cv::imencode(".png", mask, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3}))
-        throw FileError(file, "cannot encode the PNG mask");
+    if (!cv::imencode(ext, image, bytes, params))
+        throw FileError(file, "cannot encode the image");
     writeFileAtomic(file,
                     std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+void writePng(const fs::path& file, const cv::Mat& mask)
+{
+    writeImage(file, mask, ".png", {cv::IMWRITE_PNG_COMPRESSION, 3});
 }
 
 /// Normalised bounds of the pixels of `mask` equal to 255 (empty box when none).
@@ -94,10 +102,11 @@ Box positiveBounds(const cv::Mat& mask, long long& count)
 }
 
 /// ROI ground truth for frames half a second into each second during an interaction: the
-/// all-regions mask and one mask per object whose regions show.
+/// all-regions mask and one mask per object whose regions show, at `renderer`'s size, and with
+/// `still` the frame itself as a JPEG of the quality of EPIC-ROI's (ffmpeg -q:v 2).
 void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame& frame,
                  const FrameTruth& truth, const std::string& videoId, const fs::path& gtDir,
-                 GroundTruthRecorder& recorder, int& masks)
+                 bool still, GroundTruthRecorder& recorder, int& masks)
 {
     const int stride = std::max(1, int(std::lround(scene.fps().value())));
     if (frame.index % stride != stride / 2)
@@ -117,6 +126,12 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
     roi.mask = "roi/" + name + ".png";
     writePng(gtDir / roi.mask, mask);
     ++masks;
+    if (still) {
+        cv::Mat image;
+        renderer.render(frame, image);
+        roi.image = "roi/" + name + ".jpg";
+        writeImage(gtDir / roi.image, image, ".jpg", {cv::IMWRITE_JPEG_QUALITY, 95});
+    }
     for (const ObjectTruth& o : truth.objects) {
         renderer.roiMask(frame, o.id, mask);
         TrueRoiRegion region;
@@ -158,6 +173,9 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
 
     const Scene scene = Scene::make(config, participant, video);
     const Renderer renderer(scene, config.width, config.height);
+    std::optional<Renderer> roiRenderer;
+    if (config.roiStills())
+        roiRenderer.emplace(scene, config.roiWidth, config.roiHeight);
     DetectionSimulator detector(scene, vid,
                                 videoStream(config, participant, video).fork("detections"),
                                 config.contactDetector);
@@ -187,7 +205,8 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
         s.framesWithDetections += (d.hands.empty() && d.objects.empty()) ? 0 : 1;
         detections.push_back(std::move(d));
         recorder.add(truth);
-        annotateRoi(scene, renderer, frame, truth, vid, gtDir, recorder, s.roiMasks);
+        annotateRoi(scene, roiRenderer ? *roiRenderer : renderer, frame, truth, vid, gtDir,
+                    config.roiStills(), recorder, s.roiMasks);
         done.fetch_add(1, std::memory_order_relaxed);
     }
     writer.finish();
@@ -231,6 +250,8 @@ std::string manifestJson(const SynthConfig& config, const std::vector<SynthVideo
     m["height"] = config.height;
     if (config.contactDetector) // only when on: default manifests stay byte-identical
         m["contact_detector"] = true;
+    if (config.roiStills())
+        m["roi_size"] = str(config.roiWidth, "x", config.roiHeight);
     std::int64_t frames = 0, hands = 0, objects = 0, withDetections = 0, trueHands = 0,
                  trueObjects = 0, sceneObjects = 0, episodes = 0, tracks = 0, handTracks = 0,
                  roiFrames = 0, roiMasks = 0, labels = 0;

@@ -21,6 +21,8 @@ private Q_SLOTS:
         QTest::addColumn<QString>("named");
         QTest::newRow("30 fps") << QStringList{"--fps", "30"} << "--fps";
         QTest::newRow("tiny size") << QStringList{"--size", "12x7"} << "--size";
+        QTest::newRow("odd ROI stills") << QStringList{"--roi-size", "640x360"} << "--roi-size";
+        QTest::newRow("ROI stills not a size") << QStringList{"--roi-size", "big"} << "--roi-size";
         QTest::newRow("no participants") << QStringList{"--participants", "0"} << "--participants";
         QTest::newRow("seconds not a number") << QStringList{"--seconds", "ten"} << "--seconds";
         QTest::newRow("negative seed") << QStringList{"--seed", "-1"} << "--seed";

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <set>
 
@@ -243,6 +244,65 @@ private Q_SLOTS:
                                             cv::IMREAD_UNCHANGED);
             QCOMPARE(mask.cols, 1920);
             QCOMPARE(mask.rows, 1080);
+        }
+    }
+
+    void roiStillsAtTheirOwnSize()
+    {
+        QTemporaryDir tmp;
+        SynthConfig stills = tinyConfig(1, 6, 9);
+        stills.roiWidth = 1920;
+        stills.roiHeight = 1080;
+        Feedback feedback;
+        generateWorld(stills, hp::test::path(tmp, "stills"), feedback);
+        generateWorld(tinyConfig(1, 6, 9), hp::test::path(tmp, "plain"), feedback);
+        const fs::path withStills = hp::test::path(tmp, "stills");
+        const fs::path plain = hp::test::path(tmp, "plain");
+        // The same world: detections and truth do not depend on the stills.
+        QVERIFY(readFile(withStills / "hand-objects/P01/P01_01.pkl") ==
+                readFile(plain / "hand-objects/P01/P01_01.pkl"));
+        const json gt = readJson(withStills / "ground_truth/P01_01.json");
+        QCOMPARE(gt.at("frames").dump(),
+                 readJson(plain / "ground_truth/P01_01.json").at("frames").dump());
+        QCOMPARE(readJson(withStills / "manifest.json").at("roi_size").get<std::string>(),
+                 std::string("1920x1080"));
+        QVERIFY(!readJson(plain / "manifest.json").contains("roi_size"));
+        for (const fs::path& f : filesUnder(plain))
+            QVERIFY2(f.extension() != ".jpg", f.c_str());
+
+        const json& frames = gt.at("roi").at("annotated_frames");
+        QVERIFY(!frames.empty());
+        auto video = VideoReader::open(withStills / "videos/P01/P01_01.mp4");
+        for (const json& r : frames) {
+            const fs::path dir = withStills / "ground_truth";
+            const cv::Mat still = cv::imread((dir / r.at("image").get<std::string>()).string());
+            const cv::Mat mask =
+                cv::imread((dir / r.at("mask").get<std::string>()).string(), cv::IMREAD_UNCHANGED);
+            QCOMPARE(still.cols, 1920);
+            QCOMPARE(still.rows, 1080);
+            QCOMPARE(mask.cols, 1920);
+            QCOMPARE(mask.rows, 1080);
+            for (const json& region : r.at("regions")) {
+                const cv::Mat m = cv::imread((dir / region.at("mask").get<std::string>()).string(),
+                                             cv::IMREAD_UNCHANGED);
+                QCOMPARE(m.size(), mask.size());
+            }
+            // The still shows the video's picture, sharper: scaled down, it is the frame.
+            cv::Mat small;
+            cv::resize(still, small, cv::Size(456, 256), 0, 0, cv::INTER_AREA);
+            const cv::Mat frame = video->frame(r.at("frame").get<std::int64_t>());
+            const double difference = cv::norm(small, frame, cv::NORM_L1) / double(small.total());
+            QVERIFY2(difference < 3 * 8.0, qPrintable(QString::number(difference)));
+        }
+
+        SynthConfig odd = tinyConfig();
+        odd.roiWidth = 640;
+        odd.roiHeight = 360;
+        try {
+            odd.validate();
+            QFAIL("640x360 ROI stills accepted");
+        } catch (const InvalidArgument& e) {
+            QVERIFY2(std::string(e.what()).find("--roi-size") != std::string::npos, e.what());
         }
     }
 
