@@ -445,6 +445,7 @@ struct Evaluation {
     std::vector<std::pair<const core::SynthVideoSummary*, fs::path>> masks;
     std::map<std::string, const ml::AcpVideoSource*> sources;
     std::map<std::string, std::vector<TrueRegion>> regions; ///< by frame mask stem
+    cv::Size videoSize;                                     ///< of the training frames
     const ml::AcpDataset* heldOutPatches = nullptr;         ///< null: no patch diagnostics
     cv::Mat prior;
     ml::AcpSamplingOptions sampling;
@@ -559,9 +560,13 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
         patches += map.patches;
         const cv::Mat& pred = map.gray8;
         const cv::Mat centreMap = ml::centreBiasHeatmap(gt.size());
-        const cv::Mat supervision =
-            supervisionMask(e.sources.at(v->videoId)->detections.at(std::size_t(index)), gt.cols,
-                            gt.rows, e.sampling);
+        // At the training frames' size (the 150 px object rule is in their pixels), then
+        // scaled to the ground truth's.
+        cv::Mat supervision =
+            supervisionMask(e.sources.at(v->videoId)->detections.at(std::size_t(index)),
+                            e.videoSize.width, e.videoSize.height, e.sampling);
+        if (supervision.size() != gt.size())
+            cv::resize(supervision, supervision, gt.size(), 0, 0, cv::INTER_NEAREST);
         gtPositive += cv::countNonZero(gt == 255);
         gtSupervised += cv::countNonZero((gt == 255) & supervision);
         supervisedPixels += cv::countNonZero(supervision);
@@ -874,6 +879,7 @@ int main(int argc, char** argv)
         for (const ml::AcpVideoSource& v : testSources)
             eval.sources[v.videoId] = &v;
         eval.regions = readTrueRegions(dir, test);
+        eval.videoSize = cv::Size(world.width, world.height);
         eval.sampling = config.sampling;
         eval.diagnosticSampling = plainSampling(config.sampling);
         eval.grid = grid;

@@ -764,7 +764,10 @@ CommandLine inferOptions(const std::string& kind, const std::string& summary,
               "A frame that cannot be read (missing video file, decoding error) is reported "
               "and the others go on; the exit code is then 1. Without it the first failure "
               "stops the run.")
-        .option("scales", "S,S,...", "Square sizes in pixels (" + defaults + ").")
+        .option("scales", "S,S,...",
+                "Square sizes in pixels of the input (" + defaults +
+                    "). The reference's sizes are for 1920x1080 frames: on 456x256 frames "
+                    "(EPIC rgb_frames) the same squares are 7.125,11.875,19.")
         .option("grid", "CxR", "Squares per row and column of each size.")
         .option("hand-mask", "PNG|DIR",
                 "Skip patches whose context touches 128 (hands) in "
