@@ -24,7 +24,7 @@
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
 //   [--validation N] [--validation-items 512] [--no-hand-cond] [--maps DIR]
-//   [--roi-size 1920x1080]
+//   [--roi-size 1920x1080|456x256|none]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -32,8 +32,9 @@
 // participants before the held-out ones out of training, measures the ROI loss on them at
 // every snapshot and selects the model with the lowest one (early stopping that never looks at
 // the held-out kitchens; needs --snapshot-every).
-// --roi-size 1920x1080 generates the world with ROI stills at that size (SynthConfig::roiWidth):
-// the held-out maps are then made on them, at EPIC-ROI's size, as in the reference.
+// The world it generates has ROI stills at 1920x1080 (SynthConfig::roiWidth), EPIC-ROI's size,
+// for which §5.7's 30/50/80 px squares are set, and the held-out maps are made on them;
+// --roi-size none scores the 456x256 video frames instead (the figures before 2026-12-14).
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -673,6 +674,8 @@ int main(int argc, char** argv)
     world.participants = 4;
     world.videosPerParticipant = 2;
     world.seconds = 20;
+    world.roiWidth = 1920; // EPIC-ROI's stills, the size §5.7's squares are set for
+    world.roiHeight = 1080;
     ml::AcpTrainConfig config;
     config.backbone = ml::ResNetDepth::ResNet18;
     config.epochs = 6;
@@ -713,9 +716,13 @@ int main(int argc, char** argv)
             fastPath = true;
         else if (a == "--contact-detector")
             world.contactDetector = true;
-        else if (a == "--roi-size")
-            core::parseVideoSize(next(), world.roiWidth, world.roiHeight);
-        else if (a == "--snapshot-every")
+        else if (a == "--roi-size") {
+            const std::string size = next();
+            if (size == "none")
+                world.roiWidth = world.roiHeight = 0;
+            else
+                core::parseVideoSize(size, world.roiWidth, world.roiHeight);
+        } else if (a == "--snapshot-every")
             config.checkpointEvery = std::stoi(next());
         else if (a == "--snapshot-ap")
             snapshotAp = true;
