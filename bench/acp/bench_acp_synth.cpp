@@ -45,8 +45,6 @@
 #include "core/base/feedback.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
-#include "core/eval/roibenchmark.h"
-#include "core/imaging/pillowresample.h"
 #include "core/imaging/pngreader.h"
 #include "core/io/hoa.h"
 #include "core/synth/worldgenerator.h"
@@ -192,18 +190,22 @@ readTrueRegions(const fs::path& world, const std::vector<const core::SynthVideoS
 /// bias. Says which regions the pooled AP is won or lost on.
 class RegionBreakdown {
 public:
-    /// `gt`, `acp` and `centre` at the evaluation size, the maps prepared as scored.
-    void add(const std::vector<TrueRegion>& regions, const cv::Mat& gt, const cv::Mat& acp,
-             const cv::Mat& centre)
+    /// One frame: its ground truth and 8-bit maps, scored as the pooled AP scores them.
+    void add(const std::vector<TrueRegion>& regions, const cv::Mat& gt, const cv::Mat& acp8,
+             const cv::Mat& centre8)
     {
-        const cv::Mat negative = gt == 0;
         for (const TrueRegion& region : regions) {
-            const cv::Mat mask = core::pillowResize(core::readPng(region.mask), gt.size(),
-                                                    core::PillowFilter::Nearest) == 255;
-            if (cv::countNonZero(mask) == 0)
+            // The region positive, the frame's negatives negative, the rest ignored (128).
+            cv::Mat regionGt(gt.size(), CV_8UC1, cv::Scalar(128));
+            regionGt.setTo(0, gt == 0);
+            regionGt.setTo(255, core::readPng(region.mask) == 255);
+            core::ScoreHistogram acp, centre;
+            ml::poolRoiFrame(acp, regionGt, acp8, ml::kAcpBlurRadius);
+            ml::poolRoiFrame(centre, regionGt, centre8, 0);
+            if (acp.positiveCount() == 0)
                 continue; // too small to survive the resampling
-            const double a = histogramAuc(histogram(acp, mask, negative));
-            const double c = histogramAuc(histogram(centre, mask, negative));
+            const double a = histogramAuc(acp);
+            const double c = histogramAuc(centre);
             Kind& k = m_kinds[region.kind];
             ++k.regions;
             k.acpAuc += a;
@@ -251,24 +253,6 @@ private:
         double acpAuc = 0, centreAuc = 0;
         int acpAbove = 0;
     };
-
-    static core::ScoreHistogram histogram(const cv::Mat& scores, const cv::Mat& positive,
-                                          const cv::Mat& negative)
-    {
-        core::ScoreHistogram h;
-        for (int y = 0; y < scores.rows; ++y) {
-            const std::uint8_t* s = scores.ptr<std::uint8_t>(y);
-            const std::uint8_t* p = positive.ptr<std::uint8_t>(y);
-            const std::uint8_t* n = negative.ptr<std::uint8_t>(y);
-            for (int x = 0; x < scores.cols; ++x) {
-                if (p[x])
-                    ++h.positives[s[x]];
-                else if (n[x])
-                    ++h.negatives[s[x]];
-            }
-        }
-        return h;
-    }
 
     std::map<std::string, Kind> m_kinds;
 };
@@ -585,12 +569,8 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
         centre += centreByFrame.back();
         ml::poolRoiFrame(acpSharp, gt, pred, 0);
         ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
-        if (const auto r = e.regions.find(stem); r != e.regions.end()) {
-            const cv::Size size(core::kRoiEvalWidth, core::kRoiEvalHeight);
-            regions.add(r->second, core::pillowResize(gt, size, core::PillowFilter::Nearest),
-                        core::prepareRoiPrediction(pred, ml::kAcpBlurRadius),
-                        core::prepareRoiPrediction(centreMap, 0));
-        }
+        if (const auto r = e.regions.find(stem); r != e.regions.end())
+            regions.add(r->second, gt, pred, centreMap);
         ++frames;
     }
     const double evalWall = since(t2), evalCpu = cpuSeconds() - cpu2;
