@@ -701,7 +701,7 @@ int main(int argc, char** argv)
             if (size == "none")
                 world.roiWidth = world.roiHeight = 0;
             else
-                core::parseVideoSize(size, world.roiWidth, world.roiHeight);
+                core::parseVideoSize(size, world.roiWidth, world.roiHeight, "--roi-size");
         } else if (a == "--snapshot-every")
             config.checkpointEvery = std::stoi(next());
         else if (a == "--snapshot-ap")

@@ -35,15 +35,9 @@ core::SynthConfig configFrom(const Args& args)
             throw core::InvalidArgument("--seed", core::str("must be 0 or more, not ", seed));
         config.seed = std::uint64_t(seed);
         config.contactDetector = args.has("contact-detector");
-        if (args.has("roi-size")) {
-            try {
-                core::parseVideoSize(args.value("roi-size"), config.roiWidth, config.roiHeight);
-            } catch (const core::InvalidArgument&) {
-                throw core::InvalidArgument("--roi-size",
-                                            "must be 456x256 or 1920x1080, not '" +
-                                                core::printable(args.value("roi-size"), 20) + "'");
-            }
-        }
+        if (args.has("roi-size"))
+            core::parseVideoSize(args.value("roi-size"), config.roiWidth, config.roiHeight,
+                                 "--roi-size");
         config.validate();
     } catch (const core::InvalidArgument& e) {
         throw UsageError(e.what());

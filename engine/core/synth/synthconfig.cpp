@@ -70,7 +70,7 @@ FrameRate parseFrameRate(std::string_view text)
     throw InvalidArgument("--fps", str("must be 50 or 59.94, not '", printable(t, 20), "'"));
 }
 
-void parseVideoSize(std::string_view text, int& width, int& height)
+void parseVideoSize(std::string_view text, int& width, int& height, const std::string& option)
 {
     const std::string_view t = trim(text);
     if (t == "456x256") {
@@ -83,7 +83,7 @@ void parseVideoSize(std::string_view text, int& width, int& height)
         height = 1080;
         return;
     }
-    throw InvalidArgument("--size",
+    throw InvalidArgument(option,
                           str("must be 456x256 or 1920x1080, not '", printable(t, 20), "'"));
 }
 

@@ -56,8 +56,9 @@ struct SynthConfig {
 
 /// Parses "50" or "59.94" (also "60000/1001"). Throws InvalidArgument("--fps", ...) otherwise.
 FrameRate parseFrameRate(std::string_view text);
-/// Parses "456x256" or "1920x1080". Throws InvalidArgument("--size", ...) otherwise.
-void parseVideoSize(std::string_view text, int& width, int& height);
+/// Parses "456x256" or "1920x1080". Throws InvalidArgument(option, ...) otherwise.
+void parseVideoSize(std::string_view text, int& width, int& height,
+                    const std::string& option = "--size");
 
 /// EPIC-style ids: participantId(0) == "P01", videoId(0, 1) == "P01_02".
 std::string participantId(int participant);
