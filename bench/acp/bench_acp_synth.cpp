@@ -514,6 +514,7 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
     double gtPositive = 0, gtSupervised = 0, supervisedPixels = 0, framePixels = 0;
     core::ScoreHistogram acp, acpSharp, uniform, centre;
     std::vector<core::ScoreHistogram> acpByFrame, centreByFrame;
+    cv::Mat centreMap, uniformMap;
     RegionBreakdown regions;
     int frames = 0;
     std::int64_t patches = 0;
@@ -544,7 +545,10 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
         const FrameMap map = mapOf(rgb, gt, stem, feedback);
         patches += map.patches;
         const cv::Mat& pred = map.gray8;
-        const cv::Mat centreMap = ml::centreBiasHeatmap(gt.size());
+        if (centreMap.size() != gt.size()) { // the baselines once per frame size
+            centreMap = ml::centreBiasHeatmap(gt.size());
+            uniformMap = ml::uniformHeatmap(gt.size());
+        }
         // At the training frames' size (the 150 px object rule is in their pixels), then
         // scaled to the ground truth's.
         cv::Mat supervision =
@@ -568,7 +572,7 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
         acp += acpByFrame.back();
         centre += centreByFrame.back();
         ml::poolRoiFrame(acpSharp, gt, pred, 0);
-        ml::poolRoiFrame(uniform, gt, ml::uniformHeatmap(gt.size()), 0);
+        ml::poolRoiFrame(uniform, gt, uniformMap, 0);
         if (const auto r = e.regions.find(stem); r != e.regions.end())
             regions.add(r->second, gt, pred, centreMap);
         ++frames;
@@ -620,6 +624,14 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
                     bootstrap["resamples"].get<int>());
     regions.print();
     return result;
+}
+
+/// evaluateFrames of the maps `predictor` makes.
+nlohmann::json evaluateModel(ml::AcpPredictor& predictor, const Evaluation& e, const fs::path& out,
+                             bool images, int overlays, core::Feedback& feedback)
+{
+    return evaluateFrames(modelMaps(predictor, e), modelSourceName(e), e, out, images, overlays,
+                          feedback);
 }
 
 /// Prints each epoch's mean loss and learning rate as training goes, and keeps the
@@ -893,9 +905,7 @@ int main(int argc, char** argv)
                 if (eval.heldOutPatches)
                     figures["patch_diagnostics"] = evaluatePatches(model, eval, feedback);
                 if (snapshotAp)
-                    figures["held_out"] =
-                        evaluateFrames(modelMaps(model, eval), modelSourceName(eval), eval, out,
-                                       false, 0, feedback);
+                    figures["held_out"] = evaluateModel(model, eval, out, false, 0, feedback);
                 snapshots.push_back(std::move(figures));
             }
         nlohmann::json patchFigures, frameFigures;
@@ -904,8 +914,7 @@ int main(int argc, char** argv)
             ml::AcpPredictor predictor(ckpt, {"cpu", 256, config.threads});
             if (eval.heldOutPatches)
                 patchFigures = evaluatePatches(predictor, eval, feedback);
-            frameFigures = evaluateFrames(modelMaps(predictor, eval), modelSourceName(eval), eval,
-                                          out, true, overlays, feedback);
+            frameFigures = evaluateModel(predictor, eval, out, true, overlays, feedback);
         } else {
             std::printf("maps of %s:\n", mapsDir.string().c_str());
             frameFigures = evaluateFrames(savedMaps(mapsDir), "maps of " + mapsDir.string(), eval,
@@ -926,8 +935,7 @@ int main(int argc, char** argv)
             if (heldOutFigures.is_null()) {
                 std::printf("selected snapshot after epoch %d:\n", epoch);
                 ml::AcpPredictor model(ml::snapshotPath(ckpt, epoch), {"cpu", 256, config.threads});
-                heldOutFigures = evaluateFrames(modelMaps(model, eval), modelSourceName(eval), eval,
-                                                out, false, 0, feedback);
+                heldOutFigures = evaluateModel(model, eval, out, false, 0, feedback);
             }
             const double acp = heldOutFigures["ap"]["acp_blur25"]["ap"].get<double>();
             const double centre = heldOutFigures["ap"]["centre_bias"]["ap"].get<double>();
