@@ -24,7 +24,7 @@
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
 //   [--validation N] [--validation-items 512] [--no-hand-cond] [--maps DIR]
-//   [--roi-size 1920x1080|456x256|none]
+//   [--roi-size 1920x1080|456x256|none] [--roi-regions parts|objects]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -35,6 +35,8 @@
 // The world it generates has ROI stills at 1920x1080 (SynthConfig::roiWidth), EPIC-ROI's size,
 // for which §5.7's 30/50/80 px squares are set, and the held-out maps are made on them;
 // --roi-size none scores the 456x256 video frames instead (the figures before 2026-12-14).
+// --roi-regions objects generates the world with SynthConfig::roiExtent = Objects (the whole of
+// every portable object is a region, as in EPIC-ROI's object categories); same videos.
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -714,7 +716,9 @@ int main(int argc, char** argv)
                 world.roiWidth = world.roiHeight = 0;
             else
                 core::parseVideoSize(size, world.roiWidth, world.roiHeight, "--roi-size");
-        } else if (a == "--snapshot-every")
+        } else if (a == "--roi-regions")
+            world.roiExtent = core::parseRoiExtent(next());
+        else if (a == "--snapshot-every")
             config.checkpointEvery = std::stoi(next());
         else if (a == "--snapshot-ap")
             snapshotAp = true;
@@ -776,12 +780,14 @@ int main(int argc, char** argv)
             }
             world.participants = manifest.at("participants").get<int>();
             world.contactDetector = manifest.value("contact_detector", false);
+            world.roiExtent = core::parseRoiExtent(manifest.value("roi_regions", "parts"));
             world.width = manifest.at("width").get<int>();
             world.height = manifest.at("height").get<int>();
         }
-        std::printf("world %s: %zu videos in %.0f s%s\n", dir.string().c_str(),
+        std::printf("world %s: %zu videos in %.0f s%s, ROI regions: %s\n", dir.string().c_str(),
                     summary.videos.size(), since(t0),
-                    world.contactDetector ? " (contact detector)" : "");
+                    world.contactDetector ? " (contact detector)" : "",
+                    std::string(core::roiExtentName(world.roiExtent)).c_str());
 
         // The last participants are held out, the ones before them validate.
         if (heldOutCount < 1 || validationCount < 0 ||
@@ -961,6 +967,7 @@ int main(int argc, char** argv)
         nlohmann::json result = frameFigures;
         result["held_out_participants"] = heldOutText;
         result["contact_detector"] = world.contactDetector;
+        result["roi_regions"] = core::roiExtentName(world.roiExtent);
         result["patch_diagnostics"] = patchFigures;
         result["snapshots"] = snapshots;
         result["model_selection"] = selection;

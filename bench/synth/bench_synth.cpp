@@ -85,7 +85,7 @@ int main(int argc, char** argv)
         detector.next(frame, truth);
         u = threadCpu();
         detect += u - t;
-        renderer.roiMask(frame, -1, roi);
+        renderer.roiMask(frame, -1, RoiExtent::Parts, roi);
         t = threadCpu();
         mask += t - u;
         writer.write(image);

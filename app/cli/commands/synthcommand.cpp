@@ -38,6 +38,7 @@ core::SynthConfig configFrom(const Args& args)
         if (args.has("roi-size"))
             core::parseVideoSize(args.value("roi-size"), config.roiWidth, config.roiHeight,
                                  "--roi-size");
+        config.roiExtent = core::parseRoiExtent(args.value("roi-regions"));
         config.validate();
     } catch (const core::InvalidArgument& e) {
         throw UsageError(e.what());
@@ -112,6 +113,12 @@ const CommandRegistration synth{{
                     "Also write each ROI-annotated frame as a still, ground_truth/roi/<name>.jpg, "
                     "with its masks at this size (456x256 or 1920x1080), as EPIC-ROI's "
                     "full-resolution stills are. Default: masks at the video size, no stills.")
+            .option("roi-regions", "EXTENT",
+                    "What the ROI masks mark: 'parts', the graspable parts (handles, knobs, "
+                    "lids, rims) and whole vegetables; or 'objects', also the whole of every "
+                    "portable object (jars, bottles, knives, spoons), as EPIC-ROI's object "
+                    "categories do. Videos and detections are the same either way.",
+                    "parts")
             .epilog("Writes videos/<PID>/<VID>.mp4, hand-objects/<PID>/<VID>.pkl, "
                     "EPIC_100_video_info.csv, ground_truth/ (per-video JSON, ROI masks, "
                     "states.csv) and manifest.json. See docs/synth.md.\n\n"

@@ -39,13 +39,13 @@ const HandTruth* findHand(const FrameTruth& f, HandSide side)
 }
 
 /// The kinds of region (handle, knob, lid, ...) an object shows closed or open.
-std::vector<std::string> regionParts(const SceneObject& o)
+std::vector<std::string> regionParts(const SceneObject& o, RoiExtent extent)
 {
     std::vector<std::string> parts;
     for (const double openness : {0.0, 1.0}) {
         ObjectPose pose{o.home};
         pose.openness = openness;
-        addRegionParts(objectShape(o, pose), parts);
+        addRegionParts(objectShape(o, pose), !isStationary(o.category), extent, parts);
     }
     return parts;
 }
@@ -58,12 +58,14 @@ double roundGt(double value) noexcept
 }
 
 GroundTruthRecorder::GroundTruthRecorder(const Scene& scene, std::string videoId,
-                                         std::string participantId, int width, int height)
+                                         std::string participantId, int width, int height,
+                                         RoiExtent roiExtent)
     : m_scene(scene)
     , m_videoId(std::move(videoId))
     , m_participantId(std::move(participantId))
     , m_width(width)
     , m_height(height)
+    , m_roiExtent(roiExtent)
     , m_labelStride(std::max(1, int(std::lround(scene.fps().value() / 2))))
 {
 }
@@ -178,7 +180,7 @@ std::string GroundTruthRecorder::json() const
                            {"category", categoryName(o.category)},
                            {"stationary", isStationary(o.category)},
                            {"states", states},
-                           {"regions", regionParts(o)}});
+                           {"regions", regionParts(o, m_roiExtent)}});
     }
     doc["objects"] = objects;
 

@@ -62,8 +62,9 @@ struct StateLabel {
 /// Collects one video's ground truth frame by frame and writes it as JSON. Not thread-safe.
 class GroundTruthRecorder {
 public:
+    /// `roiExtent` says what each object's "regions" list names (see RoiExtent).
     GroundTruthRecorder(const Scene& scene, std::string videoId, std::string participantId,
-                        int width, int height);
+                        int width, int height, RoiExtent roiExtent = RoiExtent::Parts);
 
     /// Adds the truth of the next frame (frames in order from 0). Every `labelStride`-th
     /// frame also yields state labels for objects at least 80 % in view and not half-way.
@@ -88,6 +89,7 @@ private:
     std::string m_participantId;
     int m_width;
     int m_height;
+    RoiExtent m_roiExtent;
     int m_labelStride;
     std::vector<FrameTruth> m_frames;
     std::vector<RoiFrame> m_roi;

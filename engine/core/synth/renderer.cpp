@@ -190,6 +190,8 @@ Renderer::Renderer(const Scene& scene, int width, int height)
     Painter painter(m_background, {0, 0}, m_sx, m_sy, cv::LINE_AA);
     painter.draw(k.decor);
     m_decor = k.decor;
+    for (const SceneObject& o : scene.objects())
+        m_portable.push_back(!isStationary(o.category));
     light(m_background, rng);
 }
 
@@ -219,7 +221,7 @@ void Renderer::render(const SceneFrame& frame, cv::Mat& out) const
         out.convertTo(out, -1, frame.exposure, 0);
 }
 
-void Renderer::roiMask(const SceneFrame& frame, int objectId, cv::Mat& out) const
+void Renderer::roiMask(const SceneFrame& frame, int objectId, RoiExtent extent, cv::Mat& out) const
 {
     out.create(m_height, m_width, CV_8UC1);
     out.setTo(0);
@@ -234,8 +236,9 @@ void Renderer::roiMask(const SceneFrame& frame, int objectId, cv::Mat& out) cons
                 painter.draw(p, cv::Scalar(255));
     for (const int id : frame.drawOrder) {
         const bool wanted = objectId < 0 || objectId == id;
+        const bool portable = m_portable[std::size_t(id)];
         for (const Primitive& p : frame.objects[std::size_t(id)].shape)
-            painter.draw(p, cv::Scalar(p.region && wanted ? 255 : 0));
+            painter.draw(p, cv::Scalar(wanted && isRoiRegion(p, portable, extent) ? 255 : 0));
     }
     for (const HandFrame& hand : frame.hands)
         for (const Primitive& p : hand.shape)

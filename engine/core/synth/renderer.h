@@ -23,11 +23,11 @@ public:
     void render(const SceneFrame& frame, cv::Mat& out) const;
 
     /// The ROI mask of `frame` in the EPIC-ROI value convention (reference 6.1): 255 on the
-    /// visible interaction regions (handles, knobs, lids, rims, vegetables) of object
-    /// `objectId`, or with -1 of every object and of the closed decor fronts; 128 on hands and
-    /// arms; 0 elsewhere. Later objects and hands hide earlier ones. `out` becomes CV_8UC1,
-    /// width x height.
-    void roiMask(const SceneFrame& frame, int objectId, cv::Mat& out) const;
+    /// visible interaction regions under `extent` (handles, knobs, lids, rims, vegetables;
+    /// with Objects also the whole of every portable object) of object `objectId`, or with -1
+    /// of every object and of the closed decor fronts; 128 on hands and arms; 0 elsewhere.
+    /// Later objects and hands hide earlier ones. `out` becomes CV_8UC1, width x height.
+    void roiMask(const SceneFrame& frame, int objectId, RoiExtent extent, cv::Mat& out) const;
 
     int width() const noexcept { return m_width; }
     int height() const noexcept { return m_height; }
@@ -40,8 +40,9 @@ private:
     int m_height;
     double m_sx;
     double m_sy;
-    cv::Mat m_background; ///< the whole world at output scale
-    Shape m_decor;        ///< the kitchen's decor (world units), for its ROI regions
+    cv::Mat m_background;         ///< the whole world at output scale
+    Shape m_decor;                ///< the kitchen's decor (world units), for its ROI regions
+    std::vector<bool> m_portable; ///< by object id: carried rather than a fixture
 };
 
 } // namespace hp::core

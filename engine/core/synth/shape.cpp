@@ -56,11 +56,23 @@ Box objectBounds(const Shape& shape)
                        [](const Primitive& p) { return p.part != Part::Arm && !p.detached; });
 }
 
-void addRegionParts(const Shape& shape, std::vector<std::string>& names)
+std::string_view roiExtentName(RoiExtent extent) noexcept
+{
+    return extent == RoiExtent::Objects ? "objects" : "parts";
+}
+
+bool isRoiRegion(const Primitive& p, bool portable, RoiExtent extent) noexcept
+{
+    return p.region || (extent == RoiExtent::Objects && portable);
+}
+
+void addRegionParts(const Shape& shape, bool portable, RoiExtent extent,
+                    std::vector<std::string>& names)
 {
     for (const Primitive& p : shape) {
         const std::string_view name = partName(p.part);
-        if (p.region && std::find(names.begin(), names.end(), name) == names.end())
+        if (isRoiRegion(p, portable, extent) &&
+            std::find(names.begin(), names.end(), name) == names.end())
             names.emplace_back(name);
     }
 }

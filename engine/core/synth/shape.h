@@ -60,9 +60,23 @@ Box shapeBounds(const Shape& shape, Pred include);
 /// detached parts).
 Box objectBounds(const Shape& shape);
 
-/// Appends to `names` the part names ("handle", "lid", ...) of the regions of `shape` not
-/// already in it, in drawing order.
-void addRegionParts(const Shape& shape, std::vector<std::string>& names);
+/// How much of an object the ROI ground truth marks (`handprobe synth --roi-regions`).
+enum class RoiExtent : std::uint8_t {
+    Parts,   ///< the graspable parts: handles, knobs, lids, rims, and whole vegetables
+    Objects, ///< as EPIC-ROI's four categories: the whole of a portable object (COCO and
+             ///< non-COCO objects), and the handles and knobs of fixtures (their parts)
+};
+
+std::string_view roiExtentName(RoiExtent extent) noexcept; ///< "parts", "objects"
+
+/// Whether piece `p` of an object is an interaction region under `extent`; `portable` says
+/// the object is carried (a jar, a knife) rather than a fixture (a drawer, a fridge).
+bool isRoiRegion(const Primitive& p, bool portable, RoiExtent extent) noexcept;
+
+/// Appends to `names` the part names ("handle", "lid", ...) of the regions of `shape` (an
+/// object, portable or not, under `extent`) not already in it, in drawing order.
+void addRegionParts(const Shape& shape, bool portable, RoiExtent extent,
+                    std::vector<std::string>& names);
 
 /// Points of an ellipse (centre, radii, rotation in radians), `segments` of them.
 std::vector<Vec2> ellipsePoints(Vec2 center, double rx, double ry, double angle = 0,

@@ -70,6 +70,16 @@ FrameRate parseFrameRate(std::string_view text)
     throw InvalidArgument("--fps", str("must be 50 or 59.94, not '", printable(t, 20), "'"));
 }
 
+RoiExtent parseRoiExtent(std::string_view text)
+{
+    const std::string_view t = trim(text);
+    for (const RoiExtent e : {RoiExtent::Parts, RoiExtent::Objects})
+        if (t == roiExtentName(e))
+            return e;
+    throw InvalidArgument("--roi-regions",
+                          str("must be parts or objects, not '", printable(t, 20), "'"));
+}
+
 void parseVideoSize(std::string_view text, int& width, int& height, const std::string& option)
 {
     const std::string_view t = trim(text);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
+#include "core/synth/shape.h"
+
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -44,6 +46,12 @@ struct SynthConfig {
     int roiWidth = 0;
     int roiHeight = 0;
 
+    /// How much of each object the ROI masks mark (`--roi-regions`). Parts (default): the
+    /// graspable parts alone. Objects: the whole of every portable object as well, as
+    /// EPIC-ROI's object categories do (three quarters of its positive pixels); only the masks
+    /// and the region lists change, the videos and detections do not.
+    RoiExtent roiExtent = RoiExtent::Parts;
+
     bool roiStills() const noexcept { return roiWidth > 0; }
 
     /// Frames per video: seconds x fps, rounded.
@@ -59,6 +67,9 @@ FrameRate parseFrameRate(std::string_view text);
 /// Parses "456x256" or "1920x1080". Throws InvalidArgument(option, ...) otherwise.
 void parseVideoSize(std::string_view text, int& width, int& height,
                     const std::string& option = "--size");
+
+/// Parses "parts" or "objects". Throws InvalidArgument("--roi-regions", ...) otherwise.
+RoiExtent parseRoiExtent(std::string_view text);
 
 /// EPIC-style ids: participantId(0) == "P01", videoId(0, 1) == "P01_02".
 std::string participantId(int participant);

@@ -106,7 +106,7 @@ Box positiveBounds(const cv::Mat& mask, long long& count)
 /// `still` the frame itself as a JPEG of the quality of EPIC-ROI's (ffmpeg -q:v 2).
 void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame& frame,
                  const FrameTruth& truth, const std::string& videoId, const fs::path& gtDir,
-                 bool still, GroundTruthRecorder& recorder, int& masks)
+                 bool still, RoiExtent extent, GroundTruthRecorder& recorder, int& masks)
 {
     const int stride = std::max(1, int(std::lround(scene.fps().value())));
     if (frame.index % stride != stride / 2)
@@ -115,7 +115,7 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
                      [](const ObjectTruth& o) { return o.episode >= 0 && o.visible >= 0.3; }))
         return;
     cv::Mat mask;
-    renderer.roiMask(frame, -1, mask);
+    renderer.roiMask(frame, -1, extent, mask);
     RoiFrame roi;
     roi.frame = frame.index;
     positiveBounds(mask, roi.positive);
@@ -133,13 +133,15 @@ void annotateRoi(const Scene& scene, const Renderer& renderer, const SceneFrame&
         writeImage(gtDir / roi.image, image, ".jpg", {cv::IMWRITE_JPEG_QUALITY, 95});
     }
     for (const ObjectTruth& o : truth.objects) {
-        renderer.roiMask(frame, o.id, mask);
+        renderer.roiMask(frame, o.id, extent, mask);
         TrueRoiRegion region;
         region.object = o.id;
         region.box = positiveBounds(mask, region.pixels);
         if (region.pixels == 0)
             continue;
-        addRegionParts(frame.objects[std::size_t(o.id)].shape, region.parts);
+        addRegionParts(frame.objects[std::size_t(o.id)].shape,
+                       !isStationary(scene.objects()[std::size_t(o.id)].category), extent,
+                       region.parts);
         region.mask = str("roi/", name, "_o", o.id, ".png");
         writePng(gtDir / region.mask, mask);
         ++masks;
@@ -179,7 +181,7 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
     DetectionSimulator detector(scene, vid,
                                 videoStream(config, participant, video).fork("detections"),
                                 config.contactDetector);
-    GroundTruthRecorder recorder(scene, vid, pid, config.width, config.height);
+    GroundTruthRecorder recorder(scene, vid, pid, config.width, config.height, config.roiExtent);
     VideoWriterOptions options;
     options.fpsNumerator = config.fps.numerator;
     options.fpsDenominator = config.fps.denominator;
@@ -206,7 +208,7 @@ VideoResult generateVideo(const SynthConfig& config, int participant, int video,
         detections.push_back(std::move(d));
         recorder.add(truth);
         annotateRoi(scene, roiRenderer ? *roiRenderer : renderer, frame, truth, vid, gtDir,
-                    config.roiStills(), recorder, s.roiMasks);
+                    config.roiStills(), config.roiExtent, recorder, s.roiMasks);
         done.fetch_add(1, std::memory_order_relaxed);
     }
     writer.finish();
@@ -252,6 +254,8 @@ std::string manifestJson(const SynthConfig& config, const std::vector<SynthVideo
         m["contact_detector"] = true;
     if (config.roiStills())
         m["roi_size"] = str(config.roiWidth, "x", config.roiHeight);
+    if (config.roiExtent != RoiExtent::Parts) // absent by default: default worlds stay the same
+        m["roi_regions"] = roiExtentName(config.roiExtent);
     std::int64_t frames = 0, hands = 0, objects = 0, withDetections = 0, trueHands = 0,
                  trueObjects = 0, sceneObjects = 0, episodes = 0, tracks = 0, handTracks = 0,
                  roiFrames = 0, roiMasks = 0, labels = 0;

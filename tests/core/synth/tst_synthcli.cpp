@@ -23,6 +23,8 @@ private Q_SLOTS:
         QTest::newRow("tiny size") << QStringList{"--size", "12x7"} << "--size";
         QTest::newRow("odd ROI stills") << QStringList{"--roi-size", "640x360"} << "--roi-size";
         QTest::newRow("ROI stills not a size") << QStringList{"--roi-size", "big"} << "--roi-size";
+        QTest::newRow("unknown ROI extent")
+            << QStringList{"--roi-regions", "whole"} << "--roi-regions";
         QTest::newRow("no participants") << QStringList{"--participants", "0"} << "--participants";
         QTest::newRow("seconds not a number") << QStringList{"--seconds", "ten"} << "--seconds";
         QTest::newRow("negative seed") << QStringList{"--seed", "-1"} << "--seed";

@@ -500,12 +500,12 @@ private Q_SLOTS:
     {
         const Scene scene = Scene::make(smallConfig(20, 4), 0, 0);
         const Renderer renderer(scene, 456, 256);
-        int framesWithRegions = 0;
+        int framesWithRegions = 0, portableGrown = 0;
         for (const Episode& e : scene.script().episodes) {
             const int frame = int((e.contact + e.release) / 2 * scene.fps().value());
             const SceneFrame f = scene.frame(frame);
             cv::Mat mask;
-            renderer.roiMask(f, -1, mask);
+            renderer.roiMask(f, -1, RoiExtent::Parts, mask);
             QCOMPARE(mask.type(), CV_8UC1);
             const int positive = cv::countNonZero(mask == 255);
             const int hands = cv::countNonZero(mask == 128);
@@ -515,11 +515,29 @@ private Q_SLOTS:
             framesWithRegions += positive > 0 ? 1 : 0;
             // Per-object masks only hold that object's regions.
             cv::Mat one;
-            renderer.roiMask(f, e.objects[0], one);
+            renderer.roiMask(f, e.objects[0], RoiExtent::Parts, one);
             QVERIFY(cv::countNonZero(one == 255) <= positive);
             QCOMPARE(cv::countNonZero(one == 128), hands);
+            // EPIC-ROI's extent keeps every part region and the hands, and adds the whole of
+            // the portable objects; a fixture's regions stay its handles and knobs.
+            cv::Mat whole, oneWhole;
+            renderer.roiMask(f, -1, RoiExtent::Objects, whole);
+            renderer.roiMask(f, e.objects[0], RoiExtent::Objects, oneWhole);
+            QCOMPARE(cv::countNonZero((mask == 255) & (whole != 255)), 0);
+            QCOMPARE(cv::countNonZero(whole == 128), hands);
+            const bool portable =
+                !isStationary(scene.objects()[std::size_t(e.objects[0])].category);
+            const int onePositive = cv::countNonZero(one == 255);
+            const int oneWholePositive = cv::countNonZero(oneWhole == 255);
+            if (portable) {
+                QVERIFY(oneWholePositive >= onePositive);
+                portableGrown += oneWholePositive > onePositive ? 1 : 0;
+            } else {
+                QCOMPARE(oneWholePositive, onePositive);
+            }
         }
         QVERIFY(framesWithRegions >= int(scene.script().episodes.size()) / 2);
+        QVERIFY(portableGrown > 0); // a jar, bottle, knife or spoon shows more than its part
     }
 };
 

@@ -306,6 +306,69 @@ private Q_SLOTS:
         }
     }
 
+    void roiRegionsAtEpicRoiExtent()
+    {
+        QTemporaryDir tmp;
+        SynthConfig objects = tinyConfig(1, 6, 9);
+        objects.roiExtent = RoiExtent::Objects;
+        Feedback feedback;
+        const fs::path whole = hp::test::path(tmp, "objects");
+        const fs::path parts = hp::test::path(tmp, "parts");
+        generateWorld(objects, whole, feedback);
+        generateWorld(tinyConfig(1, 6, 9), parts, feedback);
+        // Only the masks and the region lists differ.
+        QVERIFY(readFile(whole / "hand-objects/P01/P01_01.pkl") ==
+                readFile(parts / "hand-objects/P01/P01_01.pkl"));
+        QVERIFY(readFile(whole / "videos/P01/P01_01.mp4") ==
+                readFile(parts / "videos/P01/P01_01.mp4"));
+        const json gtWhole = readJson(whole / "ground_truth/P01_01.json");
+        const json gtParts = readJson(parts / "ground_truth/P01_01.json");
+        QCOMPARE(gtWhole.at("frames").dump(), gtParts.at("frames").dump());
+        QCOMPARE(readJson(whole / "manifest.json").at("roi_regions").get<std::string>(),
+                 std::string("objects"));
+        QVERIFY(!readJson(parts / "manifest.json").contains("roi_regions"));
+
+        const json& framesWhole = gtWhole.at("roi").at("annotated_frames");
+        const json& framesParts = gtParts.at("roi").at("annotated_frames");
+        QCOMPARE(framesWhole.size(), framesParts.size());
+        QVERIFY(!framesWhole.empty());
+        const auto readMask = [](const fs::path& world, const json& entry) {
+            return cv::imread(
+                (world / "ground_truth" / entry.at("mask").get<std::string>()).string(),
+                cv::IMREAD_UNCHANGED);
+        };
+        long long positivesWhole = 0, positivesParts = 0;
+        bool bodyRegion = false;
+        for (std::size_t i = 0; i < framesWhole.size(); ++i) {
+            const cv::Mat w = readMask(whole, framesWhole[i]);
+            const cv::Mat p = readMask(parts, framesParts[i]);
+            QCOMPARE(cv::countNonZero((p == 255) & (w != 255)), 0);  // every part stays a region
+            QCOMPARE(cv::countNonZero((w == 128) != (p == 128)), 0); // the same hands
+            positivesWhole += cv::countNonZero(w == 255);
+            positivesParts += cv::countNonZero(p == 255);
+            for (const json& region : framesWhole[i].at("regions")) {
+                const auto names = region.at("parts").get<std::vector<std::string>>();
+                const bool body = std::find(names.begin(), names.end(), "body") != names.end();
+                const std::string category = region.at("category").get<std::string>();
+                // Fixtures keep their handles and knobs; carried things are regions whole.
+                if (category == "drawer" || category == "cupboard" || category == "fridge")
+                    QVERIFY2(!body, category.c_str());
+                bodyRegion = bodyRegion || (body && (category == "jar" || category == "bottle" ||
+                                                     category == "knife" || category == "spoon"));
+            }
+        }
+        QVERIFY2(positivesWhole > positivesParts,
+                 qPrintable(QString("%1 vs %2").arg(positivesWhole).arg(positivesParts)));
+        QVERIFY(bodyRegion);
+
+        try {
+            parseRoiExtent("whole");
+            QFAIL("--roi-regions whole accepted");
+        } catch (const InvalidArgument& e) {
+            QVERIFY2(std::string(e.what()).find("--roi-regions") != std::string::npos, e.what());
+        }
+    }
+
     void outputFolderRules()
     {
         QTemporaryDir tmp;
