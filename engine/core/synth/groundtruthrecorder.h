@@ -64,7 +64,7 @@ class GroundTruthRecorder {
 public:
     /// `roiExtent` says what each object's "regions" list names (see RoiExtent).
     GroundTruthRecorder(const Scene& scene, std::string videoId, std::string participantId,
-                        int width, int height, RoiExtent roiExtent = RoiExtent::Parts);
+                        int width, int height, RoiExtent roiExtent);
 
     /// Adds the truth of the next frame (frames in order from 0). Every `labelStride`-th
     /// frame also yields state labels for objects at least 80 % in view and not half-way.

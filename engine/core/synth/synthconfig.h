@@ -48,8 +48,8 @@ struct SynthConfig {
 
     /// How much of each object the ROI masks mark (`--roi-regions`). Parts (default): the
     /// graspable parts alone. Objects: the whole of every portable object as well, as
-    /// EPIC-ROI's object categories do (three quarters of its positive pixels); only the masks
-    /// and the region lists change, the videos and detections do not.
+    /// EPIC-ROI's object categories do (about four fifths of its positive pixels); only the
+    /// masks and the region lists change, the videos and detections do not.
     RoiExtent roiExtent = RoiExtent::Parts;
 
     bool roiStills() const noexcept { return roiWidth > 0; }
