@@ -41,7 +41,8 @@
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
 // --maps DIR (with --world) scores the final_<stem>.png maps an earlier run wrote into DIR
-// instead of running a model, e.g. to add the breakdowns to figures already computed.
+// instead of running a model, e.g. to add the breakdowns to figures already computed: every
+// held-out frame DIR has a map for (so not with --eval-frames).
 #include "../benchsupport.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
@@ -486,6 +487,12 @@ MapSource modelMaps(ml::AcpPredictor& predictor, const Evaluation& e)
     };
 }
 
+/// Participant ids as "P05,P06".
+std::string joined(const std::set<std::string>& ids)
+{
+    return core::join(std::vector<std::string>(ids.begin(), ids.end()), ",");
+}
+
 MapSource savedMaps(const fs::path& dir)
 {
     return [dir](const cv::Mat&, const cv::Mat& gt, const std::string& stem, core::Feedback&) {
@@ -683,82 +690,85 @@ int main(int argc, char** argv)
     int heldOutCount = 1, validationCount = 0, evalFrames = 24, diagnosticPatches = 512,
         overlays = 4;
     config.validationItems = 512;
-    bool fastPath = false, snapshotAp = false, handCondition = true;
+    bool fastPath = false, snapshotAp = false, handCondition = true, evalFramesGiven = false;
     fs::path worldDir, checkpoint, mapsDir;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
-        if (a == "--out")
-            out = next();
-        else if (a == "--participants")
-            world.participants = std::stoi(next());
-        else if (a == "--held-out")
-            heldOutCount = std::stoi(next());
-        else if (a == "--validation")
-            validationCount = std::stoi(next());
-        else if (a == "--validation-items")
-            config.validationItems = std::stoi(next());
-        else if (a == "--eval-frames")
-            evalFrames = std::stoi(next());
-        else if (a == "--patches")
-            diagnosticPatches = std::stoi(next());
-        else if (a == "--overlays")
-            overlays = std::stoi(next());
-        else if (a == "--no-hand-cond")
-            handCondition = false;
-        else if (a == "--fast")
-            fastPath = true;
-        else if (a == "--contact-detector")
-            world.contactDetector = true;
-        else if (a == "--roi-size") {
-            const std::string size = next();
-            if (size == "none")
-                world.roiWidth = world.roiHeight = 0;
-            else
-                core::parseVideoSize(size, world.roiWidth, world.roiHeight, "--roi-size");
-        } else if (a == "--roi-regions")
-            world.roiExtent = core::parseRoiExtent(next());
-        else if (a == "--snapshot-every")
-            config.checkpointEvery = std::stoi(next());
-        else if (a == "--snapshot-ap")
-            snapshotAp = true;
-        else if (a == "--world")
-            worldDir = next();
-        else if (a == "--checkpoint")
-            checkpoint = next();
-        else if (a == "--maps")
-            mapsDir = next();
-        else if (a == "--videos")
-            world.videosPerParticipant = std::stoi(next());
-        else if (a == "--seconds")
-            world.seconds = std::stod(next());
-        else if (a == "--backbone")
-            config.backbone = ml::parseResNetDepth(next());
-        else if (a == "--epochs")
-            config.epochs = std::stoi(next());
-        else if (a == "--iters")
-            config.itersPerEpoch = std::stoi(next());
-        else if (a == "--batch")
-            config.batch = std::stoi(next());
-        else if (a == "--lr")
-            config.lr = std::stod(next());
-        else if (a == "--seed")
-            config.seed = world.seed = std::stoull(next());
-        else if (a == "--threads")
-            config.threads = std::stoi(next());
-        else if (a == "--scales")
-            grid.scales = ml::parseScales(next());
-        else if (a == "--grid")
-            ml::parseGrid(next(), grid.columns, grid.rows);
-        else if (a == "--max-frames")
-            maxFrames = std::stoll(next());
-        else {
-            std::fprintf(stderr, "unknown option %s\n", a.c_str());
-            return 2;
-        }
-    }
-    std::setvbuf(stdout, nullptr, _IOLBF, 0); // results show as they come when redirected
     try {
+        for (int i = 1; i < argc; ++i) {
+            const std::string a = argv[i];
+            const auto next = [&] { return i + 1 < argc ? std::string(argv[++i]) : std::string(); };
+            const auto integer = [&] { return int(core::parseInt(next(), a)); };
+            const auto real = [&] { return core::parseDouble(next(), a); };
+            if (a == "--out")
+                out = next();
+            else if (a == "--participants")
+                world.participants = integer();
+            else if (a == "--held-out")
+                heldOutCount = integer();
+            else if (a == "--validation")
+                validationCount = integer();
+            else if (a == "--validation-items")
+                config.validationItems = integer();
+            else if (a == "--eval-frames") {
+                evalFrames = integer();
+                evalFramesGiven = true;
+            } else if (a == "--patches")
+                diagnosticPatches = integer();
+            else if (a == "--overlays")
+                overlays = integer();
+            else if (a == "--no-hand-cond")
+                handCondition = false;
+            else if (a == "--fast")
+                fastPath = true;
+            else if (a == "--contact-detector")
+                world.contactDetector = true;
+            else if (a == "--roi-size") {
+                const std::string size = next();
+                if (size == "none")
+                    world.roiWidth = world.roiHeight = 0;
+                else
+                    core::parseVideoSize(size, world.roiWidth, world.roiHeight, "--roi-size");
+            } else if (a == "--roi-regions")
+                world.roiExtent = core::parseRoiExtent(next());
+            else if (a == "--snapshot-every")
+                config.checkpointEvery = integer();
+            else if (a == "--snapshot-ap")
+                snapshotAp = true;
+            else if (a == "--world")
+                worldDir = next();
+            else if (a == "--checkpoint")
+                checkpoint = next();
+            else if (a == "--maps")
+                mapsDir = next();
+            else if (a == "--videos")
+                world.videosPerParticipant = integer();
+            else if (a == "--seconds")
+                world.seconds = real();
+            else if (a == "--backbone")
+                config.backbone = ml::parseResNetDepth(next());
+            else if (a == "--epochs")
+                config.epochs = integer();
+            else if (a == "--iters")
+                config.itersPerEpoch = integer();
+            else if (a == "--batch")
+                config.batch = integer();
+            else if (a == "--lr")
+                config.lr = real();
+            else if (a == "--seed")
+                config.seed = world.seed = std::uint64_t(integer());
+            else if (a == "--threads")
+                config.threads = integer();
+            else if (a == "--scales")
+                grid.scales = ml::parseScales(next());
+            else if (a == "--grid")
+                ml::parseGrid(next(), grid.columns, grid.rows);
+            else if (a == "--max-frames")
+                maxFrames = integer();
+            else {
+                std::fprintf(stderr, "unknown option %s\n", a.c_str());
+                return 2;
+            }
+        }
+        std::setvbuf(stdout, nullptr, _IOLBF, 0); // results show as they come when redirected
         PrintFeedback feedback;
         ml::configureRuntime(config.threads);
         std::printf("runtime: %s\n", ml::describeRuntime(ml::runtimeInfo()).c_str());
@@ -794,12 +804,15 @@ int main(int argc, char** argv)
             heldOutCount + validationCount >= world.participants)
             throw core::InvalidArgument("--held-out", "with --validation, must leave at least "
                                                       "one participant to train on");
-        if (!mapsDir.empty() && (worldDir.empty() || !checkpoint.empty() ||
-                                 config.checkpointEvery > 0 || validationCount > 0))
+        if (!mapsDir.empty() &&
+            (worldDir.empty() || !checkpoint.empty() || config.checkpointEvery > 0 ||
+             validationCount > 0 || evalFramesGiven))
             throw core::InvalidArgument("--maps", "scores the maps of an earlier run: needs "
-                                                  "--world, and no model options");
-        if (!mapsDir.empty())
+                                                  "--world, and no model or frame options");
+        if (!mapsDir.empty()) {
             diagnosticPatches = 0; // they need a model
+            evalFrames = 0;
+        }
         const bool trains = checkpoint.empty() && mapsDir.empty();
         if (validationCount > 0 && (!checkpoint.empty() || config.checkpointEvery <= 0))
             throw core::InvalidArgument("--validation", "selects among snapshots: needs "
@@ -811,6 +824,7 @@ int main(int argc, char** argv)
         for (int p = world.participants - heldOutCount - validationCount;
              p < world.participants - heldOutCount; ++p)
             validating.insert(core::participantId(p));
+        const std::string heldOutText = joined(heldOut);
         std::vector<ml::AcpVideoSource> train, validationSources, testSources;
         std::vector<const core::SynthVideoSummary*> test;
         for (const core::SynthVideoSummary& v : summary.videos) {
@@ -861,15 +875,21 @@ int main(int argc, char** argv)
                         r.epochLoss.back());
         }
 
-        // Held-out ROI frames, at most --eval-frames of them spread evenly in name order.
+        // Held-out ROI frames, at most --eval-frames of them spread evenly in name order (with
+        // --maps, those DIR has a map for).
         std::vector<std::pair<const core::SynthVideoSummary*, fs::path>> masks;
         for (const core::SynthVideoSummary* v : test)
             for (const auto& entry : fs::directory_iterator(dir / "ground_truth" / "roi")) {
                 const std::string stem = entry.path().stem().string();
                 if (core::startsWith(stem, v->videoId + "_frame_") &&
-                    stem.find("_o") == std::string::npos && entry.path().extension() == ".png")
+                    stem.find("_o") == std::string::npos && entry.path().extension() == ".png" &&
+                    (mapsDir.empty() || fs::exists(mapsDir / ("final_" + stem + ".png"))))
                     masks.emplace_back(v, entry.path());
             }
+        if (masks.empty())
+            throw core::InvalidArgument(mapsDir.empty() ? dir.string() : mapsDir.string(),
+                                        "no ROI frame of the held-out participants " + heldOutText +
+                                            (mapsDir.empty() ? "" : " has a map"));
         std::sort(masks.begin(), masks.end(),
                   [](const auto& a, const auto& b) { return a.second < b.second; });
         if (evalFrames > 0 && masks.size() > std::size_t(evalFrames)) {
@@ -949,21 +969,15 @@ int main(int argc, char** argv)
                         "held-out ACP blur 25 AP %.2f %% against the centre bias's %.2f %% "
                         "(%.2fx)\n",
                         best->second, epoch, 100 * acp, 100 * centre, acp / centre);
-            std::string validatingText;
-            for (const std::string& p : validating)
-                validatingText += (validatingText.empty() ? "" : ",") + p;
             nlohmann::json losses = nlohmann::json::object();
             for (const auto& [e, loss] : observer.validationLoss)
                 losses[std::to_string(e)] = loss;
-            selection = {{"validation_participants", validatingText},
+            selection = {{"validation_participants", joined(validating)},
                          {"validation_frames", validationSet.size()},
                          {"validation_loss_roi", losses},
                          {"epoch", epoch},
                          {"held_out", heldOutFigures}};
         }
-        std::string heldOutText;
-        for (const std::string& p : heldOut)
-            heldOutText += (heldOutText.empty() ? "" : ",") + p;
         nlohmann::json result = frameFigures;
         result["held_out_participants"] = heldOutText;
         result["contact_detector"] = world.contactDetector;
