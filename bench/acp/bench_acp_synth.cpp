@@ -24,7 +24,7 @@
 //   [--max-frames 4000] [--fast] [--world DIR] [--checkpoint acp.pth] [--patches 512]
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
 //   [--validation N] [--validation-items 512] [--no-hand-cond] [--maps DIR]
-//   [--roi-size 1920x1080|456x256|none] [--roi-regions parts|objects]
+//   [--roi-size 1920x1080|456x256|none] [--roi-regions parts|objects] [--no-hand]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -37,6 +37,8 @@
 // --roi-size none scores the 456x256 video frames instead (the figures before 2026-12-14).
 // --roi-regions objects generates the world with SynthConfig::roiExtent = Objects (the whole of
 // every portable object is a region, as in EPIC-ROI's object categories); same videos.
+// --no-hand trains the ROI-only model of the reference's nohands.yaml (`train acp --no-hand`:
+// object patches, half of them positive, and no hand boxes in the target).
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
@@ -330,7 +332,8 @@ cv::Mat targetPrior(const ml::AcpDataset& data, const ml::AcpSamplingOptions& op
 
 /// The ROI head on its own task (§5.1 patches of held-out participants, no jitter): pixel AUC
 /// of the 64x64 output against the target, the same for the target prior, and the patch AUC of
-/// the mean output of hand-centred (positive) against hand-sized random (negative) squares.
+/// the mean output of hand-centred (positive) against hand-sized random (negative) squares; for
+/// the ROI-only model (no hands), of object squares against object-sized random ones.
 nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDataset& heldOut,
                                 const cv::Mat& prior, const ml::AcpSamplingOptions& options,
                                 int count, core::Feedback& feedback)
@@ -338,6 +341,10 @@ nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDatase
     std::vector<std::pair<float, bool>> pixels, priorPixels, patches;
     std::map<std::string, int> kinds;
     double targetPositive = 0, targetNegative = 0, meanPositive = 0, meanNegative = 0;
+    const ml::PatchKind positiveKind =
+        options.useHands ? ml::PatchKind::HandPositive : ml::PatchKind::Object;
+    const ml::PatchKind negativeKind =
+        options.useHands ? ml::PatchKind::HandNegative : ml::PatchKind::Random;
     ml::SampleRng pick(201);
     // Eight patches per frame go through the network together.
     constexpr int kPerFrame = 8;
@@ -367,11 +374,11 @@ nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDatase
                 }
                 mean /= 64 * 64;
                 const double target = cv::mean(sample.target)[0];
-                if (sample.kind == ml::PatchKind::HandPositive) {
+                if (sample.kind == positiveKind) {
                     patches.emplace_back(float(mean), true);
                     meanPositive += mean;
                     targetPositive += target;
-                } else if (sample.kind == ml::PatchKind::HandNegative) {
+                } else if (sample.kind == negativeKind) {
                     patches.emplace_back(float(mean), false);
                     meanNegative += mean;
                     targetNegative += target;
@@ -379,16 +386,19 @@ nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDatase
             }
         });
     }
-    const double positives = kinds["hand"], negatives = kinds["negative"];
+    const std::string positiveName(ml::patchKindName(positiveKind)),
+        negativeName(ml::patchKindName(negativeKind));
+    const double positives = kinds[positiveName], negatives = kinds[negativeName];
     return {{"patches", pixels.size() / (64 * 64)},
             {"kinds", kinds},
             {"pixel_auc", rocAuc(std::move(pixels))},
             {"prior_pixel_auc", rocAuc(std::move(priorPixels))},
-            {"hand_patch_auc", rocAuc(std::move(patches))},
-            {"mean_output_hand_positive", meanPositive / std::max(1.0, positives)},
-            {"mean_output_hand_negative", meanNegative / std::max(1.0, negatives)},
-            {"mean_target_hand_positive", targetPositive / std::max(1.0, positives)},
-            {"mean_target_hand_negative", targetNegative / std::max(1.0, negatives)}};
+            {"patch_auc_squares", positiveName + "/" + negativeName},
+            {"patch_auc", rocAuc(std::move(patches))},
+            {"mean_output_positive", meanPositive / std::max(1.0, positives)},
+            {"mean_output_negative", meanNegative / std::max(1.0, negatives)},
+            {"mean_target_positive", targetPositive / std::max(1.0, positives)},
+            {"mean_target_negative", targetNegative / std::max(1.0, negatives)}};
 }
 
 /// What ACP's supervision would mark on a frame (§5.1 step 6 on its detections): 255 in every
@@ -454,14 +464,13 @@ nlohmann::json evaluatePatches(ml::AcpPredictor& predictor, const Evaluation& e,
     nlohmann::json f = patchDiagnostics(predictor, *e.heldOutPatches, e.prior, e.diagnosticSampling,
                                         e.diagnosticPatches, feedback);
     std::printf("patch diagnostics (%s held-out patches of %zu frames, %.0f s wall, %.0f s CPU): "
-                "pixel AUC %.3f (target prior %.3f), hand patch AUC %.3f; mean output %.3f hand / "
-                "%.3f negative (targets %.3f / %.3f)\n",
+                "pixel AUC %.3f (target prior %.3f), patch AUC %.3f of %s squares; mean output "
+                "%.3f / %.3f (targets %.3f / %.3f)\n",
                 f["patches"].dump().c_str(), e.heldOutPatches->size(), since(t), cpuSeconds() - cpu,
                 f["pixel_auc"].get<double>(), f["prior_pixel_auc"].get<double>(),
-                f["hand_patch_auc"].get<double>(), f["mean_output_hand_positive"].get<double>(),
-                f["mean_output_hand_negative"].get<double>(),
-                f["mean_target_hand_positive"].get<double>(),
-                f["mean_target_hand_negative"].get<double>());
+                f["patch_auc"].get<double>(), f["patch_auc_squares"].get<std::string>().c_str(),
+                f["mean_output_positive"].get<double>(), f["mean_output_negative"].get<double>(),
+                f["mean_target_positive"].get<double>(), f["mean_target_negative"].get<double>());
     return f;
 }
 
@@ -715,6 +724,8 @@ int main(int argc, char** argv)
                 diagnosticPatches = integer();
             else if (a == "--overlays")
                 overlays = integer();
+            else if (a == "--no-hand")
+                config.sampling.useHands = false;
             else if (a == "--no-hand-cond")
                 handCondition = false;
             else if (a == "--fast")
@@ -982,6 +993,8 @@ int main(int argc, char** argv)
         result["held_out_participants"] = heldOutText;
         result["contact_detector"] = world.contactDetector;
         result["roi_regions"] = core::roiExtentName(world.roiExtent);
+        if (trains)
+            result["hand_supervision"] = config.sampling.useHands;
         result["patch_diagnostics"] = patchFigures;
         result["snapshots"] = snapshots;
         result["model_selection"] = selection;
