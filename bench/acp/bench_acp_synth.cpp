@@ -402,7 +402,8 @@ nlohmann::json patchDiagnostics(ml::AcpPredictor& predictor, const ml::AcpDatase
 }
 
 /// What ACP's supervision would mark on a frame (§5.1 step 6 on its detections): 255 in every
-/// kept object box and the best hand box per side, 0 elsewhere (CV_8UC1, width x height).
+/// kept object box and the best hand box per side (those the options supervise), 0 elsewhere
+/// (CV_8UC1, width x height).
 cv::Mat supervisionMask(const core::FrameDetections& detections, int width, int height,
                         const ml::AcpSamplingOptions& options)
 {
@@ -414,8 +415,8 @@ cv::Mat supervisionMask(const core::FrameDetections& detections, int width, int 
             record.objects.push_back(o.box);
             record.objectScores.push_back(o.score);
         }
-    return ml::acpTargetMask(ml::acpFrameBoxes(record, width, height, options), width, height, true,
-                             true);
+    return ml::acpTargetMask(ml::acpFrameBoxes(record, width, height, options), width, height,
+                             options.useHands, options.useObjects);
 }
 
 /// The frame with the ground-truth regions in red, hands in blue and the supervision mask
@@ -625,7 +626,7 @@ nlohmann::json evaluateFrames(const MapSource& mapOf, const std::string& source,
                 "%6s   diagnostics: %s %s\n",
                 frames, 100 * result["positive_rate"].get<double>(), "method", "AP",
                 "trapezoid w/o end point", "step AP");
-    std::printf("supervision mask (kept object boxes + hands from the detections): %.1f %% of "
+    std::printf("supervision mask (kept object and hand boxes of the detections): %.1f %% of "
                 "the frame, holds %.1f %% of the ground-truth region pixels\n",
                 100 * result["supervision"]["frame_fraction"].get<double>(),
                 100 * result["supervision"]["gt_recall"].get<double>());
