@@ -11,7 +11,7 @@
 namespace hp::db {
 namespace {
 
-constexpr const char* kSelect =
+constexpr const char* kSelectEvalRuns =
     "SELECT r.id, r.benchmark, r.split, r.model_id, r.job_id, r.inputs, r.result, r.created_at, "
     "coalesce(m.name, ''), coalesce(m.path, '') FROM eval_runs r "
     "LEFT JOIN models m ON m.id = r.model_id ";
@@ -105,7 +105,7 @@ std::int64_t EvalRunRepository::add(const NewEvalRun& run)
 
 void EvalRunRepository::forEach(const std::function<void(const EvalRunRecord&)>& visit)
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "ORDER BY r.id");
+    Statement st = m_connection.prepare(std::string(kSelectEvalRuns) + "ORDER BY r.id");
     while (st.step())
         visit(readRun(st));
 }
@@ -113,7 +113,7 @@ void EvalRunRepository::forEach(const std::function<void(const EvalRunRecord&)>&
 std::vector<EvalRunRecord> EvalRunRepository::list(std::string_view benchmark)
 {
     std::vector<EvalRunRecord> runs;
-    Statement st = m_connection.prepare(std::string(kSelect) +
+    Statement st = m_connection.prepare(std::string(kSelectEvalRuns) +
                                         "WHERE ?1 = '' OR r.benchmark = ?1 ORDER BY r.id");
     st.bind(1, std::string(benchmark)); // an empty view may have no data: it would bind NULL
     while (st.step())
@@ -123,7 +123,7 @@ std::vector<EvalRunRecord> EvalRunRepository::list(std::string_view benchmark)
 
 std::optional<EvalRunRecord> EvalRunRepository::find(std::int64_t id)
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "WHERE r.id = ?");
+    Statement st = m_connection.prepare(std::string(kSelectEvalRuns) + "WHERE r.id = ?");
     st.bind(1, id);
     if (!st.step())
         return std::nullopt;

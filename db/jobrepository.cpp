@@ -12,7 +12,7 @@ namespace {
 constexpr std::array<std::string_view, 5> kStatusNames = {"queued", "running", "succeeded",
                                                           "failed", "canceled"};
 
-constexpr const char* kSelect =
+constexpr const char* kSelectJobs =
     "SELECT id, kind, title, config, status, stage, progress, rate, unit, eta_seconds, "
     "coalesce(error, ''), pid, coalesce(heartbeat_at, ''), parent_job_id, created_at, "
     "coalesce(started_at, ''), coalesce(finished_at, '') FROM jobs ";
@@ -136,7 +136,7 @@ void JobRepository::addMetric(std::int64_t id, std::string_view series, std::int
 
 std::optional<JobRecord> JobRepository::find(std::int64_t id)
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "WHERE id = ?");
+    Statement st = m_connection.prepare(std::string(kSelectJobs) + "WHERE id = ?");
     st.bind(1, id);
     if (!st.step())
         return std::nullopt;
@@ -145,7 +145,7 @@ std::optional<JobRecord> JobRepository::find(std::int64_t id)
 
 std::vector<JobRecord> JobRepository::list()
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "ORDER BY id DESC");
+    Statement st = m_connection.prepare(std::string(kSelectJobs) + "ORDER BY id DESC");
     std::vector<JobRecord> out;
     while (st.step())
         out.push_back(readJob(st));

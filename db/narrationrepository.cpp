@@ -6,7 +6,7 @@
 namespace hp::db {
 namespace {
 
-constexpr const char* kSelect =
+constexpr const char* kSelectNarrations =
     "SELECT id, video_id, narration_id, start_frame, stop_frame, narration, verb, verb_class, "
     "noun, noun_class, all_nouns FROM narrations ";
 
@@ -48,8 +48,8 @@ std::int64_t NarrationRepository::add(const NarrationRecord& n)
 
 std::vector<NarrationRecord> NarrationRepository::forVideo(std::int64_t videoId)
 {
-    Statement st =
-        m_connection.prepare(std::string(kSelect) + "WHERE video_id = ? ORDER BY start_frame, id");
+    Statement st = m_connection.prepare(std::string(kSelectNarrations) +
+                                        "WHERE video_id = ? ORDER BY start_frame, id");
     st.bind(1, videoId);
     return readAll(st);
 }
@@ -58,7 +58,7 @@ std::vector<NarrationRecord> NarrationRepository::overlapping(std::int64_t video
                                                               std::int64_t first, std::int64_t last)
 {
     Statement st = m_connection.prepare(
-        std::string(kSelect) +
+        std::string(kSelectNarrations) +
         "WHERE video_id = ? AND start_frame <= ? AND stop_frame >= ? ORDER BY start_frame, id");
     st.bindAll(videoId, last, first);
     return readAll(st);

@@ -6,7 +6,7 @@
 namespace hp::db {
 namespace {
 
-constexpr const char* kSelect =
+constexpr const char* kSelectVideos =
     "SELECT v.id, v.code, p.code, v.path, v.source_kind, v.fps, v.frame_count, v.width, v.height "
     "FROM videos v JOIN participants p ON p.id = v.participant_id ";
 
@@ -52,7 +52,7 @@ std::int64_t VideoRepository::add(const VideoRecord& video)
 
 std::optional<VideoRecord> VideoRepository::findByCode(std::string_view code)
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "WHERE v.code = ?");
+    Statement st = m_connection.prepare(std::string(kSelectVideos) + "WHERE v.code = ?");
     st.bind(1, code);
     if (!st.step())
         return std::nullopt;
@@ -61,7 +61,7 @@ std::optional<VideoRecord> VideoRepository::findByCode(std::string_view code)
 
 std::optional<VideoRecord> VideoRepository::findById(std::int64_t id)
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "WHERE v.id = ?");
+    Statement st = m_connection.prepare(std::string(kSelectVideos) + "WHERE v.id = ?");
     st.bind(1, id);
     if (!st.step())
         return std::nullopt;
@@ -70,7 +70,7 @@ std::optional<VideoRecord> VideoRepository::findById(std::int64_t id)
 
 std::vector<VideoRecord> VideoRepository::list()
 {
-    Statement st = m_connection.prepare(std::string(kSelect) + "ORDER BY p.code, v.code");
+    Statement st = m_connection.prepare(std::string(kSelectVideos) + "ORDER BY p.code, v.code");
     std::vector<VideoRecord> out;
     while (st.step())
         out.push_back(readVideo(st));

@@ -10,11 +10,6 @@ namespace {
 
 constexpr int kThumbSize = 96;
 
-QString text(const std::string& s)
-{
-    return QString::fromStdString(s);
-}
-
 } // namespace
 
 CropQueueModel::CropQueueModel(db::Connection& connection,
@@ -36,15 +31,15 @@ QVariant CropQueueModel::data(const QModelIndex& index, int role) const
     if (!index.isValid() || index.row() >= int(m_rows.size()))
         return {};
     const db::CropQueueRow& r = m_rows[std::size_t(index.row())];
-    const QString states = r.label ? text(r.label->states) : QString();
+    const QString states = r.label ? QString::fromStdString(r.label->states) : QString();
     switch (role) {
     case Qt::DisplayRole:
-        return QStringLiteral("%1\n%2").arg(text(r.crop.category),
+        return QStringLiteral("%1\n%2").arg(QString::fromStdString(r.crop.category),
                                             states.isEmpty() ? tr("(unlabelled)") : states);
     case Qt::ToolTipRole:
         return QStringLiteral("%1\n%2 %3 %4")
-            .arg(text(r.crop.file), text(r.crop.participant), text(r.crop.split),
-                 text(r.crop.trackKey));
+            .arg(QString::fromStdString(r.crop.file), QString::fromStdString(r.crop.participant),
+                 QString::fromStdString(r.crop.split), QString::fromStdString(r.crop.trackKey));
     case Qt::DecorationRole:
         return thumbnailOf(r.crop);
     case CropIdRole:
@@ -52,13 +47,14 @@ QVariant CropQueueModel::data(const QModelIndex& index, int role) const
     case StatesRole:
         return states;
     case ReviewRole:
-        return r.label ? text(std::string(db::reviewStatusName(r.label->review))) : QString();
+        return r.label ? QString::fromStdString(std::string(db::reviewStatusName(r.label->review)))
+                       : QString();
     case LabelIdRole:
         return qint64(r.label ? r.label->id : 0);
     case CategoryRole:
-        return text(r.crop.category);
+        return QString::fromStdString(r.crop.category);
     case TrackRole:
-        return text(r.crop.trackKey);
+        return QString::fromStdString(r.crop.trackKey);
     case Qt::ForegroundRole:
         if (r.label && r.label->review == db::ReviewStatus::Rejected)
             return QColor(200, 40, 40);
@@ -84,7 +80,8 @@ QImage CropQueueModel::thumbnailOf(const db::StateCropRecord& crop) const
         QFont f = p.font();
         f.setPixelSize(kThumbSize / 3);
         p.setFont(f);
-        p.drawText(image.rect(), Qt::AlignCenter, text(crop.category.substr(0, 2)).toUpper());
+        p.drawText(image.rect(), Qt::AlignCenter,
+                   QString::fromStdString(crop.category.substr(0, 2)).toUpper());
     } else {
         image = image.scaled(kThumbSize, kThumbSize, Qt::KeepAspectRatio, Qt::SmoothTransformation);
     }

@@ -30,11 +30,6 @@ namespace {
 constexpr std::array<int, 4> kContextOffsets = {-30, -15, 15, 30};
 constexpr int kPropagationMs = 150;
 
-QString text(const std::string& s)
-{
-    return QString::fromStdString(s);
-}
-
 /// `image` scaled into `label` (keeping its aspect), or `placeholder` when null.
 void showImage(QLabel* label, const QImage& image, const QString& placeholder)
 {
@@ -342,7 +337,7 @@ void StateLabeller::propagateStep()
     }
     const db::StateCropRecord& target = *(at + 1);
     if (auto c = m_editor.setStates(target.id, core::parseStateList(m_propagatedStates)))
-        push({std::move(*c)}, tr("Propagate %1").arg(text(m_propagatedStates)));
+        push({std::move(*c)}, tr("Propagate %1").arg(QString::fromStdString(m_propagatedStates)));
     const int row = m_model->rowOf(target.id);
     if (row < 0) {
         // The next crop of the track is filtered out of the queue: nothing left to show.
@@ -386,8 +381,8 @@ bool StateLabeller::handleKey(int key, Qt::KeyboardModifiers modifiers, const QS
     if (row >= 0) {
         for (const db::StateSchemaEntry& e :
              db::LabelRepository(m_project.connection()).schemaFor(m_model->row(row).crop.category))
-            if (text(e.shortcut).toUpper() == upper)
-                return pressState(text(e.state)) || true;
+            if (QString::fromStdString(e.shortcut).toUpper() == upper)
+                return pressState(QString::fromStdString(e.state)) || true;
     }
     if (upper == QLatin1String("U"))
         return nextUnlabelled() || true;
@@ -454,7 +449,7 @@ void StateLabeller::showImages(const db::StateCropRecord& crop)
     m_cropImage = m_images->crop(crop);
     if (m_cropImage.isNull())
         m_cropImage = CropImageSource::cutCrop(m_frameImage, crop);
-    showImage(m_crop, m_cropImage, text(crop.category) + tr("\n(no image)"));
+    showImage(m_crop, m_cropImage, QString::fromStdString(crop.category) + tr("\n(no image)"));
     if (!m_frameImage.isNull() && crop.box) {
         QPainter p(&m_frameImage);
         p.setPen(QPen(QColor(255, 200, 0), std::max(2, m_frameImage.width() / 300)));
@@ -482,13 +477,14 @@ void StateLabeller::rebuildButtons(const std::string& category)
     m_buttons.clear();
     for (const db::StateSchemaEntry& e :
          db::LabelRepository(m_project.connection()).schemaFor(category)) {
-        auto* b = new QPushButton(QStringLiteral("%1 [%2]").arg(text(e.state), text(e.shortcut)),
+        auto* b = new QPushButton(QStringLiteral("%1 [%2]").arg(QString::fromStdString(e.state),
+                                                                QString::fromStdString(e.shortcut)),
                                   m_buttonBox);
         b->setCheckable(true);
         b->setFocusPolicy(Qt::NoFocus);
-        b->setProperty("state", text(e.state));
+        b->setProperty("state", QString::fromStdString(e.state));
         connect(b, &QPushButton::clicked, this,
-                [this, state = text(e.state)] { pressState(state); });
+                [this, state = QString::fromStdString(e.state)] { pressState(state); });
         m_buttonLayout->addWidget(b);
         m_buttons.push_back(b);
     }
@@ -523,27 +519,31 @@ void StateLabeller::showCurrent()
     showImages(r.crop);
     QString info =
         QStringLiteral("<b>%1</b> · %2 · %3 · %4")
-            .arg(text(r.crop.file).toHtmlEscaped(), text(r.crop.category), text(r.crop.participant),
-                 text(r.crop.split.empty() ? "no split" : r.crop.split));
+            .arg(QString::fromStdString(r.crop.file).toHtmlEscaped(),
+                 QString::fromStdString(r.crop.category),
+                 QString::fromStdString(r.crop.participant),
+                 QString::fromStdString(r.crop.split.empty() ? "no split" : r.crop.split));
     if (!r.crop.trackKey.empty())
-        info += tr(" · track %1").arg(text(r.crop.trackKey).toHtmlEscaped());
+        info += tr(" · track %1").arg(QString::fromStdString(r.crop.trackKey).toHtmlEscaped());
     info += QStringLiteral("<br>") +
             (r.label && !r.label->states.empty()
                  ? tr("Label: <b>%1</b> by %2 at %3 (%4 label(s))")
-                       .arg(text(r.label->states), text(r.label->annotator).toHtmlEscaped(),
-                            text(r.label->labelledAt))
+                       .arg(QString::fromStdString(r.label->states),
+                            QString::fromStdString(r.label->annotator).toHtmlEscaped(),
+                            QString::fromStdString(r.label->labelledAt))
                        .arg(r.labelCount)
                  : tr("Unlabelled"));
     if (m_propagation.isActive())
         info += tr("<br><b>Propagating '%1' along the track (Esc stops)</b>")
-                    .arg(text(m_propagatedStates));
+                    .arg(QString::fromStdString(m_propagatedStates));
     m_info->setText(info);
     if (r.label) {
-        QString review = text(std::string(db::reviewStatusName(r.label->review)));
+        QString review = QString::fromStdString(std::string(db::reviewStatusName(r.label->review)));
         if (!r.label->reviewer.empty())
-            review += tr(" by %1").arg(text(r.label->reviewer).toHtmlEscaped());
+            review += tr(" by %1").arg(QString::fromStdString(r.label->reviewer).toHtmlEscaped());
         if (!r.label->reviewComment.empty())
-            review += QStringLiteral(": ") + text(r.label->reviewComment).toHtmlEscaped();
+            review += QStringLiteral(": ") +
+                      QString::fromStdString(r.label->reviewComment).toHtmlEscaped();
         m_reviewInfo->setText(tr("Review: %1").arg(review));
     } else {
         m_reviewInfo->setText(tr("Review: no label"));

@@ -21,11 +21,6 @@ constexpr double kEps = 1e-8;
 /// Rows per thread below which splitting the pass costs more than it saves.
 constexpr std::int64_t kMinRowsPerThread = 8192;
 
-bool better(const NeighbourHit& a, const NeighbourHit& b) noexcept
-{
-    return a.score > b.score || (a.score == b.score && a.row < b.row);
-}
-
 /// Runs `work(begin, end)` over [0, n) split into contiguous chunks on `threads` threads.
 template <typename Work>
 void parallelRows(std::int64_t n, int threads, const Work& work)
@@ -116,7 +111,7 @@ std::vector<NeighbourHit> CosineIndex::search(std::span<const float> query,
         std::int64_t allowedRows = 0;
         std::mutex mutex;
         parallelRows(m_rows, m_threads, [&](std::int64_t begin, std::int64_t end) {
-            std::vector<NeighbourHit> heap; // front: the worst kept (comparator `better`)
+            std::vector<NeighbourHit> heap; // front: the worst kept (comparator `ranksBefore`)
             std::int64_t count = 0;
             for (std::int64_t r = begin; r < end; ++r) {
                 if (!allowed(r))
@@ -125,18 +120,18 @@ std::vector<NeighbourHit> CosineIndex::search(std::span<const float> query,
                 const NeighbourHit hit{r, all[std::size_t(r)]};
                 if (std::int64_t(heap.size()) < take) {
                     heap.push_back(hit);
-                    std::push_heap(heap.begin(), heap.end(), better);
-                } else if (better(hit, heap.front())) {
-                    std::pop_heap(heap.begin(), heap.end(), better);
+                    std::push_heap(heap.begin(), heap.end(), ranksBefore);
+                } else if (ranksBefore(hit, heap.front())) {
+                    std::pop_heap(heap.begin(), heap.end(), ranksBefore);
                     heap.back() = hit;
-                    std::push_heap(heap.begin(), heap.end(), better);
+                    std::push_heap(heap.begin(), heap.end(), ranksBefore);
                 }
             }
             std::lock_guard lock(mutex);
             allowedRows += count;
             merged.insert(merged.end(), heap.begin(), heap.end());
         });
-        std::sort(merged.begin(), merged.end(), better);
+        std::sort(merged.begin(), merged.end(), ranksBefore);
         const bool complete = allowedRows <= take; // nothing was left out
         if (std::int64_t(merged.size()) > take)
             merged.resize(std::size_t(take));

@@ -16,6 +16,13 @@ struct NeighbourHit {
     friend bool operator==(const NeighbourHit&, const NeighbourHit&) = default;
 };
 
+/// The order results are returned in: higher score first, ties by the lower row, so every
+/// index gives the same list for the same scores.
+inline bool ranksBefore(const NeighbourHit& a, const NeighbourHit& b) noexcept
+{
+    return a.score > b.score || (a.score == b.score && a.row < b.row);
+}
+
 struct NeighbourQuery {
     int k = 10;
     /// Group (video) of every row, for the two rules below; empty when they are not used.

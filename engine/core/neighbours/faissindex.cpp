@@ -35,11 +35,6 @@ constexpr int kEfSearch = 128;
 /// IVF lists probed per query: this fraction of them (FAISS's default is one list).
 constexpr std::size_t kProbeFraction = 16;
 
-bool better(const NeighbourHit& a, const NeighbourHit& b) noexcept
-{
-    return a.score > b.score || (a.score == b.score && a.row < b.row);
-}
-
 /// `rows` rows of `dim` values from `src` into `dst`, each scaled to unit L2 norm (double
 /// accumulation; a zero row stays zero so that it scores 0, as in CosineIndex).
 void normaliseRows(const float* src, std::int64_t rows, int dim, float* dst)
@@ -334,7 +329,7 @@ std::vector<NeighbourHit> FaissIndex::search(std::span<const float> query,
         for (std::int64_t i = 0; i < fetch; ++i)
             if (labels[std::size_t(i)] >= 0 && labels[std::size_t(i)] < rows)
                 candidates.push_back({labels[std::size_t(i)], scores[std::size_t(i)]});
-        std::sort(candidates.begin(), candidates.end(), better);
+        std::sort(candidates.begin(), candidates.end(), ranksBefore);
         std::vector<NeighbourHit> result;
         std::unordered_set<std::int32_t> usedGroups;
         for (const NeighbourHit& hit : candidates) {

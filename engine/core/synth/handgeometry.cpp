@@ -10,7 +10,6 @@ namespace hp::core {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kPalmLength = 24;
 constexpr double kUpperArm = 170;
 constexpr double kForearm = 140;
@@ -54,10 +53,10 @@ struct HandFrame {
 
 double wrapAngle(double a) noexcept
 {
-    while (a > kPi)
-        a -= 2 * kPi;
-    while (a < -kPi)
-        a += 2 * kPi;
+    while (a > std::numbers::pi)
+        a -= 2 * std::numbers::pi;
+    while (a < -std::numbers::pi)
+        a += 2 * std::numbers::pi;
     return a;
 }
 

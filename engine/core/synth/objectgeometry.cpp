@@ -11,7 +11,6 @@ namespace hp::core {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr Color kMetal{188, 186, 182};
 constexpr Color kPaper{214, 226, 232};
 /// A door swings to 100 degrees; a drawer slides out by 0.8 of its height.
@@ -295,13 +294,13 @@ LidPlace lidPlace(double openness, Vec2 seat, Vec2 rest)
 {
     constexpr double kLift = 16;
     if (openness < 0.3)
-        return {seat, 0.1 * std::sin(openness / 0.3 * 4 * kPi)};
+        return {seat, 0.1 * std::sin(openness / 0.3 * 4 * std::numbers::pi)};
     if (openness < 0.5)
         return {{seat.x, seat.y - kLift * (openness - 0.3) / 0.2}, 0};
     const double s = (openness - 0.5) / 0.5;
     const Vec2 lifted{seat.x, seat.y - kLift};
     Vec2 c = lerp(lifted, rest, s);
-    c.y -= 14 * std::sin(kPi * s);
+    c.y -= 14 * std::sin(std::numbers::pi * s);
     return {c, 0};
 }
 
@@ -431,13 +430,13 @@ std::vector<Vec2> vegetableOutline(const SceneObject& o)
         return points;
     }
     Rng rng(o.look);
-    const double p1 = rng.uniform(0, 2 * kPi);
-    const double p2 = rng.uniform(0, 2 * kPi);
+    const double p1 = rng.uniform(0, 2 * std::numbers::pi);
+    const double p2 = rng.uniform(0, 2 * std::numbers::pi);
     const bool onion = o.category == ObjectCategory::Onion;
     std::vector<Vec2> points;
     constexpr int kSegments = 28;
     for (int i = 0; i < kSegments; ++i) {
-        const double a = 2 * kPi * i / kSegments;
+        const double a = 2 * std::numbers::pi * i / kSegments;
         double r = 1 + (onion ? 0.03 : 0.07) * std::sin(3 * a + p1) + 0.04 * std::sin(5 * a + p2);
         // An onion narrows to a tip at the top.
         if (onion)
@@ -571,13 +570,13 @@ Vec2 workingPoint(const SceneObject& tool) noexcept
 /// Fingers wrap across a long object lying on the counter, pointing away from the body.
 double acrossAngle(const ObjectPose& p) noexcept
 {
-    return p.angle - kPi / 2;
+    return p.angle - std::numbers::pi / 2;
 }
 
 /// Fingers close round an upright object from the side the hand comes from.
 double besideAngle(const ObjectPose& p, HandSide side) noexcept
 {
-    return p.angle + (side == HandSide::Left ? -0.35 : kPi + 0.35);
+    return p.angle + (side == HandSide::Left ? -0.35 : std::numbers::pi + 0.35);
 }
 
 } // namespace
@@ -629,18 +628,19 @@ Anchor objectAnchor(const SceneObject& object, const ObjectPose& pose, Grip grip
     const double h = object.size.y;
     switch (object.category) {
     case ObjectCategory::Drawer:
-        return {drawerHold(object, pose), -kPi / 2, 0.75};
+        return {drawerHold(object, pose), -std::numbers::pi / 2, 0.75};
     case ObjectCategory::Cupboard:
-        return {doorHold(object, pose), -kPi / 2 - 0.2 * object.side, 0.7};
+        return {doorHold(object, pose), -std::numbers::pi / 2 - 0.2 * object.side, 0.7};
     case ObjectCategory::Fridge:
     case ObjectCategory::Microwave:
-        return {doorHold(object, pose), -kPi / 2 + 0.9 * object.side, 0.8};
+        return {doorHold(object, pose), -std::numbers::pi / 2 + 0.9 * object.side, 0.8};
     case ObjectCategory::Jar:
     case ObjectCategory::Bottle:
         if (grip == Grip::Lid) {
             const LidGeometry g = lidGeometry(object);
             const LidPlace place = lidPlace(pose.openness, g.seat, g.rest);
-            return {localToWorld(pose, place.center), pose.angle - kPi / 2 + place.angle, 0.55};
+            return {localToWorld(pose, place.center),
+                    pose.angle - std::numbers::pi / 2 + place.angle, 0.55};
         }
         return {localToWorld(pose, {side == HandSide::Left ? -0.2 * w : 0.2 * w,
                                     object.category == ObjectCategory::Jar ? 0.1 * h : 0.2 * h}),

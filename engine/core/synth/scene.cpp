@@ -9,8 +9,6 @@ namespace hp::core {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 double smooth(double u) noexcept
 {
     u = std::clamp(u, 0.0, 1.0);
@@ -29,7 +27,7 @@ int lastAtOrBefore(const std::vector<T>& items, double t, TimeOf time)
 
 double sines(const std::array<double, 3>& s, double t) noexcept
 {
-    return s[0] * std::sin(2 * kPi * s[1] * t + s[2]);
+    return s[0] * std::sin(2 * std::numbers::pi * s[1] * t + s[2]);
 }
 
 Box normalised(const Box& world, Vec2 camera) noexcept
@@ -151,10 +149,10 @@ HandPose Scene::handPoseAt(HandSide side, double t, Vec2 camera, int& holding) c
     const double dx = to.wrist.x - from.wrist.x;
     const double dy = to.wrist.y - from.wrist.y;
     const double d = std::max(1e-6, std::hypot(dx, dy));
-    const double bulge = seg.arc * std::sin(kPi * s);
+    const double bulge = seg.arc * std::sin(std::numbers::pi * s);
     p.wrist.x += -dy / d * bulge;
     p.wrist.y += dx / d * bulge;
-    p.closure = std::clamp(p.closure - 0.15 * std::sin(kPi * s), 0.0, 1.0);
+    p.closure = std::clamp(p.closure - 0.15 * std::sin(std::numbers::pi * s), 0.0, 1.0);
     return p;
 }
 

@@ -31,8 +31,6 @@ std::string_view actionName(Action action) noexcept
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 HandSide other(HandSide side) noexcept
 {
     return side == HandSide::Left ? HandSide::Right : HandSide::Left;
@@ -66,10 +64,11 @@ public:
         for (const SceneObject& o : objects)
             m_current.push_back({o.home});
         for (auto& axis : m_script.jitter)
-            axis = {m_rng.uniform(0.4, 1.6), m_rng.uniform(0.3, 2.5), m_rng.uniform(0, 2 * kPi)};
+            axis = {m_rng.uniform(0.4, 1.6), m_rng.uniform(0.3, 2.5),
+                    m_rng.uniform(0, 2 * std::numbers::pi)};
         for (auto& drift : m_script.exposure)
             drift = {m_rng.uniform(0.01, 0.025), m_rng.uniform(0.03, 0.15),
-                     m_rng.uniform(0, 2 * kPi)};
+                     m_rng.uniform(0, 2 * std::numbers::pi)};
         for (const HandSide side : {HandSide::Left, HandSide::Right}) {
             m_rest[idx(side)] = restTarget(side);
             m_script.initialRest[idx(side)] = m_rest[idx(side)];
@@ -207,7 +206,7 @@ private:
         // Mostly low in the view or just below it; now and then resting on the counter.
         const double y = m_rng.chance(0.25) ? m_rng.uniform(215, 245) : m_rng.uniform(258, 305);
         t.pose.wrist = {kViewWidth / 2 + sign * m_rng.uniform(70, 150), y};
-        t.pose.angle = -kPi / 2 - sign * m_rng.uniform(0.25, 0.6);
+        t.pose.angle = -std::numbers::pi / 2 - sign * m_rng.uniform(0.25, 0.6);
         t.pose.closure = m_rng.uniform(0.15, 0.45);
         return t;
     }
@@ -412,7 +411,7 @@ private:
 
         const ObjectPose vegFrom = m_current[std::size_t(c.object)];
         const ObjectPose knifeFrom = m_current[std::size_t(c.tool)];
-        const double angle = vegFrom.angle - kPi / 2; // blade across the vegetable
+        const double angle = vegFrom.angle - std::numbers::pi / 2; // blade across the vegetable
         const Vec2 axis{std::cos(angle), std::sin(angle)};
         const auto strokePoint = [&](int k, double along) {
             Vec2 p = cutPoint(veg, vegFrom, std::min(k, strokes - 1));

@@ -23,7 +23,7 @@ using namespace detail;
 
 namespace {
 
-constexpr int kMaxSide = 16384;
+constexpr int kMaxFrameSide = 16384;
 
 struct OutputContextDeleter {
     void operator()(AVFormatContext* context) const noexcept
@@ -45,8 +45,9 @@ fs::path tempPathFor(const fs::path& target)
 
 void validate(int width, int height, const VideoWriterOptions& options)
 {
-    if (width < 1 || height < 1 || width > kMaxSide || height > kMaxSide)
-        throw InvalidArgument("video size", str(width, "x", height, " is outside 1..", kMaxSide));
+    if (width < 1 || height < 1 || width > kMaxFrameSide || height > kMaxFrameSide)
+        throw InvalidArgument("video size",
+                              str(width, "x", height, " is outside 1..", kMaxFrameSide));
     if (options.fpsNumerator < 1 || options.fpsDenominator < 1)
         throw InvalidArgument("fps", str(options.fpsNumerator, "/", options.fpsDenominator,
                                          " is not a positive fraction"));
