@@ -19,6 +19,11 @@ option(HP_BUILD_TESTS "Build the test suite" ON)
 option(HP_BUILD_BENCH "Build the benchmarks in bench/" ON)
 option(HP_BUILD_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 option(HP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Batches of a target's sources compiled as one unit: the torch modules then parse LibTorch's
+# headers once per batch instead of once per file (686 -> 235 CPU-s for acp, states and
+# models). Off until a whole clean build and test run has been checked with it on.
+option(HP_UNITY_BUILD "Compile each target's sources in batches (unity build)" OFF)
+set(CMAKE_UNITY_BUILD ${HP_UNITY_BUILD})
 set(HP_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Benchmark annotations read by tests (skipped when absent)")
 
