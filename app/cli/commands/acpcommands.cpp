@@ -919,7 +919,7 @@ fs::path demoCheckpoint(const DemoContext& demo)
     return demo.outDir / "acp" / "acp.pth";
 }
 
-void demoTrain(DemoContext& demo)
+void demoTrainAcp(DemoContext& demo)
 {
     db::DetectionRepository detections(demo.project.connection());
     db::VideoRepository videos(demo.project.connection());
@@ -1073,7 +1073,7 @@ void demoInfer(DemoContext& demo)
         {"roi_ap", {{"acp", apAcp}, {"centre_bias", apCentre}, {"uniform", apUniform}}}};
 }
 
-const DemoStageRegistration trainStage{{600, "train ACP", demoTrain}};
+const DemoStageRegistration trainAcpStage{{600, "train ACP", demoTrainAcp}};
 const DemoStageRegistration inferStage{{700, "infer heatmaps", demoInfer}};
 
 } // namespace

@@ -47,7 +47,7 @@ using nlohmann::json;
 namespace hp::app {
 namespace {
 
-constexpr const char* kShardHelp =
+constexpr const char* kExportShardHelp =
     "Export only part K of N (a fixed split by video id; by frame name for heatmaps): N "
     "processes with K = 1..N, into the same --out, cover everything exactly once.";
 
@@ -206,7 +206,7 @@ const CommandRegistration exportCrops{{
                     "object (the object crops), hand (the crops around the hand) or both.",
                     "object")
             .repeated("video", "ID", "Export only this video; may be repeated.")
-            .option("shard", "K/N", kShardHelp, "1/1")
+            .option("shard", "K/N", kExportShardHelp, "1/1")
             .epilog("Example:\n  handprobe export crops --project kitchen.handprobe --out crops "
                     "--format png --kind both\n");
     },
@@ -580,7 +580,7 @@ const CommandRegistration exportHeatmaps{{
             .option("batch", "N", "Patches per network call (0: by device).", "0")
             .option("threads", "N", "LibTorch threads (0: all cores).", "0")
             .flag("no-cache", "Do not read or write the project's heatmap cache.")
-            .option("shard", "K/N", kShardHelp, "1/1")
+            .option("shard", "K/N", kExportShardHelp, "1/1")
             .epilog("Example:\n  handprobe export heatmaps --checkpoint acp.pth --project "
                     "kitchen.handprobe --out maps --formats png,overlay --colormap jet\n");
     },
@@ -675,7 +675,7 @@ const CommandRegistration exportEmbeddings{{
             .option("batch", "N", "Crops per forward pass.", "64")
             .option("device", "cpu|cuda", "Where to run.", "cpu")
             .option("threads", "N", "LibTorch threads (0: all cores).", "0")
-            .option("shard", "K/N", kShardHelp, "1/1")
+            .option("shard", "K/N", kExportShardHelp, "1/1")
             .epilog("Example:\n  handprobe export embeddings --checkpoint tsc-ohc.pt --project "
                     "kitchen.handprobe --out emb/objects.npy\n");
     },

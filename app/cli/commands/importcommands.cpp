@@ -769,7 +769,7 @@ void importDemoData(DemoContext& demo)
     demo.json["import"] = {{"videos", videos["totals"]}, {"detections", totals}};
 }
 
-const DemoStageRegistration demoStage{{200, "import data", importDemoData}};
+const DemoStageRegistration importStage{{200, "import data", importDemoData}};
 
 } // namespace
 } // namespace hp::app

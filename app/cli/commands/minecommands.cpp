@@ -46,7 +46,7 @@ constexpr std::int64_t kMaxFrameGap = 1 << 20;
 // ---------------------------------------------------------------------------------------------
 // Mining a project
 
-constexpr const char* kShardHelp =
+constexpr const char* kMineShardHelp =
     "Work on part K of N of the videos only (a fixed split by video id): N processes with "
     "K = 1..N cover every video exactly once.";
 
@@ -591,7 +591,7 @@ const CommandRegistration mine{{
                   "windows, hand-list indexing, run end) instead of reproducing them.")
             .flag("no-crops", "Do not render crop strips (no video decoding).")
             .option("threads", "N", "Videos mined at once; 0: one per core (at most 8).", "0")
-            .option("shard", "K/N", kShardHelp, "1/1")
+            .option("shard", "K/N", kMineShardHelp, "1/1")
             .flag("keep-going", "After a video fails, mine the others (default: stop there).")
             .epilog("Example:\n  handprobe mine --project kitchen.handprobe --kind objects --json");
     },
@@ -753,7 +753,7 @@ const CommandRegistration exportTracks{{
                       "complete and up to date, see docs/formats.md).")
             .option("format", "FORMAT", "Output format: jsonl.", "jsonl")
             .repeated("video", "ID", "Export only this video; may be repeated.")
-            .option("shard", "K/N", kShardHelp, "1/1");
+            .option("shard", "K/N", kMineShardHelp, "1/1");
     },
     runExportTracks,
     true,
@@ -786,7 +786,7 @@ std::optional<core::TruthMatching> matchDemoTruth(DemoContext& demo)
     return total;
 }
 
-const DemoStageRegistration demoStage{{
+const DemoStageRegistration mineStage{{
     300,
     "mine tracks",
     [](DemoContext& demo) {

@@ -748,7 +748,7 @@ std::string percentText(const json& value)
 }
 
 /// Stage 400: a short TSC+OHC run on the demo project's strips, with the headless command.
-void demoTrain(DemoContext& demo)
+void demoTrainStates(DemoContext& demo)
 {
     const int epochs = demo.fast ? 1 : 6;
     const json r = runSubcommand({"train",
@@ -837,7 +837,7 @@ void demoProbe(DemoContext& demo)
     demo.json["probe_states"] = result;
 }
 
-const DemoStageRegistration trainStage{{400, "train state features", demoTrain}};
+const DemoStageRegistration trainStatesStage{{400, "train state features", demoTrainStates}};
 const DemoStageRegistration probeStage{{500, "embed and probe states", demoProbe}};
 
 } // namespace
