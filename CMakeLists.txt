@@ -21,8 +21,9 @@ option(HP_BUILD_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 option(HP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Batches of a target's sources compiled as one unit: the torch modules then parse LibTorch's
 # headers once per batch instead of once per file (686 -> 235 CPU-s for acp, states and
-# models). Off until a whole clean build and test run has been checked with it on.
-option(HP_UNITY_BUILD "Compile each target's sources in batches (unity build)" OFF)
+# models). It needs names unique across a target's sources; turn it off for quick edit-compile
+# rounds on one file.
+option(HP_UNITY_BUILD "Compile each target's sources in batches (unity build)" ON)
 set(CMAKE_UNITY_BUILD ${HP_UNITY_BUILD})
 set(HP_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Benchmark annotations read by tests (skipped when absent)")

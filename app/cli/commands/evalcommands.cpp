@@ -578,6 +578,7 @@ const CommandRegistration gao{{
 // ---- eval states ---------------------------------------------------------------------------
 
 const StatesEvalModeRegistration scoresMode{{
+    0,
     "--scores",
     [](CommandLine& line) {
         line.option("scores", "CSV",
@@ -765,7 +766,11 @@ void addEvalMergeOptions(CommandLine& line)
 
 StatesEvalModeRegistration::StatesEvalModeRegistration(StatesEvalMode mode)
 {
-    statesModes().push_back(std::move(mode));
+    std::vector<StatesEvalMode>& modes = statesModes();
+    const auto after =
+        std::upper_bound(modes.begin(), modes.end(), mode.order,
+                         [](int order, const StatesEvalMode& m) { return order < m.order; });
+    modes.insert(after, std::move(mode));
 }
 
 } // namespace hp::app

@@ -29,6 +29,9 @@ struct StatesEvalResult {
 /// selected by the given options. `--labels`, `--split`, `--project` and `--plot` are common
 /// and must not be declared again.
 struct StatesEvalMode {
+    /// Position in messages and help, lowest first. Static initialisation runs in link order,
+    /// which no one controls, so registration order must not decide it.
+    int order = 0;
     std::string name;                             ///< e.g. "--scores", for messages
     std::function<void(CommandLine&)> addOptions; ///< declares the mode's own options
     std::function<bool(const Args&)> selected;    ///< the mode's options are present

@@ -638,6 +638,7 @@ StatesEvalResult runProbeMode(const Args& args, CommandContext& ctx)
 }
 
 const StatesEvalModeRegistration probeMode{{
+    1,
     "--checkpoint/--features",
     [](CommandLine& line) {
         line.option("checkpoint", "CKPT",
