@@ -9,6 +9,7 @@
 #include "db/handmask.h"
 #include "db/project.h"
 #include "db/roirepository.h"
+#include "ml/acp/acppredictor.h"
 #include "ml/acp/graspclasses.h"
 #include "ml/acp/heatmappredictor.h"
 #include "widgets/common/projectsession.h"
@@ -54,6 +55,25 @@ constexpr int kCoarsePatches = 32;
 
 constexpr const char* kRequestFile = "view.json";       ///< the last request, in the cache
 constexpr const char* kRequestFrame = "view-frame.png"; ///< its source picture
+
+/// The ROI sizes are pixels of the picture, as in the reference's scripts, whose 30,50,80 are
+/// meant for EPIC-ROI's 1920x1080 stills. Says what that geometry is on the picture at hand,
+/// e.g. 7.125,11.875,19 on a 456x256 video frame.
+QString scalesToolTip(const QSize& picture)
+{
+    QString tip =
+        QObject::tr("Square sizes in pixels of the picture (--scales). The reference's ROI "
+                    "squares, 30,50,80, are for 1920x1080 frames");
+    if (picture.isEmpty() || picture.width() == 1920)
+        return tip + QLatin1Char('.');
+    QStringList same;
+    for (const double s : ml::InferenceGrid{}.scales)
+        same << QString::number(s * picture.width() / 1920.0, 'g', 6);
+    return tip + QObject::tr("; on this %1x%2 picture the same geometry is %3.")
+                     .arg(picture.width())
+                     .arg(picture.height())
+                     .arg(same.join(QLatin1Char(',')));
+}
 
 QString fileName(const QString& path)
 {
@@ -116,7 +136,7 @@ HeatmapView::HeatmapView(ProjectSession& session, QWidget* parent)
                           "(§5.8)"));
     m_scales->setText(QStringLiteral("30,50,80"));
     m_scales->setMaximumWidth(80);
-    m_scales->setToolTip(tr("Square sizes in pixels (--scales)"));
+    m_scales->setToolTip(scalesToolTip({}));
     m_gridEdit->setText(QStringLiteral("80x50"));
     m_gridEdit->setMaximumWidth(60);
     m_gridEdit->setToolTip(tr("Squares per row and column of each scale (--grid)"));
@@ -363,6 +383,7 @@ void HeatmapView::setSource(Source source)
     cancel();
     m_source = std::move(source);
     m_canvas->setFrame(m_source.frame);
+    m_scales->setToolTip(scalesToolTip(m_source.frame.size()));
     for (int layer = 0; layer < 2; ++layer)
         setMap(layer, {}, {});
     setStatus(m_source.caption);

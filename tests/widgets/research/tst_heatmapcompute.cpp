@@ -464,6 +464,19 @@ private Q_SLOTS:
         QCOMPARE(canvas.frameSize(), QSize(2000, 1000));
         QCOMPARE(canvas.valueAt(0, {1999, 999}), 0.25);
     }
+
+    void scalesTipNamesTheReferenceGeometry()
+    {
+        // The sizes are the picture's pixels; on an EPIC video frame the reference's 1080p
+        // squares are four times smaller, and the tooltip says so.
+        m_view->setSourceFrame(picture(456, 256, 0), QStringLiteral("P01_01"), 5);
+        const QString tip = m_view->scalesEdit()->toolTip();
+        QVERIFY2(
+            tip.contains(QLatin1String("456x256 picture the same geometry is 7.125,11.875,19")),
+            qPrintable(tip));
+        m_view->setSourceFrame(picture(1920, 1080, 0), QStringLiteral("P01_01"), 6);
+        QVERIFY(!m_view->scalesEdit()->toolTip().contains(QLatin1String("same geometry")));
+    }
 };
 
 QTEST_MAIN(TestHeatmapCompute)
