@@ -61,18 +61,22 @@ constexpr const char* kRequestFrame = "view-frame.png"; ///< its source picture
 /// e.g. 7.125,11.875,19 on a 456x256 video frame.
 QString scalesToolTip(const QSize& picture)
 {
-    QString tip =
-        QObject::tr("Square sizes in pixels of the picture (--scales). The reference's ROI "
-                    "squares, 30,50,80, are for 1920x1080 frames");
-    if (picture.isEmpty() || picture.width() == 1920)
+    constexpr double kEpicRoiWidth = 1920;
+    const auto scaled = [](double factor) {
+        QStringList sizes;
+        for (const double s : ml::InferenceGrid{}.scales)
+            sizes << QString::number(s * factor, 'g', 6);
+        return sizes.join(QLatin1Char(','));
+    };
+    QString tip = QObject::tr("Square sizes in pixels of the picture (--scales). The reference's "
+                              "ROI squares, %1, are for 1920x1080 frames")
+                      .arg(scaled(1));
+    if (picture.isEmpty() || picture.width() == kEpicRoiWidth)
         return tip + QLatin1Char('.');
-    QStringList same;
-    for (const double s : ml::InferenceGrid{}.scales)
-        same << QString::number(s * picture.width() / 1920.0, 'g', 6);
     return tip + QObject::tr("; on this %1x%2 picture the same geometry is %3.")
                      .arg(picture.width())
                      .arg(picture.height())
-                     .arg(same.join(QLatin1Char(',')));
+                     .arg(scaled(picture.width() / kEpicRoiWidth));
 }
 
 QString fileName(const QString& path)
