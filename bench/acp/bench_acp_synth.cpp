@@ -25,6 +25,7 @@
 //   [--overlays 4] [--contact-detector] [--snapshot-every N] [--snapshot-ap]
 //   [--validation N] [--validation-items 512] [--no-hand-cond] [--maps DIR]
 //   [--roi-size 1920x1080|456x256|none] [--roi-regions parts|objects] [--no-hand]
+//   [--resume acp.pth]
 // --contact-detector generates the world with SynthConfig::contactDetector (touched objects
 // score 0.85-0.98, so §5.1's object filter keeps them); --snapshot-every N writes a model every
 // N epochs and evaluates each after training (patch diagnostics; with --snapshot-ap also the
@@ -40,6 +41,9 @@
 // --no-hand trains the ROI-only model of the reference's nohands.yaml (`train acp --no-hand`:
 // object patches, half of them positive, and no hand boxes in the target).
 // --world evaluates on (and trains on) an existing synth world instead of generating one;
+// --resume continues the training of an earlier run's final model (its optimiser, schedule and
+// epoch; same world, split and options, --epochs counting from its start) into --out, to see
+// what a longer run gives without training the first epochs again.
 // --checkpoint skips the training and evaluates that model (its training world must not hold
 // the held-out participants' kitchens: a world of another seed, or participants it never had).
 // --maps DIR (with --world) scores the final_<stem>.png maps an earlier run wrote into DIR
@@ -77,6 +81,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 #include <set>
 #include <span>
@@ -702,6 +707,7 @@ int main(int argc, char** argv)
     config.validationItems = 512;
     bool fastPath = false, snapshotAp = false, handCondition = true, evalFramesGiven = false;
     fs::path worldDir, checkpoint, mapsDir;
+    std::optional<fs::path> resume;
     try {
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
@@ -749,6 +755,8 @@ int main(int argc, char** argv)
                 worldDir = next();
             else if (a == "--checkpoint")
                 checkpoint = next();
+            else if (a == "--resume")
+                resume = next();
             else if (a == "--maps")
                 mapsDir = next();
             else if (a == "--videos")
@@ -826,6 +834,9 @@ int main(int argc, char** argv)
             evalFrames = 0;
         }
         const bool trains = checkpoint.empty() && mapsDir.empty();
+        if (resume && !trains)
+            throw core::InvalidArgument("--resume", "continues a training run: not with "
+                                                    "--checkpoint or --maps");
         if (validationCount > 0 && (!checkpoint.empty() || config.checkpointEvery <= 0))
             throw core::InvalidArgument("--validation", "selects among snapshots: needs "
                                                         "--snapshot-every and no --checkpoint");
@@ -876,15 +887,15 @@ int main(int argc, char** argv)
         if (trains) {
             const auto t1 = Clock::now();
             const double cpu1 = cpuSeconds();
-            r = ml::trainAcp(config, trainSet, validationSet, ckpt, {}, observer, feedback);
+            r = ml::trainAcp(config, trainSet, validationSet, ckpt, resume, observer, feedback);
             trainWall = since(t1);
             trainCpu = cpuSeconds() - cpu1;
-            std::printf("trained %s: %d epochs x %d steps of %d in %.0f s wall, %.0f s CPU (load "
-                        "%s; %.1f img/s), loss %.4f -> %.4f\n",
-                        std::string(ml::resnetName(config.backbone)).c_str(), r.epochs,
-                        config.itersPerEpoch, config.batch, trainWall, trainCpu,
-                        loadAverage().c_str(), r.imagesPerSecond, r.epochLoss.front(),
-                        r.epochLoss.back());
+            std::printf("trained %s: epochs %d-%d x %d steps of %d in %.0f s wall, %.0f s CPU "
+                        "(load %s; %.1f img/s), loss %.4f -> %.4f\n",
+                        std::string(ml::resnetName(config.backbone)).c_str(),
+                        r.resumedFromEpoch + 1, r.epochs, config.itersPerEpoch, config.batch,
+                        trainWall, trainCpu, loadAverage().c_str(), r.imagesPerSecond,
+                        r.epochLoss.front(), r.epochLoss.back());
         }
 
         // Held-out ROI frames, at most --eval-frames of them spread evenly in name order (with
@@ -933,9 +944,11 @@ int main(int argc, char** argv)
         }
         // The snapshots first (oldest to newest), then the final model.
         nlohmann::json snapshots = nlohmann::json::array();
+        // A resumed run wrote only the snapshots after the epoch it resumed from.
         if (trains && config.checkpointEvery > 0)
-            for (int epoch = config.checkpointEvery; epoch < config.epochs;
-                 epoch += config.checkpointEvery) {
+            for (int epoch =
+                     (r.resumedFromEpoch / config.checkpointEvery + 1) * config.checkpointEvery;
+                 epoch < config.epochs; epoch += config.checkpointEvery) {
                 const fs::path file = ml::snapshotPath(ckpt, epoch);
                 std::printf("snapshot after epoch %d (%s):\n", epoch, file.string().c_str());
                 ml::AcpPredictor model(file, {"cpu", 256, config.threads});
@@ -1005,6 +1018,9 @@ int main(int argc, char** argv)
             result["maps"] = mapsDir.string();
         result["train"] = {
             {"config", trains ? nlohmann::json::parse(config.toJson()) : nlohmann::json()},
+            {"resumed_from", resume ? nlohmann::json{{"checkpoint", resume->string()},
+                                                     {"epoch", r.resumedFromEpoch}}
+                                    : nlohmann::json()},
             {"epoch_loss", r.epochLoss},
             {"images_per_second", r.imagesPerSecond},
             {"seconds", trainWall},

@@ -9,8 +9,8 @@
 #include "ml/acp/detail/acpnet.h"
 #include "ml/acp/detail/graspmodel.h"
 #include "ml/acp/detail/modelcheckpoint.h"
-#include "ml/base/detail/plateau.h"
 #include "ml/acp/detail/prefetcher.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/base/runtime.h"
 #include "ml/models/detail/statedict.h"
 #include "ml/states/samplerng.h"
@@ -109,6 +109,11 @@ public:
         m_epoch = ckpt.info.epoch;
         m_step = ckpt.info.step;
         m_resumedFrom = m_epoch;
+        // An empty continuation would rewrite the file and report no loss.
+        if (m_epoch >= m_config.epochs)
+            throw core::InvalidArgument(
+                "--epochs", core::str("counts from the start of the run: ", file.string(),
+                                      " already has ", m_epoch, " epochs, so ask for more"));
     }
 
     AcpTrainResult run(const fs::path& out)

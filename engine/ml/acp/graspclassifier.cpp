@@ -16,8 +16,8 @@
 #include "ml/acp/detail/framesequence.h"
 #include "ml/acp/detail/graspmodel.h"
 #include "ml/acp/detail/modelcheckpoint.h"
-#include "ml/base/detail/plateau.h"
 #include "ml/acp/detail/prefetcher.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/base/runtime.h"
 #include "ml/models/detail/statedict.h"
 #include "ml/states/augment.h"
@@ -159,6 +159,10 @@ public:
         }
         m_epoch = ckpt.info.epoch;
         m_step = ckpt.info.step;
+        if (m_epoch >= m_config.epochs)
+            throw core::InvalidArgument(
+                "--epochs", core::str("counts from the start of the run: ", file.string(),
+                                      " already has ", m_epoch, " epochs, so ask for more"));
     }
 
     GraspTrainResult run(const fs::path& out)

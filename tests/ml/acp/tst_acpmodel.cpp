@@ -12,8 +12,8 @@
 #include "ml/acp/detail/acplosses.h"
 #include "ml/acp/detail/acpnet.h"
 #include "ml/acp/detail/modelcheckpoint.h"
-#include "ml/base/detail/plateau.h"
 #include "ml/acp/graspclassifier.h"
+#include "ml/base/detail/plateau.h"
 #include "ml/models/detail/statedict.h"
 
 #include "testsupport.h"
@@ -355,6 +355,9 @@ private Q_SLOTS:
         QCOMPARE(resumed.epochs, 3);
         QCOMPARE(resumed.steps, std::int64_t(6));
         QCOMPARE(readModelCheckpointInfo(out).epoch, 3);
+        QVERIFY_THROWS_EXCEPTION(core::InvalidArgument,
+                                 trainAcp(longer, train, {}, out, out, observer, feedback));
+        QCOMPARE(readModelCheckpointInfo(out).epoch, 3);
         QVERIFY_THROWS_EXCEPTION(
             core::FileError,
             trainAcp(longer, train, {}, out, snapshotPath(out, 1), observer, feedback));
@@ -421,6 +424,15 @@ private Q_SLOTS:
         QCOMPARE(observer.series["loss/ntxent"], 4);
         QCOMPARE(observer.series["val/mAP"], 2);
         QCOMPARE(int(readModelCheckpointInfo(out).kind), int(CheckpointKind::Grasp));
+        GraspTrainConfig longer = config;
+        longer.epochs = 3;
+        QCOMPARE(trainGraspClassifier(longer, images, images, tracks, out, out, observer, feedback)
+                     .epochs,
+                 3);
+        QCOMPARE(readModelCheckpointInfo(out).epoch, 3);
+        QVERIFY_THROWS_EXCEPTION(
+            core::InvalidArgument,
+            trainGraspClassifier(longer, images, images, tracks, out, out, observer, feedback));
 
         GraspClassifier classifier(out);
         const auto probabilities =
