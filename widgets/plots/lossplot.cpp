@@ -39,6 +39,7 @@ QVector<double> smoothSeries(const QVector<double>& values, double weight)
 LossPlot::LossPlot(QWidget* parent)
     : QWidget(parent)
     , m_plot(new QCustomPlot(this))
+    , m_placeholder(new QCPItemText(m_plot))
 {
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -51,7 +52,23 @@ LossPlot::LossPlot(QWidget* parent)
     m_plot->legend->setBrush(QColor(255, 255, 255, 220));
     m_plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
     m_plot->xAxis->setLabel(tr("step"));
+    m_placeholder->position->setType(QCPItemPosition::ptAxisRectRatio);
+    m_placeholder->position->setCoords(0.5, 0.5);
+    m_placeholder->setColor(palette().color(QPalette::PlaceholderText));
+    m_placeholder->setClipToAxisRect(true);
+    m_placeholder->setVisible(false);
     setMinimumSize(320, 200);
+}
+
+void LossPlot::setPlaceholderText(const QString& text)
+{
+    m_placeholder->setText(text);
+    rebuild();
+}
+
+QString LossPlot::shownPlaceholder() const
+{
+    return m_placeholder->visible() ? m_placeholder->text() : QString();
 }
 
 void LossPlot::setLabels(const QString& xLabel, const QString& yLabel)
@@ -107,6 +124,9 @@ void LossPlot::rebuild()
         if (run.steps.size() == 1)
             smooth->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
     }
+    const bool empty = m_runs.isEmpty();
+    m_plot->legend->setVisible(!empty);
+    m_placeholder->setVisible(empty && !m_placeholder->text().isEmpty());
     m_plot->rescaleAxes();
     m_plot->replot(QCustomPlot::rpQueuedReplot);
 }

@@ -7,6 +7,7 @@
 #include <QVector>
 #include <QWidget>
 
+class QCPItemText;
 class QCustomPlot;
 
 namespace hp::ui {
@@ -43,6 +44,11 @@ public:
     double smoothing() const noexcept { return m_smoothing; }
     /// Logarithmic value axis (loss curves); non-positive values are then not drawn.
     void setLogarithmic(bool on);
+    /// What the empty plot says (why there are no curves and what draws some), shown in place
+    /// of the legend while there are no runs.
+    void setPlaceholderText(const QString& text);
+    /// The text shown now: the placeholder while there are no runs, else empty.
+    QString shownPlaceholder() const;
 
     /// Graphs drawn: two per run (raw, smoothed).
     int graphCount() const;
@@ -56,6 +62,7 @@ private:
     void rebuild();
 
     QCustomPlot* m_plot;
+    QCPItemText* m_placeholder;
     QVector<MetricRun> m_runs;
     double m_smoothing = 0.6;
     bool m_logarithmic = false;

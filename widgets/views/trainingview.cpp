@@ -45,6 +45,18 @@ QColor runColour(qint64 jobId)
     return palette[std::size_t(jobId % 10)];
 }
 
+/// Why the curves are empty, and what would draw some.
+QString emptyPlotText(int jobs, qsizetype selected, const QString& series)
+{
+    if (jobs == 0)
+        return TrainingView::tr("No training job yet: “New job…” starts one");
+    if (selected == 0)
+        return TrainingView::tr("Select jobs in the table to draw their curves");
+    if (series.isEmpty())
+        return TrainingView::tr("The selected jobs have reported no metrics yet");
+    return TrainingView::tr("No “%1” values for the selected jobs yet").arg(series);
+}
+
 } // namespace
 
 TrainingView::TrainingView(ProjectSession& session, QWidget* parent)
@@ -92,8 +104,15 @@ TrainingView::TrainingView(ProjectSession& session, QWidget* parent)
     m_log->setReadOnly(true);
     m_log->setMaximumBlockCount(5000);
     m_log->setPlaceholderText(tr("Log of the current job"));
+    m_plot->setPlaceholderText(tr("No project open"));
     m_progress->setRange(0, 1000);
     m_progress->setTextVisible(true);
+    // Hidden without a current job (an empty bar reads as a text box); keeps its place so the
+    // log does not jump when a job is selected.
+    QSizePolicy progressPolicy = m_progress->sizePolicy();
+    progressPolicy.setRetainSizeWhenHidden(true);
+    m_progress->setSizePolicy(progressPolicy);
+    m_progress->hide();
     m_detail->setWordWrap(true);
     m_detail->setTextInteractionFlags(Qt::TextSelectableByMouse);
 
@@ -155,6 +174,7 @@ TrainingView::TrainingView(ProjectSession& session, QWidget* parent)
     connect(&m_session, &ProjectSession::projectOpened, this, &TrainingView::refresh);
     connect(&m_session, &ProjectSession::projectClosed, this, [this] {
         m_model->setJobs({});
+        m_plot->setPlaceholderText(tr("No project open"));
         m_plot->setRuns({});
         m_log->clear();
         m_logJob = 0;
@@ -250,6 +270,7 @@ void TrainingView::refreshPlot()
             runs << run;
     }
     m_plot->setLabels(tr("step"), current);
+    m_plot->setPlaceholderText(emptyPlotText(m_model->rowCount(), ids.size(), current));
     m_plot->setRuns(runs);
 }
 
@@ -258,9 +279,8 @@ void TrainingView::refreshDetails()
     db::Project* project = m_session.project();
     const QModelIndex current = m_table->selectionModel()->currentIndex();
     const db::JobRecord* job = m_model->job(current.isValid() ? current.row() : -1);
+    m_progress->setVisible(project && job);
     if (!project || !job) {
-        m_progress->setValue(0);
-        m_progress->setFormat(QString());
         m_detail->clear();
         return;
     }

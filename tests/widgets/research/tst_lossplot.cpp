@@ -52,8 +52,11 @@ private Q_SLOTS:
         plot.resize(600, 400);
         MetricRun a{QStringLiteral("#1 tsc"), {0, 1, 2, 3}, {4, 3, 2.5, 2}, Qt::blue};
         MetricRun b{QStringLiteral("#2 \"acp\", lr 1e-4"), {0, 1, 2}, {5, 4, 3}, Qt::red};
+        plot.setPlaceholderText(QStringLiteral("no curves yet"));
+        QCOMPARE(plot.shownPlaceholder(), QStringLiteral("no curves yet"));
         plot.setRuns({a, b});
         QCOMPARE(plot.graphCount(), 4);
+        QVERIFY(plot.shownPlaceholder().isEmpty());
         plot.setSmoothing(0);
         QTemporaryDir dir;
         QString error;

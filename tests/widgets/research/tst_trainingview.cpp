@@ -18,6 +18,7 @@
 
 #include <QAbstractItemModelTester>
 #include <QComboBox>
+#include <QProgressBar>
 #include <QSignalSpy>
 #include <QTableView>
 
@@ -108,6 +109,17 @@ private Q_SLOTS:
         QCOMPARE(view.seriesBox()->count(), 2);
         QCOMPARE(view.plot()->graphCount(), 2);
         QCOMPARE(view.plot()->runs().at(0).values.size(), 5);
+        QVERIFY(view.findChild<QProgressBar*>()->isVisible());
+        QVERIFY(view.plot()->shownPlaceholder().isEmpty());
+        // Without curves the plot says why: nothing selected, or nothing reported yet.
+        view.table()->clearSelection();
+        QCOMPARE(view.plot()->runs().size(), 0);
+        QCOMPARE(view.plot()->shownPlaceholder(),
+                 QStringLiteral("Select jobs in the table to draw their curves"));
+        view.table()->selectRow(view.model()->rowOf(old));
+        QCOMPARE(view.plot()->shownPlaceholder(),
+                 QStringLiteral("The selected jobs have reported no metrics yet"));
+        view.table()->selectRow(view.model()->rowOf(id));
         // The headless job writes more; the next poll shows it.
         for (int step = 5; step < 8; ++step)
             writer.addMetric(id, "loss", step, std::nullopt, 2.0 / (step + 1));
@@ -123,6 +135,23 @@ private Q_SLOTS:
                      .data()
                      .toString(),
                  QStringLiteral("canceled"));
+    }
+
+    void emptyProjectSaysWhatToDo()
+    {
+        QTemporaryDir dir;
+        JobRunner runner;
+        LogModel log;
+        ProjectSession session(&runner, &log);
+        session.setProject(std::make_unique<db::Project>(
+            db::Project::create((dir.path() + QStringLiteral("/p.handprobe")).toStdString())));
+        TrainingView view(session);
+        view.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&view));
+        QCOMPARE(view.plot()->shownPlaceholder(),
+                 QStringLiteral("No training job yet: “New job…” starts one"));
+        // No current job, so no progress bar that would read as an empty text box.
+        QVERIFY(!view.findChild<QProgressBar*>()->isVisible());
     }
 
     void jobDockListsNewestFirst()
