@@ -18,6 +18,11 @@ std::string shapeText(const torch::Tensor& t)
     return out + "]";
 }
 
+// LibTorch 1.13 writes each parameter group's options but does not read them back
+// (pytorch/pytorch#125215, fixed in 2.4): a resumed run would restart at the configured lr
+// instead of the one its schedule had reached. So the lrs travel beside them.
+constexpr const char* kLearningRates = "hp_learning_rates";
+
 } // namespace
 
 NamedTensors moduleState(const torch::nn::Module& module)
@@ -82,6 +87,10 @@ std::string optimizerState(const torch::optim::Optimizer& optimizer)
 {
     torch::serialize::OutputArchive archive;
     optimizer.save(archive);
+    std::vector<double> lrs;
+    for (const auto& group : optimizer.param_groups())
+        lrs.push_back(group.options().get_lr());
+    archive.write(kLearningRates, torch::tensor(lrs, torch::kDouble));
     // Sized first, then written once: appending hundreds of MB to a growing string cost more
     // than the serialisation itself (reallocation copies and fresh pages).
     std::size_t total = 0;
@@ -105,6 +114,18 @@ void loadOptimizerState(torch::optim::Optimizer& optimizer, std::string_view byt
         torch::serialize::InputArchive archive;
         archive.load_from(bytes.data(), bytes.size());
         optimizer.load(archive);
+        // Files written before the lrs were stored keep the configured lr.
+        torch::Tensor lrs;
+        if (archive.try_read(kLearningRates, lrs)) {
+            auto& groups = optimizer.param_groups();
+            if (lrs.numel() != std::int64_t(groups.size()))
+                throw core::FileError(source, core::str("optimiser state has ", lrs.numel(),
+                                                        " learning rates for ", groups.size(),
+                                                        " parameter groups"));
+            const torch::Tensor values = lrs.to(torch::kDouble).contiguous();
+            for (std::size_t i = 0; i < groups.size(); ++i)
+                groups[i].options().set_lr(values[std::int64_t(i)].item<double>());
+        }
     } catch (const c10::Error& e) {
         throw core::FileError(source, core::str("optimiser state does not load: ",
                                                 core::printable(e.what_without_backtrace(), 160)));

@@ -326,6 +326,24 @@ private Q_SLOTS:
         QVERIFY(t >= 0 && t <= 6 * 64 * 64);
     }
 
+    void optimiserStateKeepsTheLearningRate()
+    {
+        // LibTorch 1.13 does not load the lr back on its own; a schedule's lowered lr must
+        // survive a resume, and a state for other parameter groups must be refused.
+        torch::nn::Linear net(3, 2);
+        torch::optim::Adam saved(net->parameters(), torch::optim::AdamOptions(3e-4));
+        saved.param_groups()[0].options().set_lr(3e-5);
+        const std::string bytes = md::optimizerState(saved);
+        torch::optim::Adam resumed(net->parameters(), torch::optim::AdamOptions(3e-4));
+        md::loadOptimizerState(resumed, bytes, "acp.pth");
+        QCOMPARE(md::learningRate(resumed), 3e-5);
+        torch::nn::Linear other(3, 2);
+        torch::optim::Adam twoGroups(net->parameters(), torch::optim::AdamOptions(3e-4));
+        twoGroups.add_param_group(torch::optim::OptimizerParamGroup(other->parameters()));
+        QVERIFY_THROWS_EXCEPTION(core::FileError,
+                                 md::loadOptimizerState(twoGroups, bytes, "acp.pth"));
+    }
+
     void trainsAndResumesAcp()
     {
         const AcpDataset train = tinyDataset(8);

@@ -35,8 +35,9 @@ struct LoadOptions {
 void loadModuleState(torch::nn::Module& module, const NamedTensors& tensors,
                      const std::filesystem::path& source, const LoadOptions& options = {});
 
-/// The optimiser's state (Adam's moments and step counts, ...) as the bytes of a LibTorch
-/// archive, the form training checkpoints store it in.
+/// The optimiser's state (Adam's moments and step counts, ...) and each parameter group's
+/// learning rate, as the bytes of a LibTorch archive, the form training checkpoints store it
+/// in. Loading restores both, so a resumed schedule goes on where it stopped.
 std::string optimizerState(const torch::optim::Optimizer& optimizer);
 /// Loads bytes from optimizerState() into `optimizer`; throws core::FileError naming `source`
 /// when they do not fit it (another optimiser, other parameters).
