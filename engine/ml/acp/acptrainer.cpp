@@ -90,10 +90,8 @@ public:
 
     void resume(const fs::path& file)
     {
-        const detail::ModelCheckpoint ckpt = detail::readModelCheckpoint(file, CheckpointKind::Acp);
-        if (ckpt.optimizer.empty())
-            throw core::FileError(file, "is a model-only snapshot; resume from the run's --out "
-                                        "file or its .resume file");
+        const detail::ModelCheckpoint ckpt =
+            detail::readResumeCheckpoint(file, CheckpointKind::Acp, m_config.epochs);
         const AcpTrainConfig saved = AcpTrainConfig::fromJson(ckpt.info.config);
         if (saved.backbone != m_config.backbone)
             throw core::FileError(file, core::str("was trained with ", resnetName(saved.backbone),
@@ -109,11 +107,6 @@ public:
         m_epoch = ckpt.info.epoch;
         m_step = ckpt.info.step;
         m_resumedFrom = m_epoch;
-        // An empty continuation would rewrite the file and report no loss.
-        if (m_epoch >= m_config.epochs)
-            throw core::InvalidArgument(
-                "--epochs", core::str("counts from the start of the run: ", file.string(),
-                                      " already has ", m_epoch, " epochs, so ask for more"));
     }
 
     AcpTrainResult run(const fs::path& out)

@@ -145,10 +145,7 @@ public:
     void resume(const fs::path& file)
     {
         const detail::ModelCheckpoint ckpt =
-            detail::readModelCheckpoint(file, CheckpointKind::Grasp);
-        if (ckpt.optimizer.empty())
-            throw core::FileError(file, "is a model-only snapshot; resume from the run's --out "
-                                        "file or its .resume file");
+            detail::readResumeCheckpoint(file, CheckpointKind::Grasp, m_config.epochs);
         detail::loadModuleState(*m_net, ckpt.model, file);
         detail::loadOptimizerState(*m_optimizer, ckpt.optimizer, file);
         if (auto plateau = ckpt.stateTensor("plateau"))
@@ -159,10 +156,6 @@ public:
         }
         m_epoch = ckpt.info.epoch;
         m_step = ckpt.info.step;
-        if (m_epoch >= m_config.epochs)
-            throw core::InvalidArgument(
-                "--epochs", core::str("counts from the start of the run: ", file.string(),
-                                      " already has ", m_epoch, " epochs, so ask for more"));
     }
 
     GraspTrainResult run(const fs::path& out)

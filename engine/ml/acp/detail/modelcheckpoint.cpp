@@ -112,6 +112,20 @@ ModelCheckpoint readModelCheckpoint(const fs::path& file, CheckpointKind kind)
     return out;
 }
 
+ModelCheckpoint readResumeCheckpoint(const fs::path& file, CheckpointKind kind, int epochs)
+{
+    ModelCheckpoint ckpt = readModelCheckpoint(file, kind);
+    if (ckpt.optimizer.empty())
+        throw core::FileError(file, "is a model-only snapshot; resume from the run's --out "
+                                    "file or its .resume file");
+    // An empty continuation would rewrite the file and report no loss.
+    if (ckpt.info.epoch >= epochs)
+        throw core::InvalidArgument(
+            "--epochs", core::str("counts from the start of the run: ", file.string(),
+                                  " already has ", ckpt.info.epoch, " epochs, so ask for more"));
+    return ckpt;
+}
+
 void writeTrainingCheckpoint(const fs::path& file, CheckpointKind kind, std::string config,
                              int epoch, std::int64_t step, const torch::nn::Module& model,
                              NamedTensors state, torch::optim::Optimizer* optimizer)

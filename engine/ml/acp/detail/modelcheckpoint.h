@@ -38,6 +38,11 @@ void writeTrainingCheckpoint(const std::filesystem::path& file, CheckpointKind k
                              torch::optim::Optimizer* optimizer);
 /// Reads a checkpoint of `kind`; throws core::FileError naming the file when it is not one.
 ModelCheckpoint readModelCheckpoint(const std::filesystem::path& file, CheckpointKind kind);
+/// Reads a checkpoint of `kind` to resume a run of `epochs` epochs from: throws
+/// core::FileError for a model-only snapshot, and core::InvalidArgument("--epochs") when the
+/// file has trained that many already (--epochs counts from the start of the run).
+ModelCheckpoint readResumeCheckpoint(const std::filesystem::path& file, CheckpointKind kind,
+                                     int epochs);
 
 /// "cpu", "cuda", "cuda:1" -> a device; throws core::InvalidArgument("--device", ...) for
 /// anything else and when CUDA is asked for but not available.
