@@ -63,7 +63,15 @@ LossPlot::LossPlot(QWidget* parent)
 void LossPlot::setPlaceholderText(const QString& text)
 {
     m_placeholder->setText(text);
-    rebuild();
+    showPlaceholderIfEmpty();
+    m_plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void LossPlot::showPlaceholderIfEmpty()
+{
+    const bool empty = m_runs.isEmpty();
+    m_plot->legend->setVisible(!empty);
+    m_placeholder->setVisible(empty && !m_placeholder->text().isEmpty());
 }
 
 QString LossPlot::shownPlaceholder() const
@@ -124,9 +132,7 @@ void LossPlot::rebuild()
         if (run.steps.size() == 1)
             smooth->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
     }
-    const bool empty = m_runs.isEmpty();
-    m_plot->legend->setVisible(!empty);
-    m_placeholder->setVisible(empty && !m_placeholder->text().isEmpty());
+    showPlaceholderIfEmpty();
     m_plot->rescaleAxes();
     m_plot->replot(QCustomPlot::rpQueuedReplot);
 }

@@ -60,6 +60,7 @@ public:
 
 private:
     void rebuild();
+    void showPlaceholderIfEmpty();
 
     QCustomPlot* m_plot;
     QCPItemText* m_placeholder;
