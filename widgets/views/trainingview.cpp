@@ -176,6 +176,8 @@ TrainingView::TrainingView(ProjectSession& session, QWidget* parent)
         m_model->setJobs({});
         m_plot->setPlaceholderText(tr("No project open"));
         m_plot->setRuns({});
+        m_progress->hide();
+        m_detail->clear();
         m_log->clear();
         m_logJob = 0;
     });
