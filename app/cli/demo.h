@@ -50,6 +50,6 @@ struct DemoStageRegistration {
 };
 
 /// The registered stages, sorted by order.
-std::vector<DemoStage> demoStages();
+const std::vector<DemoStage>& demoStages();
 
 } // namespace hp::app

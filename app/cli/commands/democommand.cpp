@@ -4,6 +4,7 @@
 #include "app/cli/command.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/cli/orderedregistry.h"
 #include "core/base/error.h"
 #include "core/base/feedback.h"
 #include "core/base/files.h"
@@ -53,7 +54,7 @@ int runDemo(const Args& args, CommandContext& ctx)
     demo.seed = std::uint64_t(args.intValue("seed"));
     demo.fast = args.has("fast");
 
-    const auto stages = demoStages();
+    const auto& stages = demoStages();
     const auto start = std::chrono::steady_clock::now();
     nlohmann::json timings = nlohmann::json::object();
     for (std::size_t i = 0; i < stages.size(); ++i) {
@@ -119,15 +120,12 @@ const CommandRegistration demo{{
 
 DemoStageRegistration::DemoStageRegistration(DemoStage stage)
 {
-    stageList().push_back(std::move(stage));
+    insertByOrder(stageList(), std::move(stage));
 }
 
-std::vector<DemoStage> demoStages()
+const std::vector<DemoStage>& demoStages()
 {
-    std::vector<DemoStage> stages = stageList();
-    std::stable_sort(stages.begin(), stages.end(),
-                     [](const DemoStage& a, const DemoStage& b) { return a.order < b.order; });
-    return stages;
+    return stageList();
 }
 
 } // namespace hp::app

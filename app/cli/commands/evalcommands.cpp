@@ -5,6 +5,7 @@
 #include "app/cli/commands/shardparts.h"
 #include "app/cli/consolefeedback.h"
 #include "app/cli/demo.h"
+#include "app/cli/orderedregistry.h"
 #include "core/base/error.h"
 #include "core/base/files.h"
 #include "core/base/text.h"
@@ -766,11 +767,7 @@ void addEvalMergeOptions(CommandLine& line)
 
 StatesEvalModeRegistration::StatesEvalModeRegistration(StatesEvalMode mode)
 {
-    std::vector<StatesEvalMode>& modes = statesModes();
-    const auto after =
-        std::upper_bound(modes.begin(), modes.end(), mode.order,
-                         [](int order, const StatesEvalMode& m) { return order < m.order; });
-    modes.insert(after, std::move(mode));
+    insertByOrder(statesModes(), std::move(mode));
 }
 
 } // namespace hp::app
