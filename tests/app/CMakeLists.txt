@@ -9,7 +9,8 @@ add_dependencies(tst_guiscreenshot handprobe)
 # Long jobs under faults: kill/resume of training, failing items in mine and import (torch only
 # to compare checkpoint tensors).
 hp_add_qtest(tst_jobfaults SOURCES tst_jobfaults.cpp
-    LIBS handprobe::db handprobe::core hp_ml_states hp_ml_acp torch TIMEOUT 600)
+    LIBS handprobe::db handprobe::core hp_ml_states hp_ml_acp torch opencv_imgcodecs
+         opencv_imgproc TIMEOUT 600)
 target_precompile_headers(tst_jobfaults REUSE_FROM hp_ml_models)
 add_dependencies(tst_jobfaults handprobe)
 # The batch exports (crops, heatmaps, embeddings, metrics) on a tiny mined project.

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Long jobs under faults, through the real `handprobe` process: `train states` and `train acp`
-// SIGKILLed after their first checkpoint and resumed end with the weights and loss curve of an
-// uninterrupted run; `mine` and `import detections` report the item that failed (a video cut
-// off in the middle, a missing pickle, a full disk while writing strips) and stop cleanly or,
-// with --keep-going, go on with the others. docs/reliability.md lists the figures.
+// Long jobs under faults, through the real `handprobe` process: `train states`, `train acp`
+// and `train grasp` SIGKILLed after their first checkpoint and resumed end with the weights and
+// loss curve of an uninterrupted run; `mine` and `import detections` report the item that failed (a
+// video cut off in the middle, a missing pickle, a full disk while writing strips) and stop cleanly
+// or, with --keep-going, go on with the others. docs/reliability.md lists the figures.
 #include "core/base/files.h"
+#include "core/base/text.h"
 #include "core/video/videoreader.h"
 #include "core/video/videowriter.h"
 #include "db/connection.h"
@@ -20,6 +21,8 @@
 #include <QJsonObject>
 
 #include <opencv2/core/mat.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <csignal>
 #include <sys/resource.h>
@@ -318,6 +321,69 @@ private Q_SLOTS:
         const double loss = lossDifference(curves[0], {curves[1], curves[2]});
         QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
         qInfo("train acp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
+              "epochs, resumed: max weight difference %g, max loss difference %g",
+              qlonglong(x.info.step), fullMs, killedAt, keptEpochs, weights, loss);
+    }
+
+    /// `train grasp` SIGKILLed right after its first resume file, then --resume that file: the
+    /// same final weights and per-step loss curve as an uninterrupted run (GUN-71 crops of
+    /// three classes and two subjects, L_t on the project's hand tracks).
+    void trainGraspResumesAfterSigkill()
+    {
+        const fs::path gun = path("gun71");
+        const std::vector<std::pair<std::string, cv::Scalar>> classes{
+            {"G01", {200, 30, 30}}, {"G11", {30, 200, 30}}, {"G28", {30, 30, 200}}};
+        for (const auto& [label, colour] : classes) {
+            fs::create_directories(gun / label);
+            for (int i = 0; i < 4; ++i) {
+                cv::Mat img(96, 96, CV_8UC3, colour);
+                cv::circle(img, {48, 48}, 10 + 5 * i, cv::Scalar::all(255), -1);
+                const std::string name = core::str(label, "S", 1 + i % 2, "Obj1Fr", i, ".jpg");
+                QVERIFY(cv::imwrite((gun / label / name).string(), img));
+            }
+        }
+        const auto args = [&](const fs::path& out, int snapshotEvery = 1) {
+            return QStringLiteral("train grasp --epochs 2 --batches-per-epoch 2 --batch 4 "
+                                  "--threads 1 --seed 11 --val-subject S2 --json")
+                       .split(QLatin1Char(' '))
+                   << "--gun71" << q(gun) << "--hand-tracks" << q(m_trained) << "--out" << q(out)
+                   << "--snapshot-every" << QString::number(snapshotEvery);
+        };
+        const fs::path straight = path("straight-grasp.pth");
+        QElapsedTimer timer;
+        timer.start();
+        RUN_EXPECT(full, 0, args(straight, 0)); // no snapshot until the end
+        const qint64 fullMs = timer.elapsed();
+        QVERIFY2(jsonOf(full)[QStringLiteral("adapted")].toBool(), qPrintable(full.out));
+
+        const fs::path split = path("split-grasp.pth");
+        const qint64 killedAt = killAfterFile(args(split), {ml::resumePath(split)});
+        QVERIFY2(killedAt >= 0, "the run ended before its first resume file could be seen");
+        QVERIFY2(!fs::exists(split), "killed after the run had finished");
+        const int keptEpochs = ml::readModelCheckpointInfo(ml::resumePath(split)).epoch;
+        QCOMPARE(keptEpochs, 1);
+
+        QStringList resume = args(split);
+        resume << QStringLiteral("--resume") << q(ml::resumePath(split));
+        RUN_EXPECT(resumed, 0, resume);
+        QCOMPARE(jsonOf(resumed)[QStringLiteral("resumed_from_epoch")].toInt(), keptEpochs);
+        QCOMPARE(jsonOf(resumed)[QStringLiteral("epochs")].toInt(), 2);
+
+        const auto x = ml::detail::readModelCheckpoint(straight, ml::CheckpointKind::Grasp);
+        const auto y = ml::detail::readModelCheckpoint(split, ml::CheckpointKind::Grasp);
+        const double weights = weightDifference(x.model, y.model);
+        QVERIFY2(weights >= 0 && weights <= kWeightTolerance, qPrintable(QString::number(weights)));
+        QCOMPARE(y.info.step, x.info.step);
+
+        const auto curves = lossCurves(m_trained, "train-grasp");
+        QCOMPARE(curves.size(), std::size_t(3));
+        const double loss = lossDifference(curves[0], {curves[1], curves[2]});
+        QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
+
+        // The finished run has no epochs left to resume.
+        RUN_EXPECT(done, 1, QStringList(args(split)) << "--resume" << q(split));
+        QVERIFY2(done.err.contains(QStringLiteral("--epochs")), qPrintable(done.err));
+        qInfo("train grasp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
               "epochs, resumed: max weight difference %g, max loss difference %g",
               qlonglong(x.info.step), fullMs, killedAt, keptEpochs, weights, loss);
     }

@@ -138,6 +138,11 @@ void splitVideos(std::vector<ml::AcpVideoSource> all, double fraction, std::uint
         (k < held ? validation : train).push_back(std::move(all[order[k]]));
 }
 
+/// Both trainers resume the same way (ml/acp/detail/modelcheckpoint.h).
+constexpr const char* kResumeHelp =
+    "Continue a run from its --out or .resume file: weights, optimiser, learning rate and "
+    "schedule; --epochs counts from the start of the run.";
+
 // ---- train acp -----------------------------------------------------------------------------
 
 struct AcpTrainRequest {
@@ -209,6 +214,13 @@ json trainAcpInProject(const AcpTrainRequest& request, core::Feedback& feedback)
     });
 }
 
+/// " (resumed after epoch N)" for a training summary that continued a run, else "".
+std::string resumedNote(const json& r)
+{
+    const int from = r.value("resumed_from_epoch", 0);
+    return from > 0 ? core::str(" (resumed after epoch ", from, ")") : std::string();
+}
+
 void printTrainSummary(const json& r, CommandContext& ctx, const char* what)
 {
     if (ctx.json) {
@@ -216,7 +228,7 @@ void printTrainSummary(const json& r, CommandContext& ctx, const char* what)
         return;
     }
     ctx.out << what << ": " << r["checkpoint"].get<std::string>() << "\n"
-            << "  epochs " << r["epochs"] << ", steps " << r["steps"];
+            << "  epochs " << r["epochs"] << resumedNote(r) << ", steps " << r["steps"];
     if (r.contains("images_per_second"))
         ctx.out << ", " << fixed(r["images_per_second"].get<double>(), 1) << " img/s";
     ctx.out << "\n";
@@ -303,7 +315,7 @@ const CommandRegistration trainAcpCommand{{
             .option("validation-items", "N", "Validation patches drawn.", "10000")
             .option("val-fraction", "F", "Fraction of videos held out for validation.", "0.05")
             .option("max-frames", "N", "Frames kept in memory at most (evenly spread).", "20000")
-            .option("resume", "CKPT", "Continue a run from its --out or .resume file.")
+            .option("resume", "CKPT", kResumeHelp)
             .repeated("video", "ID", "Train on these videos only.")
             .epilog("Example:\n  handprobe train acp --project kitchen.handprobe --out acp.pth "
                     "--grasp-model gun71.pth\n");
@@ -320,6 +332,7 @@ struct GraspTrainRequest {
     fs::path out;
     ml::GraspTrainConfig config;
     std::string validationSubject = "S7";
+    std::optional<fs::path> resume;
 };
 
 bool isProjectFile(const fs::path& p)
@@ -345,10 +358,11 @@ json trainGraspRun(const GraspTrainRequest& request, core::Feedback& feedback)
     }
     const auto run = [&](ml::TrainingObserver& observer, core::Feedback& fb, std::int64_t jobId) {
         const ml::GraspTrainResult r = ml::trainGraspClassifier(
-            request.config, train, validation, tracks, request.out, {}, observer, fb);
+            request.config, train, validation, tracks, request.out, request.resume, observer, fb);
         json j{{"checkpoint", r.checkpoint.string()},
                {"epochs", r.epochs},
                {"steps", r.steps},
+               {"resumed_from_epoch", r.resumedFromEpoch},
                {"adapted", r.adapted},
                {"stopped_early", r.stoppedEarly},
                {"train_images", train.size()},
@@ -392,6 +406,8 @@ int runTrainGrasp(const Args& args, CommandContext& ctx)
     c.snapshotEvery = intIn(args, "snapshot-every", 0, 100000);
     c.patience = intIn(args, "patience", 1, 100000);
     request.validationSubject = args.value("val-subject");
+    if (args.has("resume"))
+        request.resume = fs::absolute(args.value("resume"));
     asUsage([&] {
         c.validate();
         return 0;
@@ -406,7 +422,8 @@ int runTrainGrasp(const Args& args, CommandContext& ctx)
             << "  " << result["train_images"] << " training / " << result["validation_images"]
             << " validation images, " << result["hand_tracks"] << " hand tracks"
             << (result["adapted"].get<bool>() ? " (L_t on)" : " (no L_t)") << "\n"
-            << "  epochs " << result["epochs"] << ", steps " << result["steps"];
+            << "  epochs " << result["epochs"] << resumedNote(result) << ", steps "
+            << result["steps"];
     if (result.contains("best_validation_map"))
         ctx.out << ", best validation mAP "
                 << fixed(100 * result["best_validation_map"].get<double>(), 1) << " % at epoch "
@@ -442,7 +459,8 @@ const CommandRegistration trainGraspCommand{{
             .option("val-subject", "S", "GUN-71 subject held out for validation.", "S7")
             .option("snapshot-every", "N", "Epochs between snapshots.", "3")
             .option("patience", "N", "Stop after N epochs without a better validation mAP.", "20")
-            .flag("no-adaptation", "Ablation: no L_t (ACP without L_t in the paper).");
+            .flag("no-adaptation", "Ablation: no L_t (ACP without L_t in the paper).")
+            .option("resume", "CKPT", kResumeHelp);
     },
     runTrainGrasp,
     true,

@@ -161,6 +161,7 @@ public:
     GraspTrainResult run(const fs::path& out)
     {
         GraspTrainResult result;
+        result.resumedFromEpoch = m_epoch;
         const std::int64_t totalSteps = std::int64_t(m_config.epochs) * m_config.batchesPerEpoch;
         m_feedback.setStage("train GUN-71");
         for (; m_epoch < m_config.epochs; ++m_epoch) {

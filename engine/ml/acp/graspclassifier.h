@@ -92,6 +92,7 @@ struct GraspTrainResult {
     std::optional<double> bestValidationMap;
     int bestEpoch = 0; ///< 1-based epoch of the best validation mAP (0: none)
     bool stoppedEarly = false;
+    int resumedFromEpoch = 0; ///< the epoch the resume file had reached (0: a fresh run)
 };
 
 /// Trains the GUN-71 classifier: per step a batch of GUN-71 images drawn with replacement
