@@ -13,6 +13,13 @@ namespace fs = std::filesystem;
 
 namespace hp::app {
 
+std::string jobConfig(std::string_view trainerConfig, const nlohmann::json& commandSettings)
+{
+    nlohmann::json config = nlohmann::json::parse(trainerConfig);
+    config.update(commandSettings);
+    return config.dump();
+}
+
 JobScope::JobScope(db::Project& project, std::string_view kind, std::string_view title,
                    std::string_view config)
     : m_jobs(project.connection())

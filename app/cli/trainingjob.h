@@ -9,6 +9,8 @@
 #include "db/jobrepository.h"
 #include "ml/base/trainingobserver.h"
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -20,6 +22,11 @@ class Project;
 }
 
 namespace hp::app {
+
+/// The config a job row stores: the trainer's config JSON plus the command's settings the
+/// trainer does not hold (the output file, input folders, the data split), so the GUI's Clone
+/// and Resume can fill every launcher field from the row.
+std::string jobConfig(std::string_view trainerConfig, const nlohmann::json& commandSettings);
 
 /// A job row for one training run: created running, finished with the outcome.
 class JobScope {

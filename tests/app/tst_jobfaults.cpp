@@ -110,6 +110,19 @@ std::vector<std::map<std::int64_t, double>> lossCurves(const fs::path& project,
     return out;
 }
 
+/// The stored config (jobs.config) of every job of `kind`, in order of creation.
+std::vector<QJsonObject> jobConfigs(const fs::path& project, const std::string& kind)
+{
+    db::Project p = db::Project::open(project, /*readOnly=*/true);
+    db::Statement st = p.connection().prepare("SELECT config FROM jobs WHERE kind = ? ORDER BY id");
+    st.bind(1, kind);
+    std::vector<QJsonObject> out;
+    while (st.step())
+        out.push_back(
+            QJsonDocument::fromJson(QByteArray::fromStdString(st.columnText(0))).object());
+    return out;
+}
+
 /// The largest relative difference between the uninterrupted curve and the interrupted runs'
 /// curves at the same steps; -1 when a step of `straight` is in none of `pieces` or a piece
 /// has a step `straight` lacks.
@@ -318,6 +331,8 @@ private Q_SLOTS:
 
         const auto curves = lossCurves(m_trained, "train-acp");
         QCOMPARE(curves.size(), std::size_t(3));
+        // The killed job's row names its output, which the GUI's Resume continues from.
+        QCOMPARE(jobConfigs(m_trained, "train-acp")[1][QStringLiteral("out")].toString(), q(split));
         const double loss = lossDifference(curves[0], {curves[1], curves[2]});
         QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
         qInfo("train acp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
@@ -377,6 +392,9 @@ private Q_SLOTS:
 
         const auto curves = lossCurves(m_trained, "train-grasp");
         QCOMPARE(curves.size(), std::size_t(3));
+        const QJsonObject killedJob = jobConfigs(m_trained, "train-grasp")[1];
+        QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(split));
+        QCOMPARE(killedJob[QStringLiteral("gun71")].toString(), q(gun));
         const double loss = lossDifference(curves[0], {curves[1], curves[2]});
         QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
 

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "widgets/launcher/jobschema.h"
 
+#include "ml/acp/acpcheckpoint.h"
+
 #include <QCoreApplication>
+#include <QFileInfo>
 
 #include <cmath>
 
@@ -53,6 +56,14 @@ ConfigField device()
     ConfigField f =
         choice(QStringLiteral("device"), QStringLiteral("Device"),
                {QStringLiteral("cpu"), QStringLiteral("cuda")}, QStringLiteral("Where to run."));
+    return f;
+}
+ConfigField valSubject()
+{
+    ConfigField f =
+        path(QStringLiteral("val-subject"), QStringLiteral("Validation subject"), Type::Text, false,
+             QStringLiteral("GUN-71 subject held out for validation."));
+    f.defaultValue = QStringLiteral("S7");
     return f;
 }
 ConfigField threads()
@@ -166,10 +177,16 @@ QVector<JobSchema> buildCatalog()
              QStringLiteral("Ablation: the square in the centre of its context.")),
         flag(QStringLiteral("no-contact-filter"), QStringLiteral("No contact filter"),
              QStringLiteral("Ablation: frames with hands in any state.")),
+        flag(QStringLiteral("no-object"), QStringLiteral("No object patches"),
+             QStringLiteral("Ablation: no object patches, objects not in the target.")),
+        flag(QStringLiteral("no-hand"), QStringLiteral("No hand patches"),
+             QStringLiteral("Ablation: object patches only, hands not in the target.")),
         integer(QStringLiteral("checkpoint-every"), QStringLiteral("Snapshot every"), 25, 0, 100000,
                 QStringLiteral("Epochs between snapshots (0: none).")),
         integer(QStringLiteral("validation-every"), QStringLiteral("Validate every"), 5, 1, 100000,
                 QStringLiteral("Epochs between validation losses.")),
+        integer(QStringLiteral("validation-items"), QStringLiteral("Validation patches"), 10000, 1,
+                1 << 30, QStringLiteral("Validation patches drawn.")),
         real(QStringLiteral("val-fraction"), QStringLiteral("Validation fraction"), 0.05, 0, 0.9,
              QStringLiteral("Fraction of videos held out for validation.")),
         integer(QStringLiteral("max-frames"), QStringLiteral("Frames in memory"), 20000, 1,
@@ -187,16 +204,27 @@ QVector<JobSchema> buildCatalog()
         out(QStringLiteral("Final checkpoint; snapshots are written beside it.")),
         integer(QStringLiteral("epochs"), QStringLiteral("Epochs"), 60, 1, 100000,
                 QStringLiteral("Epochs.")),
+        integer(QStringLiteral("batches-per-epoch"), QStringLiteral("Steps per epoch"), 64, 1,
+                1 << 20, QStringLiteral("Steps per epoch.")),
         integer(QStringLiteral("batch"), QStringLiteral("Batch size"), 128, 1, 4096,
                 QStringLiteral("Images (and track pairs) per step.")),
         real(QStringLiteral("lr"), QStringLiteral("Learning rate"), 1e-4, 1e-8, 1,
              QStringLiteral("Adam learning rate (weight decay 0.05).")),
+        integer(QStringLiteral("seed"), QStringLiteral("Seed"), 0, 0, 1 << 30,
+                QStringLiteral("Seed.")),
         device(),
         threads(),
+        path(QStringLiteral("init"), QStringLiteral("Initial weights"), Type::File, false,
+             QStringLiteral("torchvision ResNet-18 state dict for the trunk.")),
+        valSubject(),
         integer(QStringLiteral("patience"), QStringLiteral("Patience"), 20, 1, 100000,
                 QStringLiteral("Stop after this many epochs without a better validation mAP.")),
         flag(QStringLiteral("no-adaptation"), QStringLiteral("No adaptation loss"),
              QStringLiteral("Ablation: no L_t (ACP without L_t in the paper).")),
+        integer(QStringLiteral("snapshot-every"), QStringLiteral("Snapshot every"), 3, 0, 100000,
+                QStringLiteral("Epochs between snapshots (0: none).")),
+        path(QStringLiteral("resume"), QStringLiteral("Resume from"), Type::File, false,
+             QStringLiteral("Continue a run from its output or .resume file.")),
     };
 
     c.push_back(
@@ -251,8 +279,8 @@ QVector<JobSchema> buildCatalog()
     c.push_back(schema(QStringLiteral("eval-gao"), QStringLiteral("Evaluate GAO"),
                        {QStringLiteral("eval"), QStringLiteral("gao")}));
     c.back().fields = {
-        path(QStringLiteral("gt"), QStringLiteral("Ground truth"), Type::Folder, true,
-             QStringLiteral("The GAO data folder.")),
+        path(QStringLiteral("dataset"), QStringLiteral("GAO dataset"), Type::Folder, true,
+             QStringLiteral("The GAO folder: annotated_frames.json and val/, test/.")),
         path(QStringLiteral("pred"), QStringLiteral("Predictions"), Type::Folder, true,
              QStringLiteral("Grasp maps final_<frame>.npy (H x W x 33).")),
         choice(QStringLiteral("split"), QStringLiteral("Split"),
@@ -396,6 +424,36 @@ QStringList commandArguments(const JobSchema& schema, const QJsonObject& config,
         }
     }
     return args;
+}
+
+std::optional<QJsonObject> resumeConfig(const JobSchema& schema, QJsonObject config,
+                                        QString* problem)
+{
+    const auto tr = [](const char* text) { return QCoreApplication::translate("JobSchema", text); };
+    const ConfigField* field = schema.field(QStringLiteral("resume"));
+    if (!field) {
+        *problem = tr("%1 has no resume setting").arg(schema.title);
+        return std::nullopt;
+    }
+    if (field->type == Type::Boolean) {
+        config.insert(field->key, true);
+        return config;
+    }
+    const QString out = config.value(QStringLiteral("out")).toString();
+    if (out.isEmpty()) {
+        *problem = tr("its settings name no output file; Clone starts the run again");
+        return std::nullopt;
+    }
+    const QString resumeFile = QString::fromStdString(ml::resumePath(out.toStdString()).string());
+    for (const QString& file : {resumeFile, out})
+        if (QFileInfo(file).isFile()) {
+            config.insert(field->key, file);
+            return config;
+        }
+    *problem = tr("its run stopped before its first snapshot (neither %1 nor %2 exists); Clone "
+                  "starts it again")
+                   .arg(resumeFile, out);
+    return std::nullopt;
 }
 
 } // namespace hp::ui

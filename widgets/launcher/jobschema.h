@@ -7,6 +7,8 @@
 #include <QVariant>
 #include <QVector>
 
+#include <optional>
+
 namespace hp::ui {
 
 /// One typed setting of an engine job: what the launcher form shows (editor, default, range,
@@ -54,5 +56,13 @@ QStringList validateConfig(const JobSchema& schema, const QJsonObject& config);
 /// project option, then every set field in schema order. Call on a valid config.
 QStringList commandArguments(const JobSchema& schema, const QJsonObject& config,
                              const QString& projectFile);
+
+/// A stopped job's config (jobs.config) set up to continue its run. A Boolean `resume` field
+/// (train states: the newest checkpoint of the output) is switched on; a File one (ACP,
+/// GUN-71) names the run's `OUT.resume.pth` when it exists, else `OUT` (the finished file).
+/// Nothing, with `*problem` saying why, when the schema has no `resume` field, the config
+/// names no output, or neither file exists.
+std::optional<QJsonObject> resumeConfig(const JobSchema& schema, QJsonObject config,
+                                        QString* problem);
 
 } // namespace hp::ui

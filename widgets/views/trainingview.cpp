@@ -314,9 +314,9 @@ void TrainingView::updateButtons()
     const QModelIndex current = m_table->selectionModel()->currentIndex();
     const db::JobRecord* job = m_model->job(current.isValid() ? current.row() : -1);
     const QString status = job ? m_model->status(*job) : QString();
-    const bool known = job && findJobSchema(QString::fromStdString(job->kind));
-    m_clone->setEnabled(known);
-    m_resume->setEnabled(known &&
+    const JobSchema* schema = job ? findJobSchema(QString::fromStdString(job->kind)) : nullptr;
+    m_clone->setEnabled(schema);
+    m_resume->setEnabled(schema && schema->field(QStringLiteral("resume")) &&
                          (status == QLatin1String("canceled") ||
                           status == QLatin1String("failed") || status == QLatin1String("lost")));
     m_cancel->setEnabled(status == QLatin1String("running") && job->pid && processAlive(*job->pid));
@@ -338,14 +338,18 @@ void TrainingView::cloneJob(bool resume)
         return;
     QJsonObject config = QJsonDocument::fromJson(QByteArray::fromStdString(job->config)).object();
     const QString kind = QString::fromStdString(job->kind);
+    const JobSchema* schema = findJobSchema(kind);
+    if (!schema)
+        return;
     if (resume) {
-        // Resume: the same run continues from its newest checkpoint (a flag for train states,
-        // the output path for the ACP and grasp trainers).
-        const JobSchema* schema = findJobSchema(kind);
-        if (const ConfigField* f = schema ? schema->field(QStringLiteral("resume")) : nullptr)
-            config.insert(f->key, f->type == ConfigField::Type::Boolean
-                                      ? QJsonValue(true)
-                                      : config.value(QStringLiteral("out")));
+        QString problem;
+        std::optional<QJsonObject> resumed = resumeConfig(*schema, config, &problem);
+        if (!resumed) {
+            QMessageBox::information(
+                this, tr("Resume"), tr("Job #%1 cannot be resumed: %2.").arg(job->id).arg(problem));
+            return;
+        }
+        config = std::move(*resumed);
     }
     db::Project* project = m_session.project();
     LauncherDialog dialog(project ? &project->connection() : nullptr, this);

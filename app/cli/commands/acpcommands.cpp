@@ -183,7 +183,9 @@ json trainAcpInProject(const AcpTrainRequest& request, core::Feedback& feedback)
                                                            " has no video with detections to "
                                                            "train on (import detections first)"));
     JobScope job(project, "train-acp", core::str("train ACP (", ablationName(request.config), ")"),
-                 request.config.toJson());
+                 jobConfig(request.config.toJson(), {{"out", request.out.string()},
+                                                     {"val_fraction", request.valFraction},
+                                                     {"max_frames", request.maxFrames}}));
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(project, job, "acp", ablationName(request.config), request.config.toJson(),
                          ModelRows::EveryCheckpoint);
@@ -379,7 +381,10 @@ json trainGraspRun(const GraspTrainRequest& request, core::Feedback& feedback)
         ml::TrainingObserver none;
         return run(none, feedback, 0);
     }
-    JobScope job(*project, "train-grasp", "train GUN-71 grasp classifier", request.config.toJson());
+    JobScope job(*project, "train-grasp", "train GUN-71 grasp classifier",
+                 jobConfig(request.config.toJson(), {{"out", request.out.string()},
+                                                     {"gun71", request.gun71.string()},
+                                                     {"val_subject", request.validationSubject}}));
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(*project, job, "grasp", request.config.adaptation ? "gun71+lt" : "gun71",
                          request.config.toJson(), ModelRows::EveryCheckpoint);

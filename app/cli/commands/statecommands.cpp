@@ -89,11 +89,9 @@ ml::TrainResult trainRecorded(db::Project& project, const ml::TrainConfig& confi
         if (!from)
             throw core::FileError(out, "--resume: no readable checkpoint of this run");
     }
-    json jobConfig = json::parse(config.toJson());
-    jobConfig["out"] = out.string();
     const std::string method(ml::methodName(config.method));
     JobScope job(project, "train-states", core::str("train ", method, " ", out.filename().string()),
-                 jobConfig.dump());
+                 jobConfig(config.toJson(), {{"out", out.string()}}));
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(project, job, "states", method, config.toJson(), ModelRows::FinalOnly);
     return recordJob(

@@ -2,6 +2,7 @@
 hp_add_qtest(tst_heatmapoverlay SOURCES tst_heatmapoverlay.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_lossplot SOURCES tst_lossplot.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_launcher SOURCES tst_launcher.cpp LIBS handprobe::widgets)
+add_dependencies(tst_launcher handprobe) # reads each job command's --help
 hp_add_qtest(tst_trainingview SOURCES tst_trainingview.cpp LIBS handprobe::widgets)
 hp_add_qtest(tst_embeddingview SOURCES tst_embeddingview.cpp LIBS handprobe::widgets)
 # A tiny random ACP network (torch) computed through the heatmap view.

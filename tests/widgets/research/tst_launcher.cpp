@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The job launcher: the catalog of typed job configs, validation, the command line it runs,
 // the generated form (round trip, inline errors), presets in the project, clone/resume.
+#include "core/base/files.h"
 #include "db/project.h"
 #include "widgets/launcher/jobschema.h"
 #include "widgets/launcher/launcherdialog.h"
@@ -12,6 +13,7 @@
 #include <QCheckBox>
 #include <QComboBox>
 #include <QLineEdit>
+#include <QMap>
 #include <QSpinBox>
 
 using namespace hp::ui;
@@ -132,6 +134,71 @@ private Q_SLOTS:
         QCOMPARE(form.config().value(QStringLiteral("iters-per-epoch")).toInt(), 3);
         QCOMPARE(form.config().value(QStringLiteral("max-frames")).toInt(), 60);
         QCOMPARE(epochs->value(), 2);
+    }
+
+    /// Every field and project option of the catalog is an option of its command (as its
+    /// --help lists it), so no launcher setting makes the job fail at its first word.
+    void everyFieldIsAnOptionOfItsCommand()
+    {
+        QMap<QString, QString> helpOf;
+        QStringList missing;
+        for (const JobSchema& s : jobCatalog()) {
+            const QString command = s.command.join(QLatin1Char(' '));
+            if (!helpOf.contains(command)) {
+                const auto r = hp::test::runHandprobe(QStringList(s.command) << "--help");
+                QVERIFY2(r.exitCode == 0, qPrintable(command + QStringLiteral(": ") + r.err));
+                helpOf.insert(command, r.out);
+            }
+            QStringList keys;
+            for (const ConfigField& f : s.fields)
+                keys << f.key;
+            if (!s.projectOption.isEmpty())
+                keys << s.projectOption;
+            const QString& help = helpOf[command];
+            for (const QString& key : keys) {
+                const QString option = QStringLiteral("  --") + key;
+                if (!help.contains(option + QLatin1Char(' ')) &&
+                    !help.contains(option + QLatin1Char('\n')))
+                    missing << s.kind + QStringLiteral(": --") + key;
+            }
+        }
+        QVERIFY2(missing.isEmpty(), qPrintable(missing.join(QStringLiteral(", "))));
+    }
+
+    /// Resume continues the stopped run: train states switches its flag on; ACP and GUN-71
+    /// name the run's .resume file, else its finished output, and refuse when neither exists.
+    void resumeConfigNamesTheRunsFile()
+    {
+        QTemporaryDir dir;
+        const QString out = dir.filePath(QStringLiteral("acp.pth"));
+        const QString resumeFile = dir.filePath(QStringLiteral("acp.resume.pth"));
+        const QJsonObject job{{"out", out}, {"epochs", 4}, {"iters_per_epoch", 2}};
+        for (const char* kind : {"train-acp", "train-grasp"}) {
+            const JobSchema* s = findJobSchema(QLatin1String(kind));
+            QString problem;
+            QVERIFY(!resumeConfig(*s, job, &problem));
+            QVERIFY2(problem.contains(resumeFile) && problem.contains(QStringLiteral("Clone")),
+                     qPrintable(problem));
+            QVERIFY(!resumeConfig(*s, QJsonObject{{"epochs", 4}}, &problem));
+            QVERIFY2(problem.contains(QStringLiteral("no output")), qPrintable(problem));
+        }
+        const JobSchema* acp = findJobSchema(QStringLiteral("train-acp"));
+        QString problem;
+        hp::core::writeFileAtomic(out.toStdString(), "finished");
+        std::optional<QJsonObject> resumed = resumeConfig(*acp, job, &problem);
+        QVERIFY(resumed);
+        QCOMPARE(resumed->value(QStringLiteral("resume")).toString(), out);
+        hp::core::writeFileAtomic(resumeFile.toStdString(), "stopped");
+        resumed = resumeConfig(*acp, job, &problem);
+        QVERIFY(resumed);
+        QCOMPARE(resumed->value(QStringLiteral("resume")).toString(), resumeFile);
+        QCOMPARE(resumed->value(QStringLiteral("epochs")).toInt(), 4); // the rest as it was
+
+        resumed = resumeConfig(*findJobSchema(QStringLiteral("train-states")), job, &problem);
+        QVERIFY(resumed);
+        QCOMPARE(resumed->value(QStringLiteral("resume")).toBool(), true);
+        QVERIFY(!resumeConfig(*findJobSchema(QStringLiteral("mine")), job, &problem));
+        QVERIFY2(problem.contains(QStringLiteral("no resume setting")), qPrintable(problem));
     }
 
     void presetsAndClone()
