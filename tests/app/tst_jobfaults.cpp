@@ -298,7 +298,7 @@ private Q_SLOTS:
     {
         const auto args = [&](const fs::path& out, int checkpointEvery = 1) {
             return QStringLiteral("train acp --epochs 2 --iters-per-epoch 2 --batch 4 "
-                                  "--backbone resnet18 --threads 1 --seed 11 "
+                                  "--backbone resnet18 --threads 1 --seed 11 --no-hand-hiding "
                                   "--validation-every 0 --val-fraction 0 --max-frames 40 --json")
                        .split(QLatin1Char(' '))
                    << "--project" << q(m_trained) << "--out" << q(out) << "--checkpoint-every"
@@ -331,8 +331,11 @@ private Q_SLOTS:
 
         const auto curves = lossCurves(m_trained, "train-acp");
         QCOMPARE(curves.size(), std::size_t(3));
-        // The killed job's row names its output, which the GUI's Resume continues from.
-        QCOMPARE(jobConfigs(m_trained, "train-acp")[1][QStringLiteral("out")].toString(), q(split));
+        // The killed job's row names its output, which the GUI's Resume continues from, and
+        // its ablation as the flag that asks for it again.
+        const QJsonObject killedJob = jobConfigs(m_trained, "train-acp")[1];
+        QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(split));
+        QVERIFY(killedJob[QStringLiteral("no_hand_hiding")].toBool());
         const double loss = lossDifference(curves[0], {curves[1], curves[2]});
         QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
         qInfo("train acp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
@@ -395,6 +398,7 @@ private Q_SLOTS:
         const QJsonObject killedJob = jobConfigs(m_trained, "train-grasp")[1];
         QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(split));
         QCOMPARE(killedJob[QStringLiteral("gun71")].toString(), q(gun));
+        QCOMPARE(killedJob[QStringLiteral("no_adaptation")].toBool(), false);
         const double loss = lossDifference(curves[0], {curves[1], curves[2]});
         QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
 

@@ -155,21 +155,28 @@ struct AcpTrainRequest {
     std::vector<std::string> videos;
 };
 
+/// The ablation switches in effect, as their command-line flags in --help order.
+std::vector<std::string> ablationFlags(const ml::AcpTrainConfig& c)
+{
+    std::vector<std::string> flags;
+    if (!c.sampling.hideHand)
+        flags.push_back("no-hand-hiding");
+    if (c.sampling.context == ml::ContextLayout::Centre)
+        flags.push_back("symmetric-context");
+    if (!c.contactFilter)
+        flags.push_back("no-contact-filter");
+    if (!c.sampling.useObjects)
+        flags.push_back("no-object");
+    if (!c.sampling.useHands)
+        flags.push_back("no-hand");
+    return flags;
+}
+
 /// The ablations in effect, "full" when none (models.method).
 std::string ablationName(const ml::AcpTrainConfig& c)
 {
-    std::vector<std::string> parts;
-    if (!c.sampling.hideHand)
-        parts.push_back("no-hand-hiding");
-    if (c.sampling.context == ml::ContextLayout::Centre)
-        parts.push_back("symmetric-context");
-    if (!c.contactFilter)
-        parts.push_back("no-contact-filter");
-    if (!c.sampling.useObjects)
-        parts.push_back("no-object");
-    if (!c.sampling.useHands)
-        parts.push_back("no-hand");
-    return parts.empty() ? "full" : core::join(parts, "+");
+    const std::vector<std::string> flags = ablationFlags(c);
+    return flags.empty() ? "full" : core::join(flags, "+");
 }
 
 json trainAcpInProject(const AcpTrainRequest& request, core::Feedback& feedback)
@@ -182,10 +189,15 @@ json trainAcpInProject(const AcpTrainRequest& request, core::Feedback& feedback)
         throw core::InvalidArgument("--project", core::str(request.project.string(),
                                                            " has no video with detections to "
                                                            "train on (import detections first)"));
+    json settings{{"out", request.out.string()},
+                  {"val_fraction", request.valFraction},
+                  {"max_frames", request.maxFrames}};
+    for (std::string flag : ablationFlags(request.config)) {
+        std::replace(flag.begin(), flag.end(), '-', '_');
+        settings[flag] = true;
+    }
     JobScope job(project, "train-acp", core::str("train ACP (", ablationName(request.config), ")"),
-                 jobConfig(request.config.toJson(), {{"out", request.out.string()},
-                                                     {"val_fraction", request.valFraction},
-                                                     {"max_frames", request.maxFrames}}));
+                 jobConfig(request.config.toJson(), settings));
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(project, job, "acp", ablationName(request.config), request.config.toJson(),
                          ModelRows::EveryCheckpoint);
@@ -381,10 +393,12 @@ json trainGraspRun(const GraspTrainRequest& request, core::Feedback& feedback)
         ml::TrainingObserver none;
         return run(none, feedback, 0);
     }
-    JobScope job(*project, "train-grasp", "train GUN-71 grasp classifier",
-                 jobConfig(request.config.toJson(), {{"out", request.out.string()},
-                                                     {"gun71", request.gun71.string()},
-                                                     {"val_subject", request.validationSubject}}));
+    JobScope job(
+        *project, "train-grasp", "train GUN-71 grasp classifier",
+        jobConfig(request.config.toJson(), {{"out", request.out.string()},
+                                            {"gun71", request.gun71.string()},
+                                            {"val_subject", request.validationSubject},
+                                            {"no_adaptation", !request.config.adaptation}}));
     JobFeedback jobFeedback(feedback, job);
     JobRecorder recorder(*project, job, "grasp", request.config.adaptation ? "gun71+lt" : "gun71",
                          request.config.toJson(), ModelRows::EveryCheckpoint);
