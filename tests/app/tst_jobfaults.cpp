@@ -13,6 +13,7 @@
 #include "ml/acp/detail/modelcheckpoint.h"
 #include "ml/states/detail/checkpoint.h"
 
+#include "gun71fixture.h"
 #include "testsupport.h"
 
 #include <QElapsedTimer>
@@ -21,13 +22,12 @@
 #include <QJsonObject>
 
 #include <opencv2/core/mat.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <csignal>
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 
 using namespace hp;
@@ -221,6 +221,52 @@ class TestJobFaults : public QObject {
         return v.exitCode == 0 && d.exitCode == 0 ? file : fs::path();
     }
 
+    /// The ACP / GUN-71 kill test: `args(out, snapshotEvery)` runs 2 epochs once straight
+    /// (no snapshots, into straight-NAME.pth), once SIGKILLed right after its first
+    /// .resume file and resumed from it (split-NAME.pth). The resumed run must report
+    /// resumed_from_epoch 1 and end with the straight run's weights, steps and per-step losses
+    /// (jobs of `jobKind`: straight, killed, resumed). `killedJob` receives the killed job's
+    /// stored config. Failures are reported through QTest: check QTest::currentTestFailed().
+    void killResumeAndCompare(const std::function<QStringList(const fs::path&, int)>& args,
+                              const std::string& name, ml::CheckpointKind kind,
+                              const std::string& jobKind, QJsonObject& killedJob)
+    {
+        const fs::path straight = path("straight-" + name + ".pth");
+        QElapsedTimer timer;
+        timer.start();
+        RUN_EXPECT(full, 0, args(straight, 0));
+        const qint64 fullMs = timer.elapsed();
+
+        const fs::path split = path("split-" + name + ".pth");
+        const qint64 killedAt = killAfterFile(args(split, 1), {ml::resumePath(split)});
+        QVERIFY2(killedAt >= 0, "the run ended before its first resume file could be seen");
+        QVERIFY2(!fs::exists(split), "killed after the run had finished");
+        const int keptEpochs = ml::readModelCheckpointInfo(ml::resumePath(split)).epoch;
+        QCOMPARE(keptEpochs, 1);
+
+        RUN_EXPECT(resumed, 0,
+                   QStringList(args(split, 1))
+                       << QStringLiteral("--resume") << q(ml::resumePath(split)));
+        QCOMPARE(jsonOf(resumed)[QStringLiteral("resumed_from_epoch")].toInt(), keptEpochs);
+        QCOMPARE(jsonOf(resumed)[QStringLiteral("epochs")].toInt(), 2);
+
+        const auto x = ml::detail::readModelCheckpoint(straight, kind);
+        const auto y = ml::detail::readModelCheckpoint(split, kind);
+        const double weights = weightDifference(x.model, y.model);
+        QVERIFY2(weights >= 0 && weights <= kWeightTolerance, qPrintable(QString::number(weights)));
+        QCOMPARE(y.info.epoch, 2);
+        QCOMPARE(y.info.step, x.info.step);
+
+        const auto curves = lossCurves(m_trained, jobKind);
+        QCOMPARE(curves.size(), std::size_t(3));
+        const double loss = lossDifference(curves[0], {curves[1], curves[2]});
+        QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
+        killedJob = jobConfigs(m_trained, jobKind)[1];
+        qInfo("%s: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 epochs, "
+              "resumed: max weight difference %g, max loss difference %g",
+              jobKind.c_str(), qlonglong(x.info.step), fullMs, killedAt, keptEpochs, weights, loss);
+    }
+
 private Q_SLOTS:
     void initTestCase()
     {
@@ -296,7 +342,7 @@ private Q_SLOTS:
     /// file and a 60 MB snapshot of the ResNet-18.
     void trainAcpResumesAfterSigkill()
     {
-        const auto args = [&](const fs::path& out, int checkpointEvery = 1) {
+        const auto args = [&](const fs::path& out, int checkpointEvery) {
             return QStringLiteral("train acp --epochs 2 --iters-per-epoch 2 --batch 4 "
                                   "--backbone resnet18 --threads 1 --seed 11 --no-hand-hiding "
                                   "--validation-every 0 --val-fraction 0 --max-frames 40 --json")
@@ -304,110 +350,41 @@ private Q_SLOTS:
                    << "--project" << q(m_trained) << "--out" << q(out) << "--checkpoint-every"
                    << QString::number(checkpointEvery);
         };
-        const fs::path straight = path("straight-acp.pth");
-        QElapsedTimer timer;
-        timer.start();
-        RUN_EXPECT(full, 0, args(straight, 0)); // no checkpoint until the end
-        const qint64 fullMs = timer.elapsed();
-
-        const fs::path split = path("split-acp.pth");
-        const qint64 killedAt = killAfterFile(args(split), {ml::resumePath(split)});
-        QVERIFY2(killedAt >= 0, "the run ended before its first checkpoint could be seen");
-        QVERIFY2(!fs::exists(split), "killed after the run had finished");
-        const int keptEpochs = ml::readModelCheckpointInfo(ml::resumePath(split)).epoch;
-        QCOMPARE(keptEpochs, 1);
-
-        QStringList resume = args(split);
-        resume << QStringLiteral("--resume") << q(ml::resumePath(split));
-        RUN_EXPECT(resumed, 0, resume);
-        QCOMPARE(jsonOf(resumed)[QStringLiteral("resumed_from_epoch")].toInt(), keptEpochs);
-
-        const auto x = ml::detail::readModelCheckpoint(straight, ml::CheckpointKind::Acp);
-        const auto y = ml::detail::readModelCheckpoint(split, ml::CheckpointKind::Acp);
-        const double weights = weightDifference(x.model, y.model);
-        QVERIFY2(weights >= 0 && weights <= kWeightTolerance, qPrintable(QString::number(weights)));
-        QCOMPARE(y.info.epoch, 2);
-        QCOMPARE(y.info.step, x.info.step);
-
-        const auto curves = lossCurves(m_trained, "train-acp");
-        QCOMPARE(curves.size(), std::size_t(3));
+        QJsonObject killedJob;
+        killResumeAndCompare(args, "acp", ml::CheckpointKind::Acp, "train-acp", killedJob);
+        if (QTest::currentTestFailed())
+            return;
         // The killed job's row names its output, which the GUI's Resume continues from, and
         // its ablation as the flag that asks for it again.
-        const QJsonObject killedJob = jobConfigs(m_trained, "train-acp")[1];
-        QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(split));
+        QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(path("split-acp.pth")));
         QVERIFY(killedJob[QStringLiteral("no_hand_hiding")].toBool());
-        const double loss = lossDifference(curves[0], {curves[1], curves[2]});
-        QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
-        qInfo("train acp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
-              "epochs, resumed: max weight difference %g, max loss difference %g",
-              qlonglong(x.info.step), fullMs, killedAt, keptEpochs, weights, loss);
     }
 
-    /// `train grasp` SIGKILLed right after its first resume file, then --resume that file: the
-    /// same final weights and per-step loss curve as an uninterrupted run (GUN-71 crops of
-    /// three classes and two subjects, L_t on the project's hand tracks).
+    /// `train grasp` the same way (GUN-71 crops of three classes and two subjects, L_t on the
+    /// project's hand tracks); the finished file then has no epochs left to resume.
     void trainGraspResumesAfterSigkill()
     {
         const fs::path gun = path("gun71");
-        const std::vector<std::pair<std::string, cv::Scalar>> classes{
-            {"G01", {200, 30, 30}}, {"G11", {30, 200, 30}}, {"G28", {30, 30, 200}}};
-        for (const auto& [label, colour] : classes) {
-            fs::create_directories(gun / label);
-            for (int i = 0; i < 4; ++i) {
-                cv::Mat img(96, 96, CV_8UC3, colour);
-                cv::circle(img, {48, 48}, 10 + 5 * i, cv::Scalar::all(255), -1);
-                const std::string name = core::str(label, "S", 1 + i % 2, "Obj1Fr", i, ".jpg");
-                QVERIFY(cv::imwrite((gun / label / name).string(), img));
-            }
-        }
-        const auto args = [&](const fs::path& out, int snapshotEvery = 1) {
+        QVERIFY(test::writeSyntheticGun71(gun));
+        const auto args = [&](const fs::path& out, int snapshotEvery) {
             return QStringLiteral("train grasp --epochs 2 --batches-per-epoch 2 --batch 4 "
                                   "--threads 1 --seed 11 --val-subject S2 --json")
                        .split(QLatin1Char(' '))
                    << "--gun71" << q(gun) << "--hand-tracks" << q(m_trained) << "--out" << q(out)
                    << "--snapshot-every" << QString::number(snapshotEvery);
         };
-        const fs::path straight = path("straight-grasp.pth");
-        QElapsedTimer timer;
-        timer.start();
-        RUN_EXPECT(full, 0, args(straight, 0)); // no snapshot until the end
-        const qint64 fullMs = timer.elapsed();
-        QVERIFY2(jsonOf(full)[QStringLiteral("adapted")].toBool(), qPrintable(full.out));
-
+        QJsonObject killedJob;
+        killResumeAndCompare(args, "grasp", ml::CheckpointKind::Grasp, "train-grasp", killedJob);
+        if (QTest::currentTestFailed())
+            return;
         const fs::path split = path("split-grasp.pth");
-        const qint64 killedAt = killAfterFile(args(split), {ml::resumePath(split)});
-        QVERIFY2(killedAt >= 0, "the run ended before its first resume file could be seen");
-        QVERIFY2(!fs::exists(split), "killed after the run had finished");
-        const int keptEpochs = ml::readModelCheckpointInfo(ml::resumePath(split)).epoch;
-        QCOMPARE(keptEpochs, 1);
-
-        QStringList resume = args(split);
-        resume << QStringLiteral("--resume") << q(ml::resumePath(split));
-        RUN_EXPECT(resumed, 0, resume);
-        QCOMPARE(jsonOf(resumed)[QStringLiteral("resumed_from_epoch")].toInt(), keptEpochs);
-        QCOMPARE(jsonOf(resumed)[QStringLiteral("epochs")].toInt(), 2);
-
-        const auto x = ml::detail::readModelCheckpoint(straight, ml::CheckpointKind::Grasp);
-        const auto y = ml::detail::readModelCheckpoint(split, ml::CheckpointKind::Grasp);
-        const double weights = weightDifference(x.model, y.model);
-        QVERIFY2(weights >= 0 && weights <= kWeightTolerance, qPrintable(QString::number(weights)));
-        QCOMPARE(y.info.step, x.info.step);
-
-        const auto curves = lossCurves(m_trained, "train-grasp");
-        QCOMPARE(curves.size(), std::size_t(3));
-        const QJsonObject killedJob = jobConfigs(m_trained, "train-grasp")[1];
         QCOMPARE(killedJob[QStringLiteral("out")].toString(), q(split));
         QCOMPARE(killedJob[QStringLiteral("gun71")].toString(), q(gun));
         QCOMPARE(killedJob[QStringLiteral("no_adaptation")].toBool(), false);
-        const double loss = lossDifference(curves[0], {curves[1], curves[2]});
-        QVERIFY2(loss >= 0 && loss <= kLossTolerance, qPrintable(QString::number(loss)));
+        QVERIFY(killedJob[QStringLiteral("adaptation")].toBool()); // L_t was on
 
-        // The finished run has no epochs left to resume.
-        RUN_EXPECT(done, 1, QStringList(args(split)) << "--resume" << q(split));
+        RUN_EXPECT(done, 1, QStringList(args(split, 1)) << "--resume" << q(split));
         QVERIFY2(done.err.contains(QStringLiteral("--epochs")), qPrintable(done.err));
-        qInfo("train grasp: %lld steps, uninterrupted %lld ms; killed at %lld ms after %d of 2 "
-              "epochs, resumed: max weight difference %g, max loss difference %g",
-              qlonglong(x.info.step), fullMs, killedAt, keptEpochs, weights, loss);
     }
 
     /// P01_02 is cut off in the middle. Without --keep-going, mining stops there: P01_01 is

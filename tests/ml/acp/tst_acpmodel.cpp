@@ -16,6 +16,7 @@
 #include "ml/base/detail/plateau.h"
 #include "ml/models/detail/statedict.h"
 
+#include "gun71fixture.h"
 #include "testsupport.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -394,20 +395,7 @@ private Q_SLOTS:
     {
         // Three GUN-71 classes of coloured synthetic "hands" in the class-folder layout.
         const fs::path gun = file("gun71");
-        const std::vector<std::pair<std::string, cv::Scalar>> classes{
-            {"G01", {200, 30, 30}}, {"G11", {30, 200, 30}}, {"G28", {30, 30, 200}}};
-        for (const auto& [label, colour] : classes) {
-            fs::create_directories(gun / label);
-            for (int i = 0; i < 4; ++i) {
-                cv::Mat img(96, 96, CV_8UC3, colour);
-                cv::circle(img, {48, 48}, 10 + 5 * i, cv::Scalar::all(255), -1);
-                cv::imwrite((gun / label /
-                             (label + "S" + std::to_string(1 + i % 2) + "Obj1Fr" +
-                              std::to_string(i) + ".jpg"))
-                                .string(),
-                            img);
-            }
-        }
+        QVERIFY(test::writeSyntheticGun71(gun));
         const std::vector<Gun71Image> images = readGun71Images(gun);
         QCOMPARE(int(images.size()), 12);
         QCOMPARE(images.front().label, 0);
