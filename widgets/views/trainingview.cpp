@@ -370,10 +370,7 @@ void TrainingView::cancelJob()
 void TrainingView::startJob(const QString& kind, const QJsonObject& config)
 {
     db::Project* project = m_session.project();
-    const JobSchema* schema = nullptr;
-    for (const JobSchema& s : jobCatalog())
-        if (s.kind == kind)
-            schema = schema ? schema : &s;
+    const JobSchema* schema = findJobSchema(kind);
     if (!project || !schema)
         return;
     QString error;
